@@ -94,48 +94,54 @@ def cosine_law_distances(image_vectors, ground, initial, tol=1e-6, max_iter=50):
     ``tol`` (relative to the distances).
     """
     n = len(ground)
-    i, j = pair_indices(n)
     # dense (n, n) forms: each pair appears twice, symmetrically, so AᵀA and Aᵀl are row sums of
-    # element-wise products — a dozen numpy calls per iteration whatever n is
+    # element-wise products — about ten numpy calls per iteration whatever n is.  With
+    # a_ij = S_i − S_j cos_ij (half the coefficient of dS_i in the equation of pair (i, j); zero
+    # on the diagonal, where cos = 1) the model is S_i a_ij + S_j a_ji, the normal matrix is
+    # 4(a ∘ aᵀ + diag Σ_j a_ij²) and the right side 2 Σ_j a_ij l_ij; the factors 2 and 4 are
+    # folded into l/2 (exact: powers of two).
     u = image_vectors / np.linalg.norm(image_vectors, axis=-1, keepdims=True)
     cos = u @ u.T
-    diag = np.diag_indices(n)
-    cos[diag] = 1.0
-    D2 = np.sum((ground[:, None] - ground[None]) ** 2, axis=-1)
+    cos.flat[::n + 1] = 1.0
+    d = ground[:, None] - ground[None]
+    half_D2 = 0.5 * np.einsum("ijk,ijk->ij", d, d)
     S = np.array(initial, dtype=float)
     history = []
     converged = False
-    AA = np.empty((2, n, n))  # A·A and A·misclosure, summed over rows in one call
+    X = np.empty((2, n, n))  # a and l/2
+    AX = np.empty((2, n, n))  # a·a and a·l/2, summed over rows in one call
+    N = np.empty((n, n))
+    N_diag = N.reshape(-1)[::n + 1]  # a view: the diagonal written in place
+    a, half_l = X[0], X[1]
     for _ in range(max_iter):
-        Sr = S[:, None]
-        Sc = Sr * cos
-        s2 = S * S
-        misclosure = D2 - (s2[:, None] + s2 - 2 * Sc * S)
-        A = 2 * (Sr - Sc.T)  # A[i, j]: coefficient of dS_i in the equation of pair (i, j)
-        A[diag] = 0.0
-        N = A * A.T
-        np.multiply(A, A, out=AA[0])
-        np.multiply(A, misclosure, out=AA[1])
-        sums = AA.sum(axis=2)
-        N[diag] = sums[0]
+        col = S[:, None]
+        np.subtract(col, cos * S, out=a)
+        M = (0.5 * col) * a
+        np.subtract(half_D2, M + M.T, out=half_l)
+        np.multiply(a, a.T, out=N)
+        np.multiply(a, X, out=AX)
+        sums = AX.sum(axis=2)
+        N_diag[:] = sums[0]
         try:
             dS = np.linalg.solve(N, sums[1])
         except np.linalg.LinAlgError:
             dS = np.linalg.lstsq(N, sums[1], rcond=None)[0]
         S = S + dS
         history.append(dS)
-        big = max(S.max(), -S.min())  # |S| largest, NaN-propagating like np.max
-        step = max(dS.max(), -dS.min())
-        if not math.isfinite(big):
+        Sl, dl = S.tolist(), dS.tolist()
+        if not math.isfinite(sum(Sl)):
             break
-        if step <= tol * max(1.0, big):
+        if max(map(abs, dl)) <= tol * max(1.0, max(map(abs, Sl))):
             converged = True
             break
-    cos = cos[i, j]
-    D2 = D2[i, j]
-    misclosure = D2 - (S[i] ** 2 + S[j] ** 2 - 2 * S[i] * S[j] * cos)
+    # the misclosures at the final distances: symmetric with a zero diagonal, so the sum over
+    # the dense matrix is twice the sum over the pairs
+    npairs = n * (n - 1) // 2
+    M = S[:, None] * (S[:, None] - cos * S)
+    misclosure = 2 * half_D2 - (M + M.T)
     # misclosure is in m²; dividing by 2·mean S gives an equivalent distance error in metres
-    rms = float(np.sqrt(np.mean(misclosure**2)) / (2 * np.mean(np.abs(S)))) if len(i) else 0.0
+    rms = (math.sqrt(float(np.sum(misclosure * misclosure)) / (2 * npairs))
+           / (2 * float(np.abs(S).sum()) / n)) if npairs else 0.0
     return S, tuple(history), rms, converged and bool(np.all(S > 0))
 
 
