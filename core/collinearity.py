@@ -84,14 +84,23 @@ def ground_jacobian(R, C, ground, f):
 
 def _camera_side(q, f):
     """The rows of :func:`jacobian` before the turn to the ground side, from camera coordinates q
-    (..., n, 3): (..., 4n, 3) with rows x∂C, x∂θ, y∂C, y∂θ per point (dq/dC = −Rᵀ folded in)."""
+    (..., n, 3): (..., 4n, 3) with rows x∂C, x∂θ, y∂C, y∂θ per point (dq/dC = −Rᵀ folded in).
+    Written column by column into one array (cheaper than stacking twelve temporaries)."""
     iz = 1.0 / q[..., 2]
     u, w = q[..., 0] * iz, q[..., 1] * iz
-    a = -f * iz  # dx/dq_x; the C rows carry dq/dC = −Rᵀ's sign
+    fiz = f * iz  # −dx/dq_x: the C rows carry dq/dC = −Rᵀ's sign
     fu, fw = f * u, f * w
-    zero = np.zeros_like(a)
-    M = np.stack([-a, zero, a * u, -fu * w, f + fu * u, -fw,
-                  zero, -a, a * w, -f - fw * w, fu * w, fu], axis=-1)
+    M = np.zeros(q.shape[:-1] + (12,))
+    M[..., 0] = fiz
+    M[..., 2] = -fiz * u
+    M[..., 3] = -fu * w
+    M[..., 4] = f + fu * u
+    M[..., 5] = -fw
+    M[..., 7] = fiz
+    M[..., 8] = -fiz * w
+    M[..., 9] = -f - fw * w
+    M[..., 10] = fu * w
+    M[..., 11] = fu
     return M.reshape(q.shape[:-2] + (4 * q.shape[-2], 3))
 
 
