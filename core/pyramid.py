@@ -207,6 +207,7 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
     p0, p1, p2 = (Pc.T @ a).tolist()
     q0, q1, q2 = Pc.sum(axis=0).tolist()
     sa, n = float(a.sum()), float(len(S))
+    moments = (m00, m01, m02, m11, m12, m22, p0, p1, p2, q0, q1, q2, sa, n)
     S2 = S * S
     # the moment sums cancel when the centre is far from the points compared with their extent
     # (relative rounding grows like (|C|/extent)²): beyond this ratio the step is formed point by point
@@ -219,33 +220,10 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
         finished = False
         for _ in range(max_iter):
             cc = x * x + y * y + z * z
-            if not cc <= near2:
+            if cc <= near2:
+                dx, dy, dz = _centre_step_moments(moments, x, y, z, cc)
+            else:
                 dx, dy, dz = _centre_step_direct(Pc, S2, x, y, z)
-                x, y, z = x + dx, y + dy, z + dz
-                out.append((dx, dy, dz))
-                if max(abs(dx), abs(dy), abs(dz)) <= limit or not (
-                        math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-                    finished = True
-                    break
-                continue
-            sr = sa + 2.0 * (q0 * x + q1 * y + q2 * z) - n * cc
-            r0 = p0 + 2.0 * (m00 * x + m01 * y + m02 * z) - cc * q0 - x * sr
-            r1 = p1 + 2.0 * (m01 * x + m11 * y + m12 * z) - cc * q1 - y * sr
-            r2 = p2 + 2.0 * (m02 * x + m12 * y + m22 * z) - cc * q2 - z * sr
-            a00 = m00 - 2.0 * q0 * x + n * x * x
-            a11 = m11 - 2.0 * q1 * y + n * y * y
-            a22 = m22 - 2.0 * q2 * z + n * z * z
-            a01 = m01 - q0 * y - q1 * x + n * x * y
-            a02 = m02 - q0 * z - q2 * x + n * x * z
-            a12 = m12 - q1 * z - q2 * y + n * y * z
-            # Cramer's rule (the matrix is symmetric): dC = −½ (Σ d dᵀ)⁻¹ Σ d l
-            c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
-            det = a00 * c00 + a01 * c01 + a02 * c02
-            c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
-            h = -0.5 / det if det != 0.0 else math.nan
-            dx = h * (c00 * r0 + c01 * r1 + c02 * r2)
-            dy = h * (c01 * r0 + c11 * r1 + c12 * r2)
-            dz = h * (c02 * r0 + c12 * r1 + c22 * r2)
             x, y, z = x + dx, y + dy, z + dz
             out.append((dx, dy, dz))
             if max(abs(dx), abs(dy), abs(dz)) <= limit or not (
@@ -260,6 +238,28 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
         if r:
             steps[:len(r), k] = r
     return steps, np.array(done, dtype=bool), np.array(finals).reshape(K, 3) + centroid
+
+
+def _centre_step_moments(moments, x, y, z, cc):
+    """One correction of eq. 1–4 from the moment sums of :func:`_centre_iterations` (plain
+    floats): dC = −½ (Σ d dᵀ)⁻¹ Σ d l by Cramer's rule (the matrix is symmetric)."""
+    m00, m01, m02, m11, m12, m22, p0, p1, p2, q0, q1, q2, sa, n = moments
+    sr = sa + 2.0 * (q0 * x + q1 * y + q2 * z) - n * cc
+    r0 = p0 + 2.0 * (m00 * x + m01 * y + m02 * z) - cc * q0 - x * sr
+    r1 = p1 + 2.0 * (m01 * x + m11 * y + m12 * z) - cc * q1 - y * sr
+    r2 = p2 + 2.0 * (m02 * x + m12 * y + m22 * z) - cc * q2 - z * sr
+    a00 = m00 - 2.0 * q0 * x + n * x * x
+    a11 = m11 - 2.0 * q1 * y + n * y * y
+    a22 = m22 - 2.0 * q2 * z + n * z * z
+    a01 = m01 - q0 * y - q1 * x + n * x * y
+    a02 = m02 - q0 * z - q2 * x + n * x * z
+    a12 = m12 - q1 * z - q2 * y + n * y * z
+    c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
+    det = a00 * c00 + a01 * c01 + a02 * c02
+    c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
+    h = -0.5 / det if det != 0.0 else math.nan
+    return (h * (c00 * r0 + c01 * r1 + c02 * r2), h * (c01 * r0 + c11 * r1 + c12 * r2),
+            h * (c02 * r0 + c12 * r1 + c22 * r2))
 
 
 def _centre_step_direct(Pc, S2, x, y, z):
