@@ -162,34 +162,53 @@ def centre_from_distances(ground, S, start, tol=1e-8, max_iter=50):
     C = np.array(start, dtype=float)
     single = C.ndim == 1
     C = np.atleast_2d(C)
-    K = len(C)
+    S = np.asarray(S, dtype=float)
+    ground = np.asarray(ground, dtype=float)
     limit = tol * max(1.0, float(np.max(S)))
-    steps, done, C = _centre_iterations(np.asarray(ground, dtype=float), np.asarray(S, dtype=float), C,
-                                        limit, max_iter)
-    history = [steps[t] for t in range(len(steps))]
+    rows, done, C = _centre_iterations(ground, S, C, limit, max_iter)
     converged = done & np.all(np.isfinite(C), axis=1)
-    d = ground[None] - C[:, None]
-    S0 = np.linalg.norm(d, axis=-1)
-    n = len(S)
-    if n > 3:
-        V = S0 - S
-        sigma0 = np.sqrt(np.sum(V * V, axis=1) / (n - 3))
-        B = -d / S0[..., None]
-        BtB = np.swapaxes(B, 1, 2) @ B
-        try:  # the inverse (pinv's SVDs cost more than the rest of this block); pinv if singular
-            Q = np.linalg.inv(BtB)
-        except np.linalg.LinAlgError:
-            Q = np.linalg.pinv(BtB)
-        std = sigma0[:, None] * np.sqrt(np.abs(np.diagonal(Q, axis1=1, axis2=2)))
-    else:
-        sigma0, std = np.full(K, np.nan), np.full((K, 3), np.nan)
+    precision = [centre_precision(ground, S, c) for c in C]  # K is a handful of starts
+    std = np.array([p[0] for p in precision])
+    sigma0 = np.array([p[1] for p in precision])
     if single:
-        return C[0], std[0], float(sigma0[0]), tuple(h[0] for h in _trim(history, 0)), bool(converged[0])
-    return C, std, sigma0, tuple(history), converged
+        return C[0], std[0], float(sigma0[0]), tuple(np.array(rows[0])), bool(converged[0])
+    T = max((len(r) for r in rows), default=0)
+    steps = np.zeros((T, len(C), 3))
+    for k, r in enumerate(rows):
+        if r:
+            steps[:len(r), k] = r
+    return C, std, sigma0, tuple(steps), converged
+
+
+def centre_precision(ground, S, C):
+    """σ of the centre C (3,) and σ0 of the distance equations (eq. 4) → (std (3,), σ0).
+
+    With B the unit vectors −(P_i − C)/S_i and V = |P_i − C| − S_i: σ0 = sqrt(VᵀV / (n − 3)),
+    σ = σ0·sqrt(diag Q), Q = (BᵀB)⁻¹ (its diagonal by cofactors: a 3 × 3 in plain floats).
+    NaN for n = 3.
+    """
+    n = len(S)
+    if n <= 3:
+        return np.full(3, np.nan), math.nan
+    d = ground - C
+    S0 = np.sqrt(np.einsum("ni,ni->n", d, d))
+    V = S0 - S
+    sigma0 = math.sqrt(float(V @ V) / (n - 3))
+    B = d / S0[:, None]  # the sign of B does not enter BᵀB
+    BtB = B.T @ B
+    (a00, a01, a02), (_, a11, a12), (_, _, a22) = BtB.tolist()
+    c00, c11, c22 = a11 * a22 - a12 * a12, a00 * a22 - a02 * a02, a00 * a11 - a01 * a01
+    det = a00 * c00 + a01 * (a02 * a12 - a01 * a22) + a02 * (a01 * a12 - a02 * a11)
+    if det > 1e-12 * (a00 + a11 + a22) ** 3:
+        q = [c00 / det, c11 / det, c22 / det]
+    else:  # (nearly) singular: the pseudo-inverse's diagonal
+        q = np.diag(np.linalg.pinv(BtB)).tolist()
+    return np.array([sigma0 * math.sqrt(abs(x)) for x in q]), sigma0
 
 
 def _centre_iterations(ground, S, C0, limit, max_iter):
-    """:func:`centre_from_distances`' iteration for K starts → corrections (T, K, 3), done, centres.
+    """:func:`centre_from_distances`' iteration for K starts → the corrections of each start
+    (a list of (dx, dy, dz) per start), done (K,), centres (K, 3).
 
     The normal equations of eq. 1–4 need only moments of the points: with the points centred,
     d_i = P_i − C and l_i = S_i² − |d_i|²,
@@ -198,7 +217,7 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
     done in plain floats per start (the iteration converges only linearly from some starts and
     may run to ``max_iter``; tiny numpy calls would cost far more than the arithmetic).  The
     correction is dC = (4 Σ d dᵀ)⁻¹ (−2 Σ d l), the paper's step.  A start stops when its step is
-    below ``limit`` or its centre is no longer finite; later rows hold zeros for it.
+    below ``limit`` or its centre is no longer finite.
     """
     centroid = ground.sum(axis=0) / len(ground)  # the mean
     Pc = ground - centroid
@@ -232,12 +251,7 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
                 break
         done.append(finished)
         finals.append((x, y, z))
-    T = max((len(r) for r in rows), default=0)
-    steps = np.zeros((T, K, 3))
-    for k, r in enumerate(rows):
-        if r:
-            steps[:len(r), k] = r
-    return steps, np.array(done, dtype=bool), np.array(finals).reshape(K, 3) + centroid
+    return rows, np.array(done, dtype=bool), np.array(finals).reshape(K, 3) + centroid
 
 
 def _centre_step_moments(moments, x, y, z, cc):
@@ -275,14 +289,6 @@ def _centre_step_direct(Pc, S2, x, y, z):
     return dx, dy, dz
 
 
-def _trim(history, k):
-    """The corrections of start k, without the zero rows after it converged."""
-    out = list(history)
-    while len(out) > 1 and not np.any(out[-1][k]):
-        out.pop()
-    return out
-
-
 def trilaterate(ground, S):
     """Closed-form centres from the distances (trilateration): a list of candidates.
 
@@ -292,21 +298,26 @@ def trilaterate(ground, S):
     signs: the two mirror-image centres either side of the plane.  The caller keeps the one
     that puts every point in front of the camera.
     """
-    centroid = ground.sum(axis=0) / len(ground)  # the mean
-    _, sv, Vt = np.linalg.svd(ground - centroid, full_matrices=False)
-    Q = (ground - centroid) @ Vt.T  # coordinates along the principal axes, normal last
-    rhs = np.sum(Q**2, axis=1) - S**2
-    ones = -np.ones((len(S), 1))
-    candidates = []
+    n = len(S)
+    centroid = ground.sum(axis=0) / n  # the mean
+    Pc = ground - centroid
+    _, sv, Vt = np.linalg.svd(Pc, full_matrices=False)
+    Q = Pc @ Vt.T  # coordinates along the principal axes, normal last
+    rhs = np.einsum("ni,ni->n", Q, Q) - S * S
+    A = np.empty((n, 4))  # the columns 2Q (3) and −1 (for w)
+    np.multiply(Q, 2.0, out=A[:, :3])
+    A[:, 3] = -1.0
     # in-plane solve (c1, c2, w), then the normal offset ±sqrt(w − c1² − c2²)
-    (c1, c2, w) = _least_squares(np.hstack([2 * Q[:, :2], ones]), rhs).tolist()
-    h = np.sqrt(max(w - c1 * c1 - c2 * c2, 0.0))
-    candidates += [np.array([c1, c2, h]), np.array([c1, c2, -h])]
-    if len(S) >= 5 and sv[2] > 0.05 * sv[0]:
+    c1, c2, w = _least_squares(A[:, _IN_PLANE], rhs).tolist()
+    h = math.sqrt(max(w - c1 * c1 - c2 * c2, 0.0))
+    candidates = [[c1, c2, h], [c1, c2, -h]]
+    if n >= 5 and sv[2] > 0.05 * sv[0]:
         # clearly three-dimensional control: the full linear solution is unique
-        sol = _least_squares(np.hstack([2 * Q, ones]), rhs)
-        candidates.append(sol[:3])
-    return [centroid + c @ Vt for c in candidates]
+        candidates.append(_least_squares(A, rhs)[:3].tolist())
+    return list(np.array(candidates) @ Vt + centroid)
+
+
+_IN_PLANE = [0, 1, 3]  # trilaterate's columns for c1, c2 and w
 
 
 def _least_squares(A, b):
@@ -328,14 +339,13 @@ def attitude_from_rays(image_vectors, ground, centre, weights=None):
     noise).  ``centre`` may be (K, 3) for several candidate centres.  Returns R and the RMS
     misalignment of the rays (radians).
     """
-    u = image_vectors / np.linalg.norm(image_vectors, axis=-1, keepdims=True)
+    u = image_vectors / np.sqrt(np.einsum("ni,ni->n", image_vectors, image_vectors))[:, None]
     g = ground - np.asarray(centre)[..., None, :]
-    g = g / np.linalg.norm(g, axis=-1, keepdims=True)
-    w = np.ones(len(u)) if weights is None else np.asarray(weights, dtype=float)
-    H = np.einsum("...ni,nj->...ij", g * w[:, None], u)
-    R = nearest_rotation(H)
-    misalign = np.linalg.norm(g - np.einsum("...ij,nj->...ni", R, u), axis=-1)
-    return R, np.sqrt(np.mean(misalign**2, axis=-1))
+    g /= np.sqrt(np.einsum("...ni,...ni->...n", g, g))[..., None]
+    gw = g if weights is None else g * np.asarray(weights, dtype=float)[:, None]
+    R = nearest_rotation(np.einsum("...ni,nj->...ij", gw, u))
+    r = g - np.einsum("...ij,nj->...ni", R, u)
+    return R, np.sqrt(np.einsum("...ni,...ni->...", r, r) / len(u))
 
 
 def pyramid(image_vectors, ground, initial_distances: Optional[np.ndarray] = None,
@@ -365,25 +375,27 @@ def pyramid(image_vectors, ground, initial_distances: Optional[np.ndarray] = Non
     if not np.all(np.isfinite(S)):
         raise ResectError("pyramid: the cosine-law iteration diverged", code="no_solution")
 
-    names = ["paper"]
-    starts = [np.array([P[:, 0].mean(), P[:, 1].mean(), P[:, 2].mean() + m * f])]
-    for c in trilaterate(P, S):
-        names.append("trilateration")
-        starts.append(c)
-    Cs, stds, s0s, hist, oks = centre_from_distances(P, S, np.array(starts), tol * 1e-2, max_iter)
+    # the paper's start (eq. 5) and the trilateration candidates, iterated side by side
+    paper = P.sum(axis=0) / n  # the mean
+    paper[2] += m * f
+    candidates = trilaterate(P, S)
+    names = ["paper"] + ["trilateration"] * len(candidates)
+    limit = tol * 1e-2 * max(1.0, float(np.max(S)))
+    rows, done, Cs = _centre_iterations(P, S, np.vstack([paper] + candidates), limit, max_iter)
     finite = np.all(np.isfinite(Cs), axis=1)
     if not finite.any():
         raise ResectError("pyramid: no centre satisfies the distance equations", code="no_solution")
     Rs, misalign = attitude_from_rays(v, P, np.where(finite[:, None], Cs, 0.0))
-    depth = np.einsum("kni,kij->knj", P[None] - Cs[:, None], Rs)[..., 2]
+    depth = np.einsum("kni,ki->kn", P[None] - Cs[:, None], Rs[:, :, 2])  # q_z of every point
     behind = ~np.all(depth < 0, axis=1) | ~finite
     score = np.where(finite, misalign, np.inf)
     best = int(np.lexsort((score, behind))[0])
     # the paper's own start wins when it reaches the same centre: its history is the paper's Table 3
-    if finite[0] and behind[0] == behind[best] and np.linalg.norm(Cs[0] - Cs[best]) <= 1e-6 * np.max(S):
+    if best and finite[0] and behind[0] == behind[best] and \
+            float(np.linalg.norm(Cs[0] - Cs[best])) <= 1e-6 * float(np.max(S)):
         best = 0
-    C, std, s0, R, name, ok = Cs[best], stds[best], float(s0s[best]), Rs[best], names[best], bool(oks[best])
-    dC_hist = tuple(h[best] for h in _trim(hist, best))
-    return PyramidResult(position=C, position_std=std, sigma0=s0, rotation=R, distances=S,
-                         distance_history=dS_hist, centre_history=dC_hist, cosine_rms=cos_rms,
-                         start=name, converged=bool(ok and cos_ok))
+    std, s0 = centre_precision(P, S, Cs[best])
+    ok = bool(done[best] and finite[best] and cos_ok)
+    return PyramidResult(position=Cs[best], position_std=std, sigma0=s0, rotation=Rs[best],
+                         distances=S, distance_history=dS_hist, centre_history=tuple(np.array(rows[best])),
+                         cosine_rms=cos_rms, start=names[best], converged=ok)

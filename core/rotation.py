@@ -240,7 +240,9 @@ _PERTURB = small_rotation(np.concatenate([_H * np.eye(3), -_H * np.eye(3)]))
 def nearest_rotation(M):
     """The proper rotation closest to M in the Frobenius norm (SVD, det = +1), batched."""
     U, _, Vt = np.linalg.svd(np.asarray(M, dtype=float))
-    d = np.sign(np.linalg.det(U @ Vt))
-    D = np.ones(U.shape[:-1])
-    D[..., -1] = d
-    return (U * D[..., None, :]) @ Vt
+    R = U @ Vt
+    flip = np.linalg.det(R) < 0  # det(U Vᵀ) = ±1: reflect along the smallest singular vector
+    if np.any(flip):
+        U[flip, ..., -1] *= -1.0
+        R = U @ Vt
+    return R
