@@ -18,6 +18,7 @@ One bad image never raises: each image gets a status (:data:`STATUSES`) and a me
 from __future__ import annotations
 
 import os
+from collections import namedtuple
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 from typing import Callable, Optional, Sequence, Union
@@ -133,8 +134,8 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     and B ≥ :data:`AUTO_NUMBA_FROM` or it is compiled already, unless RESECT_BATCH_ENGINE=numpy),
     ``numpy`` or ``numba``; the answers are the same.
     """
-    xy = np.asarray(image_xy, dtype=float)
-    P = np.asarray(ground_xyz, dtype=float)
+    xy = np.ascontiguousarray(image_xy, dtype=float)
+    P = np.ascontiguousarray(ground_xyz, dtype=float)
     if xy.ndim != 3 or xy.shape[2] != 2 or P.shape != xy.shape[:2] + (3,):
         raise ResectError(f"solve_batch: image_xy must be (B, n, 2) and ground_xyz (B, n, 3), got "
                           f"{xy.shape} and {P.shape}", field="image_xy")
@@ -144,7 +145,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     cameras = _camera_groups(camera, B, unit)
     if mask is None:
         mask = np.ones((B, n), dtype=bool)
-    mask = np.asarray(mask, dtype=bool)
+    mask = np.ascontiguousarray(mask, dtype=bool)
     if mask.shape != (B, n):
         raise ResectError(f"solve_batch: mask must be (B, n) = {(B, n)}, got {mask.shape}", field="mask")
     if check_up_to is None:
@@ -157,7 +158,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     # pages are first touched by the worker threads
     out = BatchResult(position=np.empty((B, 3)), rotation=np.empty((B, 3, 3)),
                       covariance=np.empty((B, 6, 6)), sigma0=np.empty(B),
-                      residuals=np.full((B, n, 2), np.nan), status=np.empty(B, dtype="<U14"),
+                      residuals=np.empty((B, n, 2)), status=np.empty(B, dtype="<U14"),
                       iterations=np.zeros(B, dtype=np.int64), n_used=np.zeros(B, dtype=np.int64))
     chunk_size = max(1, int(chunk_size))
     nthreads = max(1, int(threads or os.cpu_count() or 1))
@@ -168,12 +169,18 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     bounds = [(s, min(B, s + chunk_size)) for s in range(0, B, chunk_size)]
 
     pending = []
+    if kernel is not None:
+        compiled = _Compiled(kernel, xy, P, mask, cameras, unit, max_iter, check_up_to, out)
 
     def run(bound):
         s, e = bound
-        left = _solve_chunk(xy[s:e], P[s:e], mask[s:e], cameras[s:e], unit, max_iter, check_up_to, out,
-                            np.arange(s, e), kernel)
-        if left.size:
+        if kernel is not None:
+            left = compiled.chunk(s, e)
+        else:
+            left = ()
+            _solve_chunk(xy[s:e], P[s:e], mask[s:e], cameras[s:e], unit, max_iter, check_up_to, out,
+                         np.arange(s, e))
+        if len(left):
             pending.append(left)
         return e - s
 
@@ -196,7 +203,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
         parts = [rows[s:s + step] for s in range(0, rows.size, step)]
 
         def exact(r):
-            _solve_chunk(xy[r], P[r], mask[r], cameras[r], unit, max_iter, check_up_to, out, r, None, True)
+            _solve_chunk(xy[r], P[r], mask[r], cameras[r], unit, max_iter, check_up_to, out, r, exact=True)
 
         if workers == 1 or len(parts) == 1:
             for r in parts:
@@ -237,11 +244,70 @@ def _camera_groups(camera, B, unit):
     return cams
 
 
+class _Compiled:
+    """The numba engine over one batch: each chunk in one kernel call, from the raw input to the
+    result's rows (the kernel converts pixels, corrects distortion, picks the used points,
+    solves and computes the residuals)."""
+
+    def __init__(self, kernel, xy, P, mask, cams, unit, max_iter, check_up_to, out):
+        self.kernel, self.xy, self.P, self.mask, self.out = kernel, xy, P, mask, out
+        self.table, self.cam_of = _camera_table(cams, len(xy))
+        self.tri, self.ntri = _triples_table(xy.shape[1])
+        self.pixels, self.max_iter, self.check_up_to = unit == "px", max_iter, check_up_to
+
+    def chunk(self, s, e):
+        """Solve images s … e − 1 into ``out``; returns the rows left to the numpy exact path."""
+        out = self.out
+        status = np.empty(e - s, dtype=np.int8)
+        self.kernel(self.xy[s:e], self.P[s:e], self.mask[s:e], self.table, self.cam_of[s:e], self.pixels,
+                    self.max_iter, _single.PRECISION_RATIO, self.check_up_to, self.tri, self.ntri,
+                    out.position[s:e], out.rotation[s:e], out.covariance[s:e], out.sigma0[s:e],
+                    out.residuals[s:e], status, out.iterations[s:e], out.n_used[s:e])
+        left = np.flatnonzero(status == _PENDING)
+        status[left] = _CODE[TOO_FEW]  # a placeholder, overwritten by the exact path
+        out.status[s:e] = _STATUS_NAMES[status]
+        return left + s
+
+
+_STATUS_NAMES = np.asarray(STATUSES)
+# the camera table's columns (one row per distinct camera) for the kernel
+_CAMERA_COLUMNS = ("f", "x0", "y0", "k1", "k2", "k3", "p1", "p2", "px", "py", "width", "height", "distorted")
+
+
+def _camera_table(cams, B):
+    """(K, 13) rows of :data:`_CAMERA_COLUMNS` and the row of each of the B images."""
+    if isinstance(cams, _OneCamera):
+        distinct, cam_of = [cams.camera], np.zeros(B, dtype=np.int64)
+    else:
+        index = {}
+        cam_of = np.array([index.setdefault(id(c), len(index)) for c in cams], dtype=np.int64)
+        first = {}
+        for c in cams:
+            first.setdefault(id(c), c)
+        distinct = list(first.values())
+    rows = []
+    for c in distinct:
+        d = c.distortion
+        px, py = c.pixel_size if c.pixel_size is not None else (0.0, 0.0)
+        rows.append([c.focal_length, *c.principal_point, d.k1, d.k2, d.k3, d.p1, d.p2, px, py,
+                     c.width or 0.0, c.height or 0.0, 0.0 if d.is_zero else 1.0])
+    return np.array(rows, dtype=float), cam_of
+
+
+def _triples_table(n):
+    """:func:`.starts.triples` (m) for every m ≤ n as tri (n + 1, T, 3), padded, and counts."""
+    sets = [triples(m) if m >= 3 else np.zeros((0, 3), dtype=np.int64) for m in range(n + 1)]
+    T = max(len(t) for t in sets)
+    tri = np.zeros((n + 1, T, 3), dtype=np.int64)
+    for m, t in enumerate(sets):
+        tri[m, :len(t)] = t
+    return tri, np.array([len(t) for t in sets], dtype=np.int64)
+
+
 # ------------------------------------------------------------------------------ one chunk
-def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, kernel=None,
-                 exact=False):
-    """Solve the images into ``out``'s rows ``rows_out``.  With the compiled ``kernel``, returns
-    the rows it left to the exact numpy path (written later by a call without it)."""
+def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, exact=False):
+    """Solve the images into ``out``'s rows ``rows_out`` with the numpy engine.  ``exact``:
+    images the compiled path left, straight to the exact path."""
     Bc, n = xy.shape[:2]
     obs = np.empty_like(xy)
     f = np.empty(Bc)
@@ -270,7 +336,6 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
     # images with the same number of used points are solved together, used points first
     every = bool(used.all())  # the common case: no gathering needed
     order = None if every else np.argsort(~used, axis=1, kind="stable")
-    left = []
     for m in np.unique(n_used[n_used >= 3]):
         rows = np.flatnonzero(n_used == m)
         if every:
@@ -281,10 +346,7 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
             G = np.take_along_axis(P[rows], sel[..., None], 1)
         origin = G.mean(1)
         G = G - origin[:, None]
-        res = _solve_dense(o, G, f[rows], max_iter, check_up_to, kernel, exact)
-        pend = res["status"] == _PENDING
-        if pend.any():
-            left.append(rows[pend])
+        res = _solve_dense(o, G, f[rows], max_iter, check_up_to, exact)
         status[rows] = res["status"]
         good = res["status"] == _CODE[CONVERGED]
         R_out[rows[good]] = res["R"][good]
@@ -292,8 +354,6 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
         cov_out[rows[good]] = res["cov"][good]
         s0_out[rows[good]] = res["sigma0"][good]
         it_out[rows] = res["iterations"]
-    left = np.sort(np.concatenate(left)) if left else np.zeros(0, dtype=np.int64)
-    status[left] = _CODE[TOO_FEW]  # a placeholder, overwritten by the exact path
     sl = rows_out
     out.position[sl] = C_out
     out.rotation[sl] = R_out
@@ -303,6 +363,7 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
     out.n_used[sl] = n_used
     out.status[sl] = np.asarray(STATUSES)[status]
     # residuals of every finite point (used or not), as the single solve reports them
+    out.residuals[sl] = np.nan
     ok = status == _CODE[CONVERGED]
     if ok.all():
         ok = slice(None)  # views instead of copies
@@ -315,31 +376,17 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
         if not finite.all():
             v[~finite[ok]] = np.nan
         out.residuals[sl[ok]] = v
-    return rows_out[left]
 
 
-def _solve_dense(obs, G, f, max_iter, check_up_to, kernel=None, exact=False):
+def _solve_dense(obs, G, f, max_iter, check_up_to, exact=False):
     """Images of m used points each: obs (B, m, 2) relative to the principal point, G (B, m, 3)
     centred.  Returns arrays R (B,3,3), C (B,3) centred, cov, sigma0, status codes, iterations.
-    With the compiled ``kernel`` the images it does not accept get the status _PENDING;
-    ``exact``: images the fast path left, straight to the exact path."""
+    ``exact``: images the compiled path left, straight to the exact path."""
     B, m = obs.shape[:2]
     status = np.full(B, _CODE[CONVERGED], dtype=np.int8)
-    use_kernel = m > 3 and not exact and kernel is not None
-    # the kernel writes every row it accepts, and only accepted rows are read: no NaN fill
-    new = np.empty if use_kernel else (lambda shape: np.full(shape, np.nan))
-    R, C, cov, sigma0 = new((B, 3, 3)), new((B, 3)), new((B, 6, 6)), new(B)
+    R, C, cov, sigma0 = (np.full(shape, np.nan) for shape in ((B, 3, 3), (B, 3), (B, 6, 6), B))
     iterations = np.zeros(B, dtype=np.int64)
     fast = m > max(check_up_to, 3) and not exact
-    if use_kernel:
-        # the compiled path (fast seed, and the exact path with the P3P check where due); what
-        # it does not accept takes the numpy path below
-        acc = np.zeros(B, dtype=bool)
-        kernel(np.ascontiguousarray(obs), np.ascontiguousarray(G), np.ascontiguousarray(f, dtype=float),
-               max_iter, _single.PRECISION_RATIO, _FAST_ITER, check_up_to, triples(m).astype(np.int64),
-               R, C, cov, sigma0, iterations, acc)
-        status[~acc] = _PENDING
-        return {"R": R, "C": C, "cov": cov, "sigma0": sigma0, "status": status, "iterations": iterations}
     degenerate, lam, Vt = _check_geometry(obs, G)
     status[degenerate] = _CODE[DEGENERATE]
     live = np.flatnonzero(~degenerate)
@@ -988,8 +1035,23 @@ _MAX_EXTRA_STARTS = _single.MAX_EXTRA_STARTS
 _COLLINEAR_SINE = _minimal.COLLINEAR_SINE
 _P3P_RESIDUAL_TOL = _minimal.P3P_RESIDUAL_TOL
 
+_CONVERGED_CODE = _CODE[CONVERGED]
+_TOO_FEW_CODE = _CODE[TOO_FEW]
+
 # "auto" compiles the kernel (about 10 s, once per process) only for batches this large
 AUTO_NUMBA_FROM = 50_000
+
+# the kernel's scratch arrays for images of at most n points, allocated once per chunk
+_Workspace = namedtuple("_Workspace", "u cosm D2 S Nm gm Lm Q cands N6 g6 L6 st Q6 E Rt Ct Rc H Sc lam V N4 "
+                                      "lam4 V4 y3 G3 Rp Cp vp wk")
+
+
+def _k_workspace(n):
+    e = np.empty
+    return _Workspace(e((n, 3)), e((n, n)), e((n, n)), e(n), e((n, n)), e(n), e((n, n)), e((n, 3)), e((3, 3)),
+                      e((6, 6)), e(6), e((6, 6)), e(6), e((6, 6)), e((3, 3)), e((3, 3)), e(3), e((3, 3)),
+                      e((3, 3)), e((3, 3)), e(3), e((3, 3)), e((4, 4)), e(4), e((4, 4)), e((3, 3)), e((3, 3)),
+                      e((4, 3, 3)), e((4, 3)), np.empty(4, dtype=np.bool_), e((12, 3, 3)))
 
 
 def _engine_kernel(engine, B=None):
@@ -1008,162 +1070,273 @@ def _engine_kernel(engine, B=None):
                                   field="engine") from None
             _KERNEL = False
         else:
-            # the helpers are compiled first: the kernel resolves them as module globals
+            # the helpers (every _k_* function) are compiled first: the kernel resolves them as
+            # module globals when it is compiled, at its first call
             jit = numba.njit(cache=False, nogil=True)
             g = globals()
-            for name in ("_k_chol", "_k_chol_solve_inplace", "_k_trilat", "_k_rodrigues", "_k_gn_normal",
-                         "_k_eig", "_k_rotation", "_k_det3", "_k_inv3", "_k_adj_trace", "_k_cubic_root",
-                         "_k_front", "_k_same", "_k_gn", "_k_cov", "_k_seed", "_k_p3p", "_k_check"):
+            for name in [k for k, v in g.items() if k.startswith("_k_") and callable(v)]:
                 g[name] = jit(g[name])
             _KERNEL = jit(_kernel_impl)
     return _KERNEL or None
 
 
-def _kernel_impl(obs, G, f, max_iter, prec_ratio, fast_iter, check_up_to, tri, out_R, out_C, out_cov,
-                 out_s0, out_its, accepted):
-    """Per image: clear geometry, then (more than ``check_up_to`` points) the fast seed,
-    Gauss–Newton (tol 1e-11) and covariance, accepted where converged, σ0 ≤ prec_ratio·f and
-    every point in front; the other images take the exact path here — the paper's pyramid, its
-    adjustment and :func:`_p3p_check`'s P3P starts (``tri``: :func:`.starts.triples`).  What
-    still does not end converged is left to the numpy path."""
-    B, m = obs.shape[0], obs.shape[1]
-    u = np.empty((m, 3))
-    cosm = np.empty((m, m))
-    D2 = np.empty((m, m))
-    S = np.empty(m)
-    Nm = np.empty((m, m))
-    gm = np.empty(m)
-    Lm = np.empty((m, m))
-    Q = np.empty((m, 3))
-    X = np.empty((m, 3))
-    cands = np.empty((3, 3))
-    N6 = np.empty((6, 6))
-    g6 = np.empty(6)
-    L6 = np.empty((6, 6))
-    st = np.empty(6)
-    Rb = np.empty((3, 3))
-    Rt = np.empty((3, 3))
+def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_up_to, tri, ntri, out_C,
+                 out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused):
+    """One chunk, every image from the raw input to its row of the result: the camera's pixel
+    conversion and distortion correction, the used points, then :func:`_k_solve` and the
+    residuals of every finite point.  ``cams`` (K, 13) camera table (:func:`_camera_table`),
+    ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]`` :func:`.starts.triples` (m).
+    ``out_status``: a code of :data:`STATUSES`, or _PENDING for the images left to the numpy
+    path (which then writes their rows)."""
+    B, n = xy.shape[0], xy.shape[1]
+    obs = np.empty((n, 2))  # every point, corrected, relative to the principal point
+    fin = np.empty(n, dtype=np.bool_)
+    o = np.empty((n, 2))  # the used points, compacted
+    X = np.empty((n, 3))  # their ground coordinates, centred
+    ws = _k_workspace(n)
     R = np.empty((3, 3))
     C = np.empty(3)
-    Cb = np.empty(3)
-    Ct = np.empty(3)
-    E = np.empty((3, 3))
-    Rc = np.empty((3, 3))
-    lam = np.empty(3)
-    V = np.empty((3, 3))
-    H = np.empty((3, 3))
-    N4 = np.empty((4, 4))
-    Sc = np.empty((3, 3))
-    lam4 = np.empty(4)
-    V4 = np.empty((4, 4))
-    r = 2 * m - 6
     for b in range(B):
-        accepted[b] = False
-        fb = f[b]
+        cam = cams[cam_of[b]]
+        fb, x0, y0 = cam[0], cam[1], cam[2]
+        m = 0
+        g0 = g1 = g2 = 0.0
+        for k in range(n):
+            x, y = xy[b, k, 0], xy[b, k, 1]
+            if pixels:  # Camera.pixel_to_photo
+                x, y = (x - cam[10] / 2.0) * cam[8], (cam[11] / 2.0 - y) * cam[9]
+            if cam[12] != 0.0:  # Camera.correct (Brown), DESIGN.md's form
+                xb, yb = x - x0, y - y0
+                r2 = xb * xb + yb * yb
+                radial = cam[3] * r2 + cam[4] * (r2 * r2) + cam[5] * (r2 * r2 * r2)
+                x, y = (x + xb * radial + cam[6] * (r2 + 2 * xb * xb) + 2 * cam[7] * xb * yb,
+                        y + yb * radial + 2 * cam[6] * xb * yb + cam[7] * (r2 + 2 * yb * yb))
+            obs[k, 0], obs[k, 1] = x - x0, y - y0
+            fin[k] = (np.isfinite(obs[k, 0]) and np.isfinite(obs[k, 1]) and np.isfinite(P[b, k, 0])
+                      and np.isfinite(P[b, k, 1]) and np.isfinite(P[b, k, 2]))
+            if fin[k] and mask[b, k]:
+                o[m, 0], o[m, 1] = obs[k, 0], obs[k, 1]
+                X[m, 0], X[m, 1], X[m, 2] = P[b, k, 0], P[b, k, 1], P[b, k, 2]
+                g0 += P[b, k, 0]
+                g1 += P[b, k, 1]
+                g2 += P[b, k, 2]
+                m += 1
+        out_nused[b] = m
+        out_its[b] = 0
+        out_status[b] = _PENDING
+        if m < 3:
+            out_status[b] = _TOO_FEW_CODE
+            _k_fill_nan(out_C, out_R, out_cov, out_s0, out_res, b)
+            continue
+        if m == 3:
+            continue  # no redundancy: the numpy path (its P3P roots decide)
+        g0, g1, g2 = g0 / m, g1 / m, g2 / m
         for k in range(m):
-            X[k, 0], X[k, 1], X[k, 2] = G[b, k, 0], G[b, k, 1], G[b, k, 2]
-        # --- geometry: only clearly sound images here (the numpy path decides borderline ones)
-        dmin_g, dmax_g, dmin_i, dmax_i, nz, ssum = 1e300, 0.0, 1e300, 0.0, 0, 0.0
-        for i in range(m):
-            for j in range(i + 1, m):
-                dg = np.sqrt((X[i, 0] - X[j, 0]) ** 2 + (X[i, 1] - X[j, 1]) ** 2 + (X[i, 2] - X[j, 2]) ** 2)
-                di = np.sqrt((obs[b, i, 0] - obs[b, j, 0]) ** 2 + (obs[b, i, 1] - obs[b, j, 1]) ** 2)
-                dmin_g, dmax_g = min(dmin_g, dg), max(dmax_g, dg)
-                dmin_i, dmax_i = min(dmin_i, di), max(dmax_i, di)
-                D2[i, j] = D2[j, i] = dg * dg
-                if di > 0:
-                    nz += 1
-                    ssum += dg / di
-        if not (dmin_g > 1e-8 * dmax_g and dmin_i > 1e-8 * dmax_i and nz > 0):
+            X[k, 0] -= g0
+            X[k, 1] -= g1
+            X[k, 2] -= g2
+        ok, s0, its = _k_solve(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]], ws, R, C,
+                               out_cov[b])
+        if not ok:
             continue
-        cx = cy = 0.0
-        for k in range(m):
-            cx += obs[b, k, 0]
-            cy += obs[b, k, 1]
-        cx /= m
-        cy /= m
-        a2 = b2 = c2 = 0.0
-        for k in range(m):
-            ex, ey = obs[b, k, 0] - cx, obs[b, k, 1] - cy
-            a2 += ex * ex
-            b2 += ex * ey
-            c2 += ey * ey
-        half = np.sqrt((0.5 * (a2 - c2)) ** 2 + b2 * b2)
-        if not (0.5 * (a2 + c2) - half > 1e-11 * (0.5 * (a2 + c2) + half)):
-            continue
-        Sc[:, :] = 0.0
-        for k in range(m):
-            for p in range(3):
-                for q in range(3):
-                    Sc[p, q] += X[k, p] * X[k, q]  # G is centred
-        _k_eig(Sc, lam, V, 3)
-        if not (lam[1] > 1e-11 * lam[2]):
-            continue
-        scale = ssum / nz
-        for k in range(m):
-            nv = np.sqrt(obs[b, k, 0] ** 2 + obs[b, k, 1] ** 2 + fb * fb)
-            u[k, 0], u[k, 1], u[k, 2] = obs[b, k, 0] / nv, obs[b, k, 1] / nv, -fb / nv
-        for i in range(m):
-            for j in range(m):
-                cosm[i, j] = u[i, 0] * u[j, 0] + u[i, 1] * u[j, 1] + u[i, 2] * u[j, 2]
-        if m > check_up_to:
-            # --- the fast seed (two cosine-law and centre iterations, no paper start) and GN
-            found = _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, False, fast_iter, S, Nm, gm,
-                            Lm, Q, cands, N6, g6, L6, H, Rc, N4, lam4, V4, C, Rb, Cb)
-            if not found:
-                pass
-            elif max_iter == 0:  # the seed only (for inspection)
-                out_R[b] = Rb
-                out_C[b] = Cb
-                continue
-            else:
-                R[:, :] = Rb
-                C[:] = Cb
-                cost, conv, its = _k_gn(obs, b, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
-                s0 = np.sqrt(cost / r)
-                if conv and s0 <= prec_ratio * fb and _k_front(X, R, C, m) and _k_cov(
-                        obs, b, X, fb, R, C, m, s0, N6, g6, L6, st, out_cov):
-                    out_R[b] = R
-                    out_C[b] = C
-                    out_s0[b] = s0
-                    out_its[b] = its
-                    accepted[b] = True
-                    continue
-        if max_iter == 0:
-            continue
-        # --- the exact path: the paper's pyramid, its adjustment, the P3P check when due
-        if not _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, True, max_iter, S, Nm, gm,
-                       Lm, Q, cands, N6, g6, L6, H, Rc, N4, lam4, V4, C, Rb, Cb):
-            continue
-        R[:, :] = Rb
-        C[:] = Cb
-        cost, conv, its = _k_gn(obs, b, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
-        s0 = np.sqrt(cost / r)
-        suspicious = not conv or not np.isfinite(cost) or s0 > prec_ratio * fb
-        if suspicious or m <= check_up_to:
-            cost, conv, its = _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter,
-                                       N6, g6, L6, st, E, Rt, Ct, N4, lam4, V4)
-            s0 = np.sqrt(cost / r)
-        # the single solve's checks: converged, every point in front, a consistent fit
-        if not (conv and _k_front(X, R, C, m) and s0 <= _NO_SOLUTION_RATIO * fb):
-            continue
-        if not _k_cov(obs, b, X, fb, R, C, m, s0, N6, g6, L6, st, out_cov):
-            continue
+        out_status[b] = _CONVERGED_CODE
         out_R[b] = R
-        out_C[b] = C
+        out_C[b, 0], out_C[b, 1], out_C[b, 2] = C[0] + g0, C[1] + g1, C[2] + g2
         out_s0[b] = s0
         out_its[b] = its
-        accepted[b] = True
+        # residuals of every finite point (used or not), as _solve_chunk computes them
+        for k in range(n):
+            if not fin[k]:
+                out_res[b, k, 0] = out_res[b, k, 1] = np.nan
+                continue
+            d0, d1, d2 = P[b, k, 0] - out_C[b, 0], P[b, k, 1] - out_C[b, 1], P[b, k, 2] - out_C[b, 2]
+            qx = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2
+            qy = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
+            qz = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
+            fz = -fb / qz
+            out_res[b, k, 0] = obs[k, 0] - qx * fz
+            out_res[b, k, 1] = obs[k, 1] - qy * fz
 
 
-def _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, full, iters, S, Nm, gm, Lm, Q, cands, N6, g6,
-            L6, H, Rc, N4, lam4, V4, C, Rb, Cb):
-    """:func:`_pyramid` for one image → (Rb, Cb); False where it finds nothing.  ``full``: the
-    paper's method as the exact path runs it (iterations to tolerance, the paper's start among
-    the candidates); else the fast seed (``iters`` iterations each, trilateration starts)."""
+def _k_fill_nan(out_C, out_R, out_cov, out_s0, out_res, b):
+    out_C[b] = np.nan
+    out_R[b] = np.nan
+    out_cov[b] = np.nan
+    out_s0[b] = np.nan
+    out_res[b] = np.nan
+
+
+def _k_solve(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov):
+    """One image of m used points (o relative to the principal point, X centred) → (decided,
+    σ0, iterations), R, C, cov.  Only clearly sound geometry here (the numpy path decides the
+    borderline).  More than ``check_up_to`` points: the P3P seed and Gauss–Newton, accepted
+    where converged, σ0 ≤ prec_ratio·f and every point in front — the single solve would run no
+    check there; the other images take the exact path: the paper's pyramid, its adjustment and
+    :func:`_p3p_check`'s P3P starts.  Not decided: not converged, behind or no consistent fit
+    there (left to the numpy path)."""
+    r = 2 * m - 6
+    if not _k_clear_geometry(o, X, m):
+        return False, 0.0, 0
+    if m > check_up_to:
+        if _k_p3p_seed(o, X, fb, m, ws.y3, ws.G3, ws.Rp, ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6,
+                       ws.g6, R, C):
+            cost, conv, its = _k_gn(o, X, fb, R, C, m, min(max_iter, _FAST_MAX_ITER), ws.N6, ws.g6, ws.L6,
+                                    ws.st, ws.E, ws.Rt, ws.Ct)
+            s0 = np.sqrt(cost / r)
+            if conv and s0 <= prec_ratio * fb and _k_front(X, R, C, m) and _k_cov(
+                    o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.st, ws.Q6, cov):
+                return True, s0, its
+    # --- the exact path: the paper's pyramid, its adjustment, the P3P check when due
+    if not _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
+        return False, 0.0, 0
+    cost, conv, its = _k_gn(o, X, fb, R, C, m, max_iter, ws.N6, ws.g6, ws.L6, ws.st, ws.E, ws.Rt, ws.Ct)
+    s0 = np.sqrt(cost / r)
+    suspicious = not conv or not np.isfinite(cost) or s0 > prec_ratio * fb
+    if suspicious or m <= check_up_to:
+        cost, conv, its = _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, ws.N6, ws.g6, ws.L6,
+                                   ws.st, ws.E, ws.Rt, ws.Ct, ws.N4, ws.lam4, ws.V4)
+        s0 = np.sqrt(cost / r)
+    # the single solve's checks: converged, every point in front, a consistent fit
+    if not (conv and _k_front(X, R, C, m) and s0 <= _NO_SOLUTION_RATIO * fb):
+        return False, 0.0, 0
+    if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.st, ws.Q6, cov):
+        return False, 0.0, 0
+    return True, s0, its
+
+
+def _k_clear_geometry(o, X, m):
+    """True where the geometry is clearly sound — a sufficient test, stricter than
+    :func:`_check_geometry`'s (1e-8 instead of 1e-9 on distances, 1e-11 instead of 1e-12 on
+    scatter eigenvalue ratios), without eigen-solves: for symmetric S ≥ 0 with eigenvalues
+    λ0 ≤ λ1 ≤ λ2, λ1/λ2 ≥ c2/(3 tr²) (c2 the sum of the principal 2×2 minors), and for 2×2
+    λ_small/λ_big ≥ det/tr²."""
+    dg_min = di_min = np.inf
+    dg_max = di_max = 0.0
+    for i in range(m):
+        for j in range(i + 1, m):
+            dg = (X[i, 0] - X[j, 0]) ** 2 + (X[i, 1] - X[j, 1]) ** 2 + (X[i, 2] - X[j, 2]) ** 2
+            di = (o[i, 0] - o[j, 0]) ** 2 + (o[i, 1] - o[j, 1]) ** 2
+            dg_min, dg_max = min(dg_min, dg), max(dg_max, dg)
+            di_min, di_max = min(di_min, di), max(di_max, di)
+    if not (dg_min > 1e-16 * dg_max and di_min > 1e-16 * di_max):
+        return False
+    cx = cy = 0.0
+    for k in range(m):
+        cx += o[k, 0]
+        cy += o[k, 1]
+    cx /= m
+    cy /= m
+    a = bb = c = 0.0
+    for k in range(m):
+        ex, ey = o[k, 0] - cx, o[k, 1] - cy
+        a += ex * ex
+        bb += ex * ey
+        c += ey * ey
+    if not (a * c - bb * bb > 1e-11 * (a + c) ** 2):
+        return False
+    s00 = s01 = s02 = s11 = s12 = s22 = 0.0
+    for k in range(m):  # X is centred
+        s00 += X[k, 0] * X[k, 0]
+        s01 += X[k, 0] * X[k, 1]
+        s02 += X[k, 0] * X[k, 2]
+        s11 += X[k, 1] * X[k, 1]
+        s12 += X[k, 1] * X[k, 2]
+        s22 += X[k, 2] * X[k, 2]
+    c2 = (s00 * s11 - s01 * s01) + (s00 * s22 - s02 * s02) + (s11 * s22 - s12 * s12)
+    return c2 > 3e-11 * (s00 + s11 + s22) ** 2
+
+
+def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
+    """The exact path's seed: the paper's pyramid (:func:`_pyramid`, iterations to tolerance,
+    the paper's start among the candidates) → (R, C); False where it finds nothing."""
+    u, cosm, D2 = ws.u, ws.cosm, ws.D2
+    nz, ssum = 0, 0.0
+    for i in range(m):
+        for j in range(i + 1, m):
+            dg = np.sqrt((X[i, 0] - X[j, 0]) ** 2 + (X[i, 1] - X[j, 1]) ** 2 + (X[i, 2] - X[j, 2]) ** 2)
+            di = np.sqrt((o[i, 0] - o[j, 0]) ** 2 + (o[i, 1] - o[j, 1]) ** 2)
+            D2[i, j] = D2[j, i] = dg * dg
+            if di > 0:
+                nz += 1
+                ssum += dg / di
+    scale = ssum / nz
+    Sc = ws.Sc
+    Sc[:, :] = 0.0
+    for k in range(m):
+        for p in range(3):
+            for q in range(3):
+                Sc[p, q] += X[k, p] * X[k, q]  # X is centred
+    _k_eig(Sc, ws.lam, ws.V, 3)
+    for k in range(m):
+        nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
+        u[k, 0], u[k, 1], u[k, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
+    for i in range(m):
+        for j in range(m):
+            cosm[i, j] = u[i, 0] * u[j, 0] + u[i, 1] * u[j, 1] + u[i, 2] * u[j, 2]
+    return _k_seed(o, X, fb, m, u, cosm, D2, scale, ws.lam, ws.V, max_iter, ws.S, ws.Nm, ws.gm, ws.Lm, ws.Q,
+                   ws.cands, ws.N6, ws.g6, ws.L6, ws.H, ws.Rc, ws.N4, ws.lam4, ws.V4, ws.Ct, R, C)
+
+
+def _k_seed_triple(o, m):
+    """Three well-spread image points for the P3P seed, O(m): the point farthest from the
+    centroid, the point farthest from it, and the one spanning the largest triangle with them."""
+    cx = cy = 0.0
+    for k in range(m):
+        cx += o[k, 0]
+        cy += o[k, 1]
+    cx /= m
+    cy /= m
+    i = j = t = 0
+    best = -1.0
+    for k in range(m):
+        d = (o[k, 0] - cx) ** 2 + (o[k, 1] - cy) ** 2
+        if d > best:
+            best, i = d, k
+    best = -1.0
+    for k in range(m):
+        d = (o[k, 0] - o[i, 0]) ** 2 + (o[k, 1] - o[i, 1]) ** 2
+        if d > best:
+            best, j = d, k
+    best = -1.0
+    ex, ey = o[j, 0] - o[i, 0], o[j, 1] - o[i, 1]
+    for k in range(m):
+        a = abs(ex * (o[k, 1] - o[i, 1]) - ey * (o[k, 0] - o[i, 0]))
+        if a > best:
+            best, t = a, k
+    return i, j, t
+
+
+def _k_p3p_seed(o, X, fb, m, y, Gt, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, Rb, Cb):
+    """The fast path's seed → (Rb, Cb): the P3P pose of one well-spread triple (the root with
+    every point in front and the lowest cost on all points).  From it the adjustment needs 3–4
+    iterations in every geometry (the two-iteration pyramid seed left oblique and terrestrial
+    images 10–80 % of the distance off: 5–12 iterations, and 1.5–6.5 % of them hit the cap)."""
+    tri = _k_seed_triple(o, m)
+    for i in range(3):
+        k = tri[i]
+        nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
+        y[i, 0], y[i, 1], y[i, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
+        Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[k, 0], X[k, 1], X[k, 2]
+    _k_p3p(y, Gt, Rp, Cp, vp, N4, lam4, V4, wk)
+    best = np.inf
+    for rt in range(4):
+        if vp[rt] and _k_front(X, Rp[rt], Cp[rt], m):
+            c = _k_gn_normal(o, X, fb, Rp[rt], Cp[rt], m, N6, g6, False)
+            if c < best:
+                best = c
+                Rb[:, :] = Rp[rt]
+                Cb[:] = Cp[rt]
+    return best < np.inf
+
+
+def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, cands, N6, g6, L6, H, Rc,
+            N4, lam4, V4, C, Rb, Cb):
+    """:func:`_pyramid` for one image → (Rb, Cb), the paper's method as the numpy exact path
+    runs it (at most ``iters`` iterations to tolerance, the paper's start among the candidates);
+    False where it finds nothing.  C is scratch."""
     tol = 1e-6
     for k in range(m):
-        S[k] = scale * np.sqrt(obs[b, k, 0] ** 2 + obs[b, k, 1] ** 2 + fb * fb)
+        S[k] = scale * np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
     # --- cosine law (eq. 6-7)
     for _ in range(iters):
         for i in range(m):
@@ -1190,12 +1363,12 @@ def _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, full, iters, S, Nm, gm
             smax = max(smax, abs(S[i]))
         if not np.isfinite(big + smax):
             return False
-        if full and big <= tol * max(1.0, smax):
+        if big <= tol * max(1.0, smax):
             break
     Smax = 1.0
     for k in range(m):
         Smax = max(Smax, S[k])
-    # --- starts: the paper's (full only), then the trilateration candidates (eq. 1-4)
+    # --- starts: the paper's, then the trilateration candidates (eq. 1-4)
     for k in range(m):
         for a in range(3):
             Q[k, a] = X[k, 0] * V[0, 2 - a] + X[k, 1] * V[1, 2 - a] + X[k, 2] * V[2, 2 - a]
@@ -1206,8 +1379,7 @@ def _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, full, iters, S, Nm, gm
         mean1 += X[k, 1]
         mean2 += X[k, 2]
     best_key = 1e308
-    first = 0 if full else 1
-    for c in range(first, ntri + 1):
+    for c in range(ntri + 1):
         if c == 0:
             C[0], C[1], C[2] = mean0 / m, mean1 / m, mean2 / m + scale * fb
         else:
@@ -1238,7 +1410,7 @@ def _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, full, iters, S, Nm, gm
             if not np.isfinite(big):
                 ok_c = False
                 break
-            if full and big <= tol * 1e-2 * Smax:
+            if big <= tol * 1e-2 * Smax:
                 break
         if not ok_c:
             continue
@@ -1273,18 +1445,18 @@ def _k_seed(obs, b, X, fb, m, u, cosm, D2, scale, lam, V, full, iters, S, Nm, gm
     return best_key < 1e308
 
 
-def _k_gn(obs, b, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
+def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
     """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged, its)."""
     smax = 0.0
     for k in range(m):
         smax = max(smax, (X[k, 0] - C[0]) ** 2 + (X[k, 1] - C[1]) ** 2 + (X[k, 2] - C[2]) ** 2)
     sc = max(np.sqrt(smax), 1e-12)
-    cost = _k_gn_normal(obs, b, X, fb, R, C, m, N6, g6, False)
+    cost = _k_gn_normal(o, X, fb, R, C, m, N6, g6, False)
     conv = False
     its = 0
     for it in range(1, max_iter + 1):
         its = it
-        _k_gn_normal(obs, b, X, fb, R, C, m, N6, g6, True)
+        _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
         if not _k_chol(N6, L6, 6):
             break
         st[:] = g6
@@ -1307,7 +1479,7 @@ def _k_gn(obs, b, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
                 for q in range(3):
                     Rt[p, q] = R[p, 0] * E[0, q] + R[p, 1] * E[1, q] + R[p, 2] * E[2, q]
             Ct[0], Ct[1], Ct[2] = C[0] + t * dC0, C[1] + t * dC1, C[2] + t * dC2
-            newcost = _k_gn_normal(obs, b, X, fb, Rt, Ct, m, N6, g6, False)
+            newcost = _k_gn_normal(o, X, fb, Rt, Ct, m, N6, g6, False)
             if np.isfinite(newcost) and newcost <= cost * (1 + 1e-10):
                 acc = True
                 break
@@ -1332,13 +1504,12 @@ def _k_front(X, R, C, m):
     return True
 
 
-def _k_cov(obs, b, X, fb, R, C, m, s0, N6, g6, L6, st, out_cov):
-    """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into out_cov[b] (plain loops, no BLAS: numba's
-    linear algebra would need scipy); False where N is singular."""
-    _k_gn_normal(obs, b, X, fb, R, C, m, N6, g6, True)
+def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, st, Qc, cov):
+    """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into cov (6, 6) (plain loops, no BLAS: numba's
+    linear algebra would need scipy); False where N is singular.  Qc (6, 6) is scratch."""
+    _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
     if not _k_chol(N6, L6, 6):
         return False
-    Qc = np.empty((6, 6))
     for c in range(6):
         for p in range(6):
             st[p] = 1.0 if p == c else 0.0
@@ -1355,7 +1526,7 @@ def _k_cov(obs, b, X, fb, R, C, m, s0, N6, g6, L6, st, out_cov):
                     for i in range(3):
                         for j in range(3):
                             acc_ += R[p, i] * Qc[3 * bp + i, 3 * bq + j] * R[q, j]
-                    out_cov[b, 3 * bp + p, 3 * bq + q] = s0 * s0 * sp * sq * acc_
+                    cov[3 * bp + p, 3 * bq + q] = s0 * s0 * sp * sq * acc_
     return True
 
 
@@ -1370,7 +1541,7 @@ def _k_same(R1, C1, R2, C2, scale, tol, strict):
     return d <= tol and dc <= tol * scale
 
 
-def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, E, Rt, Ct, N4,
+def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, E, Rt, Ct, N4,
              lam4, V4):
     """:func:`_p3p_check` for one image: (R, C) the seed's adjustment, replaced in place by the
     winner → (cost, converged, iterations)."""
@@ -1390,8 +1561,8 @@ def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6,
     for t in range(T):
         for i in range(3):
             k = tri[t, i]
-            nv = np.sqrt(obs[b, k, 0] ** 2 + obs[b, k, 1] ** 2 + fb * fb)
-            y[i, 0], y[i, 1], y[i, 2] = obs[b, k, 0] / nv, obs[b, k, 1] / nv, -fb / nv
+            nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
+            y[i, 0], y[i, 1], y[i, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
             Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[k, 0], X[k, 1], X[k, 2]
         _k_p3p(y, Gt, Rp, Cp, vp, N4, lam4, V4, wk)
         for rt in range(4):
@@ -1400,7 +1571,7 @@ def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6,
             RK[nc] = Rp[rt]
             CK[nc] = Cp[rt]
             # starts.reprojection_cost: scored on every point
-            score[nc] = _k_gn_normal(obs, b, X, fb, Rp[rt], Cp[rt], m, N6, g6, False)
+            score[nc] = _k_gn_normal(o, X, fb, Rp[rt], Cp[rt], m, N6, g6, False)
             front[nc] = _k_front(X, Rp[rt], Cp[rt], m)
             nc += 1
     # in front first, each group by cost, ties in the order found (np.lexsort, stable)
@@ -1425,10 +1596,10 @@ def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6,
     need = _MAX_EXTRA_STARTS
     picks = np.empty(need, dtype=np.int64)
     npick = 0
-    for o in range(nc):
+    for oi in range(nc):
         if npick >= need:
             break
-        k = order[o]
+        k = order[oi]
         if not (front[k] and score[k] <= bound):
             continue
         fresh = True
@@ -1461,7 +1632,7 @@ def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6,
             continue
         Ra[:, :] = RK[k]
         Ca[:] = CK[k]
-        ca, cva, ita = _k_gn(obs, b, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
+        ca, cva, ita = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
         if not (cva and _k_front(X, Ra, Ca, m)):
             continue
         dup = False
@@ -1484,13 +1655,13 @@ def _k_check(obs, b, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6,
         C[:] = SC[win]
         return Scost[win], True if win > 0 else conv, Sits[win]
     # nothing converged in front: the best candidate with points behind, kept if it fits better
-    for o in range(nc):
-        k = order[o]
+    for oi in range(nc):
+        k = order[oi]
         if front[k]:
             continue
         Ra[:, :] = RK[k]
         Ca[:] = CK[k]
-        ca, cva, ita = _k_gn(obs, b, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
+        ca, cva, ita = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
         if cva and ca < cost:
             R[:, :] = Ra
             C[:] = Ca
@@ -1712,12 +1883,14 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
         F0 = l1 * l1 + l2 * l2 - 2 * c12 * l1 * l2 - a12
         F1 = l1 * l1 + l3 * l3 - 2 * c13 * l1 * l3 - a13
         F2 = l2 * l2 + l3 * l3 - 2 * c23 * l2 * l3 - a23
+        # five iterations, each kept only where it improves: one that does not leaves the state
+        # as it was, so every later one would repeat it — stop there (the same λ)
         for _ in range(5):
             J[0, 0], J[0, 1], J[0, 2] = 2 * (l1 - c12 * l2), 2 * (l2 - c12 * l1), 0.0
             J[1, 0], J[1, 1], J[1, 2] = 2 * (l1 - c13 * l3), 0.0, 2 * (l3 - c13 * l1)
             J[2, 0], J[2, 1], J[2, 2] = 0.0, 2 * (l2 - c23 * l3), 2 * (l3 - c23 * l2)
             if not abs(_k_det3(J)) > 1e-14:
-                continue
+                break
             _k_inv3(J, Ji)
             n1_ = l1 - (Ji[0, 0] * F0 + Ji[0, 1] * F1 + Ji[0, 2] * F2)
             n2_ = l2 - (Ji[1, 0] * F0 + Ji[1, 1] * F1 + Ji[1, 2] * F2)
@@ -1725,8 +1898,9 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
             G0 = n1_ * n1_ + n2_ * n2_ - 2 * c12 * n1_ * n2_ - a12
             G1 = n1_ * n1_ + n3_ * n3_ - 2 * c13 * n1_ * n3_ - a13
             G2 = n2_ * n2_ + n3_ * n3_ - 2 * c23 * n2_ * n3_ - a23
-            if max(max(abs(G0), abs(G1)), abs(G2)) < max(max(abs(F0), abs(F1)), abs(F2)):
-                l1, l2, l3, F0, F1, F2 = n1_, n2_, n3_, G0, G1, G2
+            if not max(max(abs(G0), abs(G1)), abs(G2)) < max(max(abs(F0), abs(F1)), abs(F2)):
+                break
+            l1, l2, l3, F0, F1, F2 = n1_, n2_, n3_, G0, G1, G2
         res = max(max(abs(F0), abs(F1)), abs(F2))
         if not (res <= _P3P_RESIDUAL_TOL * amax and l1 > 0 and l2 > 0 and l3 > 0):
             continue
@@ -1748,7 +1922,9 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
             Hm[1, q] = g1y * Ji[0, q] + g2y * Ji[1, q] + (g1z * g2x - g1x * g2z) * Ji[2, q]
             Hm[2, q] = g1z * Ji[0, q] + g2z * Ji[1, q] + (g1x * g2y - g1y * g2x) * Ji[2, q]
         Rr = Rout[k]
-        if not _k_rotation(Hm, Rr, N4, lam4, V4):
+        # Hm is a rotation up to the refined λ's residual: its quaternion (Shepperd) normalised
+        # is the nearest rotation to rounding; Horn's 4×4 eigen-problem only where it is not
+        if not (_k_near_rotation(Hm, Rr) or _k_rotation(Hm, Rr, N4, lam4, V4)):
             continue
         Cout[k, 0] = o0 - scale * (Rr[0, 0] * y00 + Rr[0, 1] * y01 + Rr[0, 2] * y02)
         Cout[k, 1] = o1 - scale * (Rr[1, 0] * y00 + Rr[1, 1] * y01 + Rr[1, 2] * y02)
@@ -1834,59 +2010,76 @@ def _k_rodrigues(w0, w1, w2, E):
     return E
 
 
-def _k_gn_normal(obs, b, X, f, R, C, m, N, g, build):
-    """Cost Σ v² at (R, C); with ``build`` also N, g of _normal_equations (camera side)."""
-    if build:
-        for p in range(6):
-            g[p] = 0.0
-            for q in range(6):
-                N[p, q] = 0.0
+def _k_gn_normal(o, X, f, R, C, m, N, g, build):
+    """Cost Σ v² at (R, C); with ``build`` also N, g of _normal_equations (camera side).  The
+    sums run in scalars (registers), not in N and g, in the same order as there."""
+    r00, r01, r02, r10, r11, r12, r20, r21, r22 = (R[0, 0], R[0, 1], R[0, 2], R[1, 0], R[1, 1], R[1, 2],
+                                                   R[2, 0], R[2, 1], R[2, 2])
+    c0, c1, c2 = C[0], C[1], C[2]
     cost = 0.0
+    if not build:
+        for k in range(m):
+            d0, d1, d2 = X[k, 0] - c0, X[k, 1] - c1, X[k, 2] - c2
+            qx = r00 * d0 + r10 * d1 + r20 * d2
+            qy = r01 * d0 + r11 * d1 + r21 * d2
+            qz = r02 * d0 + r12 * d1 + r22 * d2
+            iz = 1.0 / qz
+            vx, vy = o[k, 0] + f * (qx * iz), o[k, 1] + f * (qy * iz)
+            cost += vx * vx + vy * vy
+        return cost
+    g0 = g1 = g2 = g3 = g4 = g5 = 0.0
+    n00 = n02 = n03 = n04 = n05 = n11 = n12 = n13 = n14 = n15 = 0.0
+    n22 = n23 = n24 = n25 = n33 = n34 = n35 = n44 = n45 = n55 = 0.0
     for k in range(m):
-        d0, d1, d2 = X[k, 0] - C[0], X[k, 1] - C[1], X[k, 2] - C[2]
-        qx = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2
-        qy = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
-        qz = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
+        d0, d1, d2 = X[k, 0] - c0, X[k, 1] - c1, X[k, 2] - c2
+        qx = r00 * d0 + r10 * d1 + r20 * d2
+        qy = r01 * d0 + r11 * d1 + r21 * d2
+        qz = r02 * d0 + r12 * d1 + r22 * d2
         iz = 1.0 / qz
         uu, ww = qx * iz, qy * iz
-        vx, vy = obs[b, k, 0] + f * uu, obs[b, k, 1] + f * ww
+        vx, vy = o[k, 0] + f * uu, o[k, 1] + f * ww
         cost += vx * vx + vy * vy
-        if build:
-            a = -f * iz
-            fu, fw = f * uu, f * ww
-            # the rows of _normal_equations' J, unrolled (J[x, 1] = J[y, 0] = 0)
-            x2, x3, x4, x5 = -a * uu, -fu * ww, f + fu * uu, -fw
-            y2, y3, y4, y5 = -a * ww, -f - fw * ww, fu * ww, fu
-            g[0] += a * vx
-            g[1] += a * vy
-            g[2] += x2 * vx + y2 * vy
-            g[3] += x3 * vx + y3 * vy
-            g[4] += x4 * vx + y4 * vy
-            g[5] += x5 * vx + y5 * vy
-            N[0, 0] += a * a
-            N[0, 2] += a * x2
-            N[0, 3] += a * x3
-            N[0, 4] += a * x4
-            N[0, 5] += a * x5
-            N[1, 1] += a * a
-            N[1, 2] += a * y2
-            N[1, 3] += a * y3
-            N[1, 4] += a * y4
-            N[1, 5] += a * y5
-            N[2, 2] += x2 * x2 + y2 * y2
-            N[2, 3] += x2 * x3 + y2 * y3
-            N[2, 4] += x2 * x4 + y2 * y4
-            N[2, 5] += x2 * x5 + y2 * y5
-            N[3, 3] += x3 * x3 + y3 * y3
-            N[3, 4] += x3 * x4 + y3 * y4
-            N[3, 5] += x3 * x5 + y3 * y5
-            N[4, 4] += x4 * x4 + y4 * y4
-            N[4, 5] += x4 * x5 + y4 * y5
-            N[5, 5] += x5 * x5 + y5 * y5
-    if build:
-        for p in range(6):
-            for q in range(p):
-                N[p, q] = N[q, p]
+        a = -f * iz
+        fu, fw = f * uu, f * ww
+        # the rows of _normal_equations' J, unrolled (J[x, 1] = J[y, 0] = 0)
+        x2, x3, x4, x5 = -a * uu, -fu * ww, f + fu * uu, -fw
+        y2, y3, y4, y5 = -a * ww, -f - fw * ww, fu * ww, fu
+        g0 += a * vx
+        g1 += a * vy
+        g2 += x2 * vx + y2 * vy
+        g3 += x3 * vx + y3 * vy
+        g4 += x4 * vx + y4 * vy
+        g5 += x5 * vx + y5 * vy
+        n00 += a * a
+        n02 += a * x2
+        n03 += a * x3
+        n04 += a * x4
+        n05 += a * x5
+        n11 += a * a
+        n12 += a * y2
+        n13 += a * y3
+        n14 += a * y4
+        n15 += a * y5
+        n22 += x2 * x2 + y2 * y2
+        n23 += x2 * x3 + y2 * y3
+        n24 += x2 * x4 + y2 * y4
+        n25 += x2 * x5 + y2 * y5
+        n33 += x3 * x3 + y3 * y3
+        n34 += x3 * x4 + y3 * y4
+        n35 += x3 * x5 + y3 * y5
+        n44 += x4 * x4 + y4 * y4
+        n45 += x4 * x5 + y4 * y5
+        n55 += x5 * x5 + y5 * y5
+    g[0], g[1], g[2], g[3], g[4], g[5] = g0, g1, g2, g3, g4, g5
+    N[0, 0], N[0, 1], N[0, 2], N[0, 3], N[0, 4], N[0, 5] = n00, 0.0, n02, n03, n04, n05
+    N[1, 1], N[1, 2], N[1, 3], N[1, 4], N[1, 5] = n11, n12, n13, n14, n15
+    N[2, 2], N[2, 3], N[2, 4], N[2, 5] = n22, n23, n24, n25
+    N[3, 3], N[3, 4], N[3, 5] = n33, n34, n35
+    N[4, 4], N[4, 5] = n44, n45
+    N[5, 5] = n55
+    for p in range(6):
+        for q in range(p):
+            N[p, q] = N[q, p]
     return cost
 
 
@@ -1907,7 +2100,12 @@ def _k_rotation(H, R, N4, lam4, V4):
     _k_eig(N4, lam4, V4, 4)
     if not lam4[3] - lam4[2] > 1e-12 * (abs(lam4[3]) + abs(lam4[0])):
         return False  # no unique nearest rotation
-    q0, qx, qy, qz = V4[0, 3], V4[1, 3], V4[2, 3], V4[3, 3]
+    _k_quat_to_matrix(V4[0, 3], V4[1, 3], V4[2, 3], V4[3, 3], R)
+    return True
+
+
+def _k_quat_to_matrix(q0, qx, qy, qz, R):
+    """R of the (not necessarily unit) quaternion q, as :func:`_k_rotation` builds it."""
     nq = q0 * q0 + qx * qx + qy * qy + qz * qz
     R[0, 0] = (q0 * q0 + qx * qx - qy * qy - qz * qz) / nq
     R[0, 1] = 2 * (qx * qy - q0 * qz) / nq
@@ -1918,6 +2116,32 @@ def _k_rotation(H, R, N4, lam4, V4):
     R[2, 0] = 2 * (qz * qx - q0 * qy) / nq
     R[2, 1] = 2 * (qz * qy + q0 * qx) / nq
     R[2, 2] = (q0 * q0 - qx * qx - qy * qy + qz * qz) / nq
+
+
+def _k_near_rotation(H, R):
+    """R = the rotation nearest to H when H is one already up to 1e-9 (HᵀH = I, det > 0):
+    Shepperd's quaternion of H, normalised — no eigen-problem.  False otherwise."""
+    worst = 0.0
+    for p in range(3):
+        for q in range(p, 3):
+            d = H[0, p] * H[0, q] + H[1, p] * H[1, q] + H[2, p] * H[2, q] - (1.0 if p == q else 0.0)
+            worst = max(worst, abs(d))
+    if not (worst <= 1e-9 and _k_det3(H) > 0):
+        return False
+    t = H[0, 0] + H[1, 1] + H[2, 2]
+    # the largest of 4 q0², 4 qx², 4 qy², 4 qz² (minus 1) keeps the divisions well away from 0
+    if t >= max(H[0, 0], H[1, 1], H[2, 2]):
+        q0 = np.sqrt(1.0 + t)
+        _k_quat_to_matrix(q0, (H[2, 1] - H[1, 2]) / q0, (H[0, 2] - H[2, 0]) / q0, (H[1, 0] - H[0, 1]) / q0, R)
+    elif H[0, 0] >= H[1, 1] and H[0, 0] >= H[2, 2]:
+        qx = np.sqrt(1.0 + H[0, 0] - H[1, 1] - H[2, 2])
+        _k_quat_to_matrix((H[2, 1] - H[1, 2]) / qx, qx, (H[0, 1] + H[1, 0]) / qx, (H[0, 2] + H[2, 0]) / qx, R)
+    elif H[1, 1] >= H[2, 2]:
+        qy = np.sqrt(1.0 - H[0, 0] + H[1, 1] - H[2, 2])
+        _k_quat_to_matrix((H[0, 2] - H[2, 0]) / qy, (H[0, 1] + H[1, 0]) / qy, qy, (H[1, 2] + H[2, 1]) / qy, R)
+    else:
+        qz = np.sqrt(1.0 - H[0, 0] - H[1, 1] + H[2, 2])
+        _k_quat_to_matrix((H[1, 0] - H[0, 1]) / qz, (H[0, 2] + H[2, 0]) / qz, (H[1, 2] + H[2, 1]) / qz, qz, R)
     return True
 
 

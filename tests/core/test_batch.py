@@ -319,35 +319,37 @@ def test_unknown_engine_raises():
         solve_batch(xy, gr, Camera(focal_length=100.0), engine="fortran")
 
 
+def _numpy_rows(monkeypatch):
+    """Record the rows the numba engine leaves to the numpy exact path."""
+    from resect.core import batch
+
+    seen = []
+    numpy_chunk = batch._solve_chunk
+
+    def spy(*args, **kw):
+        seen.extend(args[8].tolist())
+        return numpy_chunk(*args, **kw)
+
+    monkeypatch.setattr(batch, "_solve_chunk", spy)
+    return seen
+
+
 @pytest.mark.parametrize("n, noise", [(4, 0.005), (5, 0.005), (8, 0.005), (8, 0.03)])
-def test_compiled_kernel_decides_checked_images(n, noise):
+def test_compiled_kernel_decides_checked_images(n, noise, monkeypatch):
     """The compiled kernel runs the exact path itself (paper's pyramid, adjustment, P3P check):
     few points always, and images whose fast answer it rejects (noise 0.03 mm: σ0 above
     PRECISION_RATIO·f, every fit suspicious); every image is decided there and equals solve()."""
     pytest.importorskip("numba")
-    from resect.core import batch
-    from resect.core.solve import CHECK_ALWAYS_UP_TO, PRECISION_RATIO
-    from resect.core.starts import triples
+    from resect.core.solve import PRECISION_RATIO
 
-    kernel = batch._engine_kernel("numba")
     xy, gr = _scenes(500 + n, 30, n, noise=noise)
-    B = len(xy)
-    origin = gr.mean(1)
-    G = np.ascontiguousarray(gr - origin[:, None])
-    R, C = np.full((B, 3, 3), np.nan), np.full((B, 3), np.nan)
-    cov, s0 = np.full((B, 6, 6), np.nan), np.full(B, np.nan)
-    its, acc = np.zeros(B, dtype=np.int64), np.zeros(B, dtype=bool)
-    kernel(np.ascontiguousarray(xy), G, np.full(B, 100.0), 50, PRECISION_RATIO, batch._FAST_ITER,
-           CHECK_ALWAYS_UP_TO, triples(n).astype(np.int64), R, C, cov, s0, its, acc)
-    assert acc.all()
-    if noise > 0.01:
-        assert np.all(s0 > PRECISION_RATIO * 100.0)  # the fast path accepted none of them
-    res = batch.BatchResult(position=C + origin, rotation=R, covariance=cov, sigma0=s0,
-                            residuals=np.full((B, n, 2), np.nan),
-                            status=np.full(B, "converged", dtype="<U14"), iterations=its,
-                            n_used=np.full(B, n))
+    left = _numpy_rows(monkeypatch)
     cam = Camera(focal_length=100.0)
-    for b in range(B):
+    res = solve_batch(xy, gr, cam, engine="numba")
+    assert left == []
+    if noise > 0.01:
+        assert np.all(res.sigma0 > PRECISION_RATIO * 100.0)  # the fast path accepted none of them
+    for b in range(len(xy)):
         single, code = _single(xy[b], gr[b], np.ones(n, bool), cam)
         assert code is None, code
-        _assert_same(res, b, single, np.linalg.norm(single.position - origin[b]))
+        _assert_same(res, b, single, np.linalg.norm(single.position - gr[b].mean(0)))
