@@ -11,6 +11,7 @@ All functions take a leading batch axis where noted, so the batch path can reuse
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import Optional
@@ -169,7 +170,7 @@ def _adjust_unit(obs, P, f, R, C, max_iter, tol):
     cov = sigma0**2 * Q if r > 0 else np.full((6, 6), np.nan)
     return Adjustment(position=C, rotation=R, residuals=v, sigma0=sigma0, redundancy=r, normal=N,
                       cofactor=Q, covariance=cov, jacobian=J,
-                      weights=np.broadcast_to(_EYE2, (n, 2, 2)).copy(),
+                      weights=unit_weights(n),
                       iterations=it, converged=converged, cost=cost)
 
 
@@ -403,8 +404,7 @@ def adjust_many(observed, ground, f, R0, C0, weights: Optional[np.ndarray] = Non
         done = rej | (accepted & small(t[:, None] * step))
         converged[a[accepted & done]] = True
         active = a[~done]
-    U, _, Vt = np.linalg.svd(R)
-    return U @ Vt, C, cost, converged, iterations
+    return _reorthonormalise(R), C, cost, converged, iterations
 
 
 def _solve_normal_many(N, g):
@@ -420,7 +420,7 @@ def _solve_normal_many(N, g):
 
 
 _EYE6 = np.eye(6)
-_EYE2 = np.eye(2)
+_EYE3 = np.eye(3)
 # a Cholesky pivot² below this fraction of the largest leaves the system to least squares
 _PIVOT_RATIO = 1e-12
 
@@ -438,5 +438,20 @@ def solve_normal(N, g):
 
 
 def _reorthonormalise(R):
+    """The rotation nearest to R, which Gauss–Newton's products of Rodrigues matrices keep
+    orthonormal to rounding: one Newton step of the polar decomposition, R(3 − RᵀR)/2, is then
+    exact to rounding (its error is quadratic in RᵀR − I); the SVD when R has drifted further."""
+    E = np.swapaxes(R, -1, -2) @ R  # batched over leading axes
+    if float(np.abs(E - _EYE3).max()) < 1e-8:
+        return R @ (1.5 * _EYE3 - 0.5 * E)
     U, _, Vt = np.linalg.svd(R)
     return U @ Vt
+
+
+@functools.lru_cache(maxsize=32)
+def unit_weights(n: int) -> np.ndarray:
+    """Identity weight matrices (n, 2, 2), read-only and shared (the unit-weight adjustments')."""
+    W = np.zeros((n, 2, 2))
+    W[:, 0, 0] = W[:, 1, 1] = 1.0
+    W.flags.writeable = False
+    return W
