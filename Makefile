@@ -69,6 +69,7 @@ zip:
 bench: setup
 	$(PY) -m pip install -q --disable-pip-version-check -e '.[bench]' \
 		"numpy==$$($(PY) -c 'import numpy; print(numpy.__version__)')"
+	$(PY) bench/bench_single.py
 	$(PY) bench/bench_solve.py
 
 # the plugin window with the textbook example loaded and solved, rendered offscreen
