@@ -1797,30 +1797,20 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
     for i in range(3):
         for j in range(3):
             D0[i, j] = A[i, j] + gam * Bm[i, j]
-    # its line pair (minimal._line_pair); D0 is overwritten by the eigen-solve
-    w = lam4
-    _k_eig(D0, w, Vw, 3)
-    i0 = 0
-    for i in range(1, 3):
-        if abs(w[i]) > abs(w[i0]):
-            i0 = i
-    i1 = -1
-    for i in range(3):
-        if i != i0 and (i1 < 0 or abs(w[i]) > abs(w[i1])):
-            i1 = i
-    s = np.sqrt(max(0.0, -w[i1] / (w[i0] if w[i0] != 0 else 1.0)))
+    # its line pair (minimal._line_pair): D0's two eigenvectors of the largest |eigenvalue|
+    w0, w1 = _k_line_pair_eig(D0, Vw)
+    s = np.sqrt(max(0.0, -w1 / (w0 if w0 != 0 else 1.0)))
     n1 = 0.0
     n2 = 0.0
     for i in range(3):
         for j in range(3):
             n1 += D1[i, j] * D1[i, j]
             n2 += D2[i, j] * D2[i, j]
-    n1, n2 = np.sqrt(n1), np.sqrt(n2)
     for pl in range(2):
         sg = -1.0 if pl == 0 else 1.0
-        nx = Vw[0, i0] + sg * s * Vw[0, i1]
-        ny = Vw[1, i0] + sg * s * Vw[1, i1]
-        nz = Vw[2, i0] + sg * s * Vw[2, i1]
+        nx = Vw[0, 0] + sg * s * Vw[0, 1]
+        ny = Vw[1, 0] + sg * s * Vw[1, 1]
+        nz = Vw[2, 0] + sg * s * Vw[2, 1]
         nn = np.sqrt(nx * nx + ny * ny + nz * nz)
         nx, ny, nz = nx / nn, ny / nn, nz / nn
         # in-plane basis (minimal._plane_conic_rays)
@@ -1836,30 +1826,28 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
         qx, qy, qz = ny * pz - nz * py, nz * px - nx * pz, nx * py - ny * px
         Pm[0, 0], Pm[1, 0], Pm[2, 0] = px, py, pz
         Pm[0, 1], Pm[1, 1], Pm[2, 1] = qx, qy, qz
-        f1 = 0.0
-        f2 = 0.0
+        # D1, D2 restricted to the plane; minimal's normalisation by ‖D‖ only decides which
+        # of the two is used (eigenvectors and eigenvalue ratios do not depend on it)
         for a in range(2):
-            for c in range(2):
+            for c in range(a, 2):
                 t1 = 0.0
                 t2 = 0.0
                 for i in range(3):
                     for j in range(3):
-                        t1 += Pm[i, a] * (D1[i, j] / n1) * Pm[j, c]
-                        t2 += Pm[i, a] * (D2[i, j] / n2) * Pm[j, c]
-                S1[a, c] = t1
-                S2[a, c] = t2
-                f1 += t1 * t1
-                f2 += t2 * t2
-        Sx = S1 if np.sqrt(f1) >= np.sqrt(f2) else S2
-        mu = V4[0]
-        _k_eig(Sx, mu, F, 2)
-        big = 1 if abs(mu[1]) > abs(mu[0]) else 0
-        muL, muS = mu[big], mu[1 - big]
+                        t1 += Pm[i, a] * D1[i, j] * Pm[j, c]
+                        t2 += Pm[i, a] * D2[i, j] * Pm[j, c]
+                S1[a, c] = S1[c, a] = t1
+                S2[a, c] = S2[c, a] = t2
+        f1 = S1[0, 0] ** 2 + 2 * S1[0, 1] ** 2 + S1[1, 1] ** 2
+        f2 = S2[0, 0] ** 2 + 2 * S2[0, 1] ** 2 + S2[1, 1] ** 2
+        Sx = S1 if f1 * n2 >= f2 * n1 else S2
+        muL, muS, fx, fy = _k_eig2(Sx[0, 0], Sx[0, 1], Sx[1, 1])
         rr = np.sqrt(max(0.0, -muS / (muL if muL != 0 else 1.0)))
         for ry in range(2):
             sr = 1.0 if ry == 0 else -1.0
-            a0 = rr * F[0, big] + sr * F[0, 1 - big]
-            a1 = rr * F[1, big] + sr * F[1, 1 - big]
+            # the other eigenvector is (−fy, fx)
+            a0 = rr * fx - sr * fy
+            a1 = rr * fy + sr * fx
             for i in range(3):
                 Cout[2 * pl + ry, i] = Pm[i, 0] * a0 + Pm[i, 1] * a1
     asum = a12 + a13 + a23
@@ -2102,6 +2090,60 @@ def _k_rotation(H, R, N4, lam4, V4):
         return False  # no unique nearest rotation
     _k_quat_to_matrix(V4[0, 3], V4[1, 3], V4[2, 3], V4[3, 3], R)
     return True
+
+
+def _k_eig2(a, b, c):
+    """[[a, b], [b, c]] → its eigenvalue largest in magnitude, the other one and the unit
+    eigenvector (x, y) of the first (the other's is (−y, x)), in closed form."""
+    h = 0.5 * (a + c)
+    d = np.sqrt((0.5 * (a - c)) ** 2 + b * b)
+    big = h + d if h >= 0 else h - d
+    small = (a * c - b * b) / big if big != 0 else 0.0  # the product is the determinant
+    # the eigenvector is orthogonal to the larger row of S − big·I
+    r0x, r0y, r1x, r1y = a - big, b, b, c - big
+    if r0x * r0x + r0y * r0y >= r1x * r1x + r1y * r1y:
+        x, y = -r0y, r0x
+    else:
+        x, y = -r1y, r1x
+    nn = np.sqrt(x * x + y * y)
+    if not nn > 0:
+        return big, small, 1.0, 0.0
+    return big, small, x / nn, y / nn
+
+
+def _k_line_pair_eig(D, V):
+    """Of a singular symmetric 3×3 (a degenerate conic): its two other eigenvalues, largest
+    magnitude first, and their unit eigenvectors into V[:, 0], V[:, 1] — closed form (the
+    roots of λ² − tr λ + c2, the determinant being 0; each vector the largest cross product of
+    two rows of D − λI)."""
+    tr = D[0, 0] + D[1, 1] + D[2, 2]
+    c2 = (D[0, 0] * D[1, 1] - D[0, 1] * D[1, 0]) + (D[0, 0] * D[2, 2] - D[0, 2] * D[2, 0]) \
+        + (D[1, 1] * D[2, 2] - D[1, 2] * D[2, 1])
+    disc = np.sqrt(max(tr * tr - 4.0 * c2, 0.0))
+    wa = 0.5 * (tr + disc) if tr >= 0 else 0.5 * (tr - disc)
+    wb = c2 / wa if wa != 0 else 0.0
+    for col in range(2):
+        lam = wa if col == 0 else wb
+        a00, a11, a22 = D[0, 0] - lam, D[1, 1] - lam, D[2, 2] - lam
+        a01, a02, a12 = D[0, 1], D[0, 2], D[1, 2]
+        # rows (a00, a01, a02), (a01, a11, a12), (a02, a12, a22): the three cross products
+        best = -1.0
+        for k in range(3):
+            if k == 0:
+                x, y, z = a01 * a12 - a02 * a11, a02 * a01 - a00 * a12, a00 * a11 - a01 * a01
+            elif k == 1:
+                x, y, z = a01 * a22 - a02 * a12, a02 * a02 - a00 * a22, a00 * a12 - a01 * a02
+            else:
+                x, y, z = a11 * a22 - a12 * a12, a12 * a02 - a01 * a22, a01 * a12 - a11 * a02
+            nn = x * x + y * y + z * z
+            if nn > best:
+                best = nn
+                V[0, col], V[1, col], V[2, col] = x, y, z
+        nn = np.sqrt(best)
+        if not nn > 0:
+            V[0, col], V[1, col], V[2, col], nn = (1.0, 0.0, 0.0, 1.0) if col == 0 else (0.0, 1.0, 0.0, 1.0)
+        V[0, col], V[1, col], V[2, col] = V[0, col] / nn, V[1, col] / nn, V[2, col] / nn
+    return wa, wb
 
 
 def _k_quat_to_matrix(q0, qx, qy, qz, R):
