@@ -126,28 +126,28 @@ def angle_jacobian(R, convention: str = "pok"):
     """d(angles)/d(small rotation θ) where R' = exp([θ]×)·R (global, ground-frame increments).
 
     Used to turn the covariance of the adjustment's rotation increments into angle covariances.
-    Computed by central differences on the exact matrix functions (well-conditioned away from
-    gimbal lock, where the angles are flagged anyway); the six perturbed matrices are formed in
-    one batched product (the perturbations are constants), so a call is a handful of numpy calls.
+    In closed form: each angle's rate turns R about a ground-frame axis, θ = M·(da1, da2, da3),
+    and the Jacobian is M⁻¹.  ``opk`` (R = Rx(ω)Ry(φ)Rz(κ)): M = [e_x, Rx(ω)e_y, R e_z];
+    ``pok`` (R = Ry(−φ)Rx(ω)Rz(κ)): M = [−e_y, Ry(−φ)e_x, R e_z].  Singular at gimbal lock
+    (where the angles are flagged).  Batched over leading axes.
     """
     R = np.asarray(R, dtype=float)
-    key = (R.tobytes(), convention) if R.shape == (3, 3) else None
-    if key is not None:  # one solve's report converts the same R several times
-        hit = _JACOBIANS.get(key)
-        if hit is not None:
-            return hit.copy()
-    a = angles_from_matrix(_PERTURB @ R[..., None, :, :], convention)  # (..., 6, 3)
-    d = a[..., :3, :] - a[..., 3:, :]  # row k: plus − minus along e_k
-    d = (d + np.pi) % (2 * np.pi) - np.pi  # an angle wrapping at ±π is still a small step
-    out = np.swapaxes(d, -1, -2) / (2 * _H)
-    if key is not None:
-        if len(_JACOBIANS) >= 16:
-            _JACOBIANS.clear()
-        _JACOBIANS[key] = out.copy()
-    return out
-
-
-_JACOBIANS = {}  # (R bytes, convention) → angle_jacobian of one matrix, a few recent ones
+    check_convention(convention)
+    z = R[..., :, 2]  # R e_z: the κ axis in both conventions
+    M = np.zeros(R.shape)
+    M[..., :, 2] = z
+    if convention == "opk":
+        # R e_z = (sin φ, −sin ω cos φ, cos ω cos φ): Rx(ω)e_y = (0, cos ω, sin ω)
+        c = np.hypot(z[..., 1], z[..., 2])
+        M[..., 0, 0] = 1.0
+        M[..., 1, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 1] / c
+    else:
+        # R e_z = (−sin φ cos ω, −sin ω, cos φ cos ω): Ry(−φ)e_x = (cos φ, 0, sin φ)
+        c = np.hypot(z[..., 0], z[..., 2])
+        M[..., 1, 0] = -1.0
+        M[..., 0, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 0] / c
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.linalg.inv(M)
 
 
 def angle_between(R1, R2):
@@ -232,7 +232,7 @@ def skew(v):
 _EYE = np.eye(3)
 # [v]× = v·_LEVI reshaped (3, 3): row k of _LEVI holds e_k's skew matrix
 _LEVI = np.stack([skew(e) for e in _EYE]).reshape(3, 9)
-_H = 1e-7  # central-difference step of angle_jacobian (radians)
+_H = 1e-7  # central-difference step of rotation_jacobian (radians)
 # exp([±h e_k]×) for k = x, y, z: rows 0–2 the plus steps, 3–5 the minus steps
 _PERTURB = small_rotation(np.concatenate([_H * np.eye(3), -_H * np.eye(3)]))
 

@@ -70,6 +70,20 @@ def test_angle_jacobian_matches_finite_differences():
     np.testing.assert_allclose(J @ theta, da, rtol=1e-4, atol=1e-12)
 
 
+@pytest.mark.parametrize("convention", ["pok", "opk"])
+def test_closed_form_angle_jacobian_equals_central_differences_batched(convention):
+    from resect.core.rotation import rotation_jacobian
+
+    rng = np.random.default_rng(7)
+    angles = rng.uniform(-1.4, 1.4, (20, 3)) * [1, 1, 2.2]  # κ over ±177°, the middle angle < 81°
+    R = matrix_from_angles(angles, convention)
+    J = angle_jacobian(R, convention)
+    assert J.shape == (20, 3, 3)
+    for k in range(len(R)):
+        numeric = rotation_jacobian(lambda M: angles_from_matrix(M, convention), R[k])
+        np.testing.assert_allclose(J[k], numeric, rtol=1e-6, atol=1e-7)
+
+
 def test_nearest_rotation_is_proper():
     M = np.diag([1.0, 1.0, -1.0]) + 0.01
     R = nearest_rotation(M)
