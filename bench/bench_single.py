@@ -26,7 +26,7 @@ import sys
 import time
 from pathlib import Path
 
-import bench_solve  # noqa: E402 - sets OPENBLAS_NUM_THREADS=1 before numpy (see there)
+import bench_solve  # first: it sets OPENBLAS_NUM_THREADS=1 before numpy is imported (see there)
 import numpy as np
 from resect.core import collinearity, diagnostics, geometry, pyramid, snooping, starts
 from resect.core import solve as single
