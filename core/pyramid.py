@@ -199,6 +199,8 @@ def centre_precision(ground, S, C):
     (a00, a01, a02), (_, a11, a12), (_, _, a22) = BtB.tolist()
     c00, c11, c22 = a11 * a22 - a12 * a12, a00 * a22 - a02 * a02, a00 * a11 - a01 * a01
     det = a00 * c00 + a01 * (a02 * a12 - a01 * a22) + a02 * (a01 * a12 - a02 * a11)
+    if not math.isfinite(det):  # a diverged centre
+        return np.full(3, np.nan), sigma0
     if det > 1e-12 * (a00 + a11 + a22) ** 3:
         q = [c00 / det, c11 / det, c22 / det]
     else:  # (nearly) singular: the pseudo-inverse's diagonal
