@@ -335,7 +335,11 @@ def adjust_many(observed, ground, f, R0, C0, weights: Optional[np.ndarray] = Non
         return np.einsum("bni,bnij,bnj->b", v_, W[rows], v_), q_
 
     cost, q = cost_of(R, C, slice(None))
-    scale = np.maximum(np.max(np.linalg.norm(P - C[:, None], axis=-1), axis=1), 1e-12)
+    d = P - C[:, None]
+    scale = np.maximum(np.sqrt(np.max(np.einsum("bni,bni->bn", d, d), axis=1)), 1e-12)
+    limits = np.empty((B, 6))  # the convergence limits of the step: centre tol × scale, rotation tol
+    limits[:, :3] = (tol * scale)[:, None]
+    limits[:, 3:] = tol
     converged = np.zeros(B, dtype=bool)
     iterations = np.zeros(B, dtype=np.int64)
     active = np.arange(B)
@@ -357,22 +361,25 @@ def adjust_many(observed, ground, f, R0, C0, weights: Optional[np.ndarray] = Non
             g = (JWt @ v)[..., 0]
             step = _solve_normal_many(N, g)
         iterations[a] = it
-        sc = scale[a]
+        # a step is small when every rotation component is below tol and every centre component
+        # below tol × the problem's scale: one comparison against these limits
+        lim = limits if full else limits[a]
 
-        def small(st, _sc=sc):
-            return (np.max(np.abs(st[:, 3:]), 1) < tol) & (np.max(np.abs(st[:, :3]), 1) < tol * _sc)
+        def small(st, _lim=lim):
+            return np.all(np.abs(st) < _lim, axis=1)
 
         # damping: halve each problem's step until its cost does not rise; the full steps first
-        t = np.ones(a.size)
         rows = slice(None) if full else a
         Rt = small_rotation(step[:, 3:]) @ Ra
         Ct = Ca + step[:, :3]
         ct, qt = cost_of(Rt, Ct, rows)
         c0 = cost[rows]
         accepted = np.isfinite(ct) & (ct <= c0 * (1 + 1e-10))
-        if accepted.all():  # the common case: no gathering at all
-            newR, newC, newcost, newq = Rt, Ct, ct, qt
+        if accepted.all():  # the common case: no gathering, no halving
+            newR, newC, kept, newq = Rt, Ct, ct, qt
+            done = small(step)
         else:
+            t = np.ones(a.size)
             good = accepted
             accepted = good.copy()
             newR, newC, newcost, newq = Ra.copy(), Ca.copy(), c0.copy(), qa.copy()
@@ -392,16 +399,15 @@ def adjust_many(observed, ground, f, R0, C0, weights: Optional[np.ndarray] = Non
                 accepted[k] = True
                 trying = trying[~good]
                 t[trying] *= 0.5
-        # no step lowers the cost: at the minimum when the full step was already negligible
-        rej = ~accepted
-        if rej.any():
+            # no step lowers the cost: at the minimum when the full step was already negligible
+            rej = ~accepted
             converged[a[rej]] = small(step)[rej]
-        kept = np.where(accepted, newcost, c0)
+            kept = np.where(accepted, newcost, c0)
+            done = rej | (accepted & small(t[:, None] * step))
         if full:
             R, C, cost, q = newR, newC, kept, newq
         else:
             R[a], C[a], cost[a], q[a] = newR, newC, kept, newq
-        done = rej | (accepted & small(t[:, None] * step))
         converged[a[accepted & done]] = True
         active = a[~done]
     return _reorthonormalise(R), C, cost, converged, iterations
