@@ -48,13 +48,18 @@ def _design(xy: np.ndarray, model: str) -> np.ndarray:
     """Columns of the residual model at xy (relative to the principal point), rows x1, y1, x2, …"""
     x, y = xy[:, 0], xy[:, 1]
     r2 = x * x + y * y
+    A = np.empty((len(xy), 2, 2))  # (point, x|y row, term)
     if model == "radial":  # x̄(k1 r² + k2 r⁴), ȳ(k1 r² + k2 r⁴)
-        cols = [(x * r2, y * r2), (x * r2**2, y * r2**2)]
+        A[:, :, 0] = xy * r2[:, None]
+        A[:, :, 1] = A[:, :, 0] * r2[:, None]
     elif model == "decentering":  # p1(r² + 2x̄², 2x̄ȳ), p2(2x̄ȳ, r² + 2ȳ²)
-        cols = [(r2 + 2 * x * x, 2 * x * y), (2 * x * y, r2 + 2 * y * y)]
+        xy2 = 2 * x * y
+        A[:, 0, 0] = r2 + 2 * x * x
+        A[:, 1, 0] = A[:, 0, 1] = xy2
+        A[:, 1, 1] = r2 + 2 * y * y
     else:
         raise ValueError(model)
-    return np.stack([np.stack(c, -1).reshape(-1) for c in cols], -1)
+    return A.reshape(-1, 2)
 
 
 def residual_pattern(xy, residuals, jacobian: Optional[np.ndarray] = None,
@@ -86,15 +91,27 @@ def _residual_pattern(xy, residuals, Q, model):
     A = A / np.maximum(np.linalg.norm(A, axis=0), 1e-300)
     if Q is not None:
         A = A - Q @ (Q.T @ A)  # what the pose cannot absorb
-    coef, *_ = np.linalg.lstsq(A, v, rcond=None)
+    coef = _two_column_lstsq(A, v)
     rss0 = float(v @ v)
-    fit = A @ coef
-    rss1 = float(np.sum((v - fit) ** 2))
+    e = v - A @ coef
+    rss1 = float(e @ e)
     if rss0 <= 0.0:
         return PatternTest(model, 0.0, 0.0, 1.0, (q, r), coef)
     share = 1.0 - rss1 / rss0
     F = ((rss0 - rss1) / q) / (rss1 / r) if rss1 > 0 else math.inf
     return PatternTest(model, share, F, f_survival(F, q, r), (q, r), coef)
+
+
+def _two_column_lstsq(A, v):
+    """min |A c − v| for the two scaled model columns: the 2 × 2 normal equations in closed form
+    (the columns have unit norm, so they are as well conditioned as A); the SVD's least squares
+    when the columns are (nearly) parallel."""
+    (a00, a01), (_, a11) = (A.T @ A).tolist()
+    b0, b1 = (A.T @ v).tolist()
+    det = a00 * a11 - a01 * a01
+    if det > 1e-12 * max(a00 * a11, 1e-300):
+        return np.array([(a11 * b0 - a01 * b1) / det, (a00 * b1 - a01 * b0) / det])
+    return np.linalg.lstsq(A, v, rcond=None)[0]
 
 
 def f_survival(F: float, d1: int, d2: int) -> float:
