@@ -1083,8 +1083,8 @@ def _engine_kernel(engine, B=None):
 def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_up_to, tri, ntri, out_C,
                  out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused):
     """One chunk, every image from the raw input to its row of the result: the camera's pixel
-    conversion and distortion correction, the used points, then :func:`_k_solve` and the
-    residuals of every finite point.  ``cams`` (K, 13) camera table (:func:`_camera_table`),
+    conversion and distortion correction, the used points, :func:`_k_fast` or else
+    :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table (:func:`_camera_table`),
     ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]`` :func:`.starts.triples` (m).
     ``out_status``: a code of :data:`STATUSES`, or _PENDING for the images left to the numpy
     path (which then writes their rows)."""
@@ -1135,8 +1135,18 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
             X[k, 0] -= g0
             X[k, 1] -= g1
             X[k, 2] -= g2
-        ok, s0, its = _k_solve(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]], ws, R, C,
-                               out_cov[b])
+        # only clearly sound geometry here (the numpy path decides the borderline); more than
+        # check_up_to points: the fast path first, the exact path for what it does not accept
+        if not _k_clear_geometry(o, X, m):
+            continue
+        ok = False
+        if m > check_up_to:
+            ok, s0, its = _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, out_cov[b], ws.y3, ws.G3, ws.Rp,
+                                  ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6, ws.g6, ws.L6, ws.st, ws.E,
+                                  ws.Rt, ws.Ct, ws.Q6)
+        if not ok:
+            ok, s0, its = _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]], ws, R, C,
+                                   out_cov[b])
         if not ok:
             continue
         out_status[b] = _CONVERGED_CODE
@@ -1166,27 +1176,29 @@ def _k_fill_nan(out_C, out_R, out_cov, out_s0, out_res, b):
     out_res[b] = np.nan
 
 
-def _k_solve(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov):
-    """One image of m used points (o relative to the principal point, X centred) → (decided,
-    σ0, iterations), R, C, cov.  Only clearly sound geometry here (the numpy path decides the
-    borderline).  More than ``check_up_to`` points: the P3P seed and Gauss–Newton, accepted
+def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, L6, st,
+            E, Rt, Ct, Q6):
+    """The fast path for one image of m used points (o relative to the principal point, X
+    centred) → (accepted, σ0, iterations), R, C, cov: the P3P seed and Gauss–Newton, accepted
     where converged, σ0 ≤ prec_ratio·f and every point in front — the single solve would run no
-    check there; the other images take the exact path: the paper's pyramid, its adjustment and
+    P3P check there, so this is its minimum.  (Arrays, not the workspace tuple: passing a tuple
+    of 31 arrays costs ≈ 0.6 µs a call.)"""
+    if not _k_p3p_seed(o, X, fb, m, y3, G3, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, R, C):
+        return False, 0.0, 0
+    cost, conv, its = _k_gn(o, X, fb, R, C, m, min(max_iter, _FAST_MAX_ITER), N6, g6, L6, st, E, Rt, Ct)
+    s0 = np.sqrt(cost / (2 * m - 6))
+    if conv and s0 <= prec_ratio * fb and _k_front(X, R, C, m) and _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6,
+                                                                          Q6, cov):
+        return True, s0, its
+    return False, 0.0, 0
+
+
+def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov):
+    """The exact path for one image → (decided, σ0, iterations), R, C, cov: the paper's pyramid,
+    its adjustment and, for at most ``check_up_to`` points or a suspicious fit,
     :func:`_p3p_check`'s P3P starts.  Not decided: not converged, behind or no consistent fit
     there (left to the numpy path)."""
     r = 2 * m - 6
-    if not _k_clear_geometry(o, X, m):
-        return False, 0.0, 0
-    if m > check_up_to:
-        if _k_p3p_seed(o, X, fb, m, ws.y3, ws.G3, ws.Rp, ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6,
-                       ws.g6, R, C):
-            cost, conv, its = _k_gn(o, X, fb, R, C, m, min(max_iter, _FAST_MAX_ITER), ws.N6, ws.g6, ws.L6,
-                                    ws.st, ws.E, ws.Rt, ws.Ct)
-            s0 = np.sqrt(cost / r)
-            if conv and s0 <= prec_ratio * fb and _k_front(X, R, C, m) and _k_cov(
-                    o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.st, ws.Q6, cov):
-                return True, s0, its
-    # --- the exact path: the paper's pyramid, its adjustment, the P3P check when due
     if not _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
         return False, 0.0, 0
     cost, conv, its = _k_gn(o, X, fb, R, C, m, max_iter, ws.N6, ws.g6, ws.L6, ws.st, ws.E, ws.Rt, ws.Ct)
@@ -1199,7 +1211,7 @@ def _k_solve(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov)
     # the single solve's checks: converged, every point in front, a consistent fit
     if not (conv and _k_front(X, R, C, m) and s0 <= _NO_SOLUTION_RATIO * fb):
         return False, 0.0, 0
-    if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.st, ws.Q6, cov):
+    if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.Q6, cov):
         return False, 0.0, 0
     return True, s0, its
 
@@ -1504,29 +1516,42 @@ def _k_front(X, R, C, m):
     return True
 
 
-def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, st, Qc, cov):
-    """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into cov (6, 6) (plain loops, no BLAS: numba's
-    linear algebra would need scipy); False where N is singular.  Qc (6, 6) is scratch."""
+def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, W, cov):
+    """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into cov (6, 6), N⁻¹ = L⁻ᵀ L⁻¹ from the Cholesky
+    factor's inverse W (6, 6, scratch); plain loops, no BLAS (numba's linear algebra would need
+    scipy).  False where N is singular."""
     _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
     if not _k_chol(N6, L6, 6):
         return False
-    for c in range(6):
-        for p in range(6):
-            st[p] = 1.0 if p == c else 0.0
-        _k_chol_solve_inplace(L6, st, 6)
-        for p in range(6):
-            Qc[p, c] = st[p]
+    for j in range(6):  # W = L⁻¹, lower triangular, column by column
+        W[j, j] = L6[j, j]
+        for i in range(j + 1, 6):
+            t = 0.0
+            for k in range(j, i):
+                t += L6[i, k] * W[k, j]
+            W[i, j] = -t * L6[i, i]
+    for p in range(6):  # N⁻¹ = Wᵀ W into L6's upper triangle and diagonal (L6 is done)
+        for q in range(p, 6):
+            t = 0.0
+            for k in range(q, 6):
+                t += W[k, p] * W[k, q]
+            L6[p, q] = t
+    for p in range(6):
+        for q in range(p):
+            L6[p, q] = L6[q, p]
+    v = s0 * s0
     for bp in range(2):
-        sp = -1.0 if bp == 0 else 1.0
-        for bq in range(2):
-            sq = -1.0 if bq == 0 else 1.0
+        for bq in range(bp, 2):
+            sgn = v if bp == bq else -v  # the signs of −R and R
             for p in range(3):
                 for q in range(3):
-                    acc_ = 0.0
+                    t = 0.0
                     for i in range(3):
+                        ri = R[p, i]
                         for j in range(3):
-                            acc_ += R[p, i] * Qc[3 * bp + i, 3 * bq + j] * R[q, j]
-                    cov[3 * bp + p, 3 * bq + q] = s0 * s0 * sp * sq * acc_
+                            t += ri * L6[3 * bp + i, 3 * bq + j] * R[q, j]
+                    cov[3 * bp + p, 3 * bq + q] = sgn * t
+                    cov[3 * bq + q, 3 * bp + p] = sgn * t
     return True
 
 
@@ -1921,32 +1946,37 @@ def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
 
 
 def _k_chol(A, L, k):
+    """Cholesky A = L Lᵀ of the leading k×k of SPD A into L's lower triangle, with the
+    reciprocals of the pivots on L's diagonal (multiplications instead of divisions later);
+    False where a pivot is not positive."""
     for c in range(k):
         s = A[c, c]
         for j in range(c):
             s -= L[c, j] * L[c, j]
         if not (s > 1e-300 * abs(A[c, c])):
             return False
-        L[c, c] = np.sqrt(s)
+        inv = 1.0 / np.sqrt(s)
+        L[c, c] = inv
         for i in range(c + 1, k):
             t = A[i, c]
             for j in range(c):
                 t -= L[i, j] * L[c, j]
-            L[i, c] = t / L[c, c]
+            L[i, c] = t * inv
     return True
 
 
 def _k_chol_solve_inplace(L, x, k):
+    """x ← A⁻¹ x with L from :func:`_k_chol`."""
     for r in range(k):
         s = x[r]
         for j in range(r):
             s -= L[r, j] * x[j]
-        x[r] = s / L[r, r]
+        x[r] = s * L[r, r]
     for r in range(k - 1, -1, -1):
         s = x[r]
         for j in range(r + 1, k):
             s -= L[j, r] * x[j]
-        x[r] = s / L[r, r]
+        x[r] = s * L[r, r]
 
 
 def _k_trilat(Q, S, m, lam, cands):
