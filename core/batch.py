@@ -1072,7 +1072,9 @@ def _engine_kernel(engine, B=None):
         else:
             # the helpers (every _k_* function) are compiled first: the kernel resolves them as
             # module globals when it is compiled, at its first call
-            jit = numba.njit(cache=False, nogil=True)
+            # contract: fused multiply-adds (rounding-level differences only; 20–30 % faster
+            # normal equations); no other fast-math flag (NaN/∞ tests must keep working)
+            jit = numba.njit(cache=False, nogil=True, fastmath={"contract"})
             g = globals()
             for name in [k for k, v in g.items() if k.startswith("_k_") and callable(v)]:
                 g[name] = jit(g[name])
@@ -1150,7 +1152,9 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
         if not ok:
             continue
         out_status[b] = _CONVERGED_CODE
-        out_R[b] = R
+        for p in range(3):
+            for q in range(3):
+                out_R[b, p, q] = R[p, q]
         out_C[b, 0], out_C[b, 1], out_C[b, 2] = C[0] + g0, C[1] + g1, C[2] + g2
         out_s0[b] = s0
         out_its[b] = its
@@ -1332,13 +1336,32 @@ def _k_p3p_seed(o, X, fb, m, y, Gt, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, Rb, Cb
     _k_p3p(y, Gt, Rp, Cp, vp, N4, lam4, V4, wk)
     best = np.inf
     for rt in range(4):
-        if vp[rt] and _k_front(X, Rp[rt], Cp[rt], m):
-            c = _k_gn_normal(o, X, fb, Rp[rt], Cp[rt], m, N6, g6, False)
+        if vp[rt]:
+            c = _k_root_cost(o, X, fb, m, Rp, Cp, rt)
             if c < best:
                 best = c
-                Rb[:, :] = Rp[rt]
-                Cb[:] = Cp[rt]
+                for p in range(3):
+                    Cb[p] = Cp[rt, p]
+                    for q in range(3):
+                        Rb[p, q] = Rp[rt, p, q]
     return best < np.inf
+
+
+def _k_root_cost(o, X, fb, m, Rp, Cp, rt):
+    """Σ v² of the pose (Rp[rt], Cp[rt]) over all points, ∞ if a point is behind the camera
+    (indexing, not views: a view of an array costs a reference count)."""
+    cost = 0.0
+    for k in range(m):
+        d0, d1, d2 = X[k, 0] - Cp[rt, 0], X[k, 1] - Cp[rt, 1], X[k, 2] - Cp[rt, 2]
+        qz = Rp[rt, 0, 2] * d0 + Rp[rt, 1, 2] * d1 + Rp[rt, 2, 2] * d2
+        if not qz < 0:
+            return np.inf
+        qx = Rp[rt, 0, 0] * d0 + Rp[rt, 1, 0] * d1 + Rp[rt, 2, 0] * d2
+        qy = Rp[rt, 0, 1] * d0 + Rp[rt, 1, 1] * d1 + Rp[rt, 2, 1] * d2
+        iz = 1.0 / qz
+        vx, vy = o[k, 0] + fb * (qx * iz), o[k, 1] + fb * (qy * iz)
+        cost += vx * vx + vy * vy
+    return cost
 
 
 def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, cands, N6, g6, L6, H, Rc,
@@ -1471,7 +1494,8 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
         _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
         if not _k_chol(N6, L6, 6):
             break
-        st[:] = g6
+        for p in range(6):
+            st[p] = g6[p]
         _k_chol_solve_inplace(L6, st, 6)
         dC0 = -(R[0, 0] * st[0] + R[0, 1] * st[1] + R[0, 2] * st[2])
         dC1 = -(R[1, 0] * st[0] + R[1, 1] * st[1] + R[1, 2] * st[2])
@@ -1499,8 +1523,10 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
         if not acc:
             conv = (th < 1e-11) and (dcm < 1e-11 * sc)
             break
-        R[:, :] = Rt
-        C[:] = Ct
+        for p in range(3):  # loops, not slices: a slice is a view with a reference count
+            C[p] = Ct[p]
+            for q in range(3):
+                R[p, q] = Rt[p, q]
         cost = newcost
         if (th * t < 1e-11) and (dcm * t < 1e-11 * sc):
             conv = True
