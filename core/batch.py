@@ -1051,7 +1051,7 @@ def _k_workspace(n):
     return _Workspace(e((n, 3)), e((n, n)), e((n, n)), e(n), e((n, n)), e(n), e((n, n)), e((n, 3)), e((3, 3)),
                       e((6, 6)), e(6), e((6, 6)), e(6), e((6, 6)), e((3, 3)), e((3, 3)), e(3), e((3, 3)),
                       e((3, 3)), e((3, 3)), e(3), e((3, 3)), e((4, 4)), e(4), e((4, 4)), e((3, 3)), e((3, 3)),
-                      e((4, 3, 3)), e((4, 3)), np.empty(4, dtype=np.bool_), e((12, 3, 3)))
+                      e((4, 3, 3)), e((4, 3)), np.empty(4, dtype=np.bool_), e((11, 3, 3)))
 
 
 def _engine_kernel(engine, B=None):
@@ -1086,10 +1086,10 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
                  out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused):
     """One chunk, every image from the raw input to its row of the result: the camera's pixel
     conversion and distortion correction, the used points, :func:`_k_fast` or else
-    :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table (:func:`_camera_table`),
-    ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]`` :func:`.starts.triples` (m).
-    ``out_status``: a code of :data:`STATUSES`, or _PENDING for the images left to the numpy
-    path (which then writes their rows)."""
+    :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table
+    (:func:`_camera_table`), ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]``
+    :func:`.starts.triples` (m).  ``out_status``: a code of :data:`STATUSES`, or _PENDING for
+    the images left to the numpy path (which then writes their rows)."""
     B, n = xy.shape[0], xy.shape[1]
     obs = np.empty((n, 2))  # every point, corrected, relative to the principal point
     fin = np.empty(n, dtype=np.bool_)
@@ -1144,8 +1144,8 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
         ok = False
         if m > check_up_to:
             ok, s0, its = _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, out_cov[b], ws.y3, ws.G3, ws.Rp,
-                                  ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6, ws.g6, ws.L6, ws.st, ws.E,
-                                  ws.Rt, ws.Ct, ws.Q6)
+                                  ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6, ws.g6, ws.L6, ws.st,
+                                  ws.E, ws.Rt, ws.Ct, ws.Q6)
         if not ok:
             ok, s0, its = _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]], ws, R, C,
                                    out_cov[b])
@@ -1180,8 +1180,8 @@ def _k_fill_nan(out_C, out_R, out_cov, out_s0, out_res, b):
     out_res[b] = np.nan
 
 
-def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, L6, st,
-            E, Rt, Ct, Q6):
+def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, L6,
+            st, E, Rt, Ct, Q6):
     """The fast path for one image of m used points (o relative to the principal point, X
     centred) → (accepted, σ0, iterations), R, C, cov: the P3P seed and Gauss–Newton, accepted
     where converged, σ0 ≤ prec_ratio·f and every point in front — the single solve would run no
@@ -1607,7 +1607,7 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
     Rp = np.empty((4, 3, 3))
     Cp = np.empty((4, 3))
     vp = np.empty(4, dtype=np.bool_)
-    wk = np.empty((12, 3, 3))
+    wk = np.empty((11, 3, 3))
     nc = 0
     for t in range(T):
         for i in range(3):
@@ -1798,11 +1798,11 @@ def _k_cubic_root(p2, p1, p0):
 def _k_p3p(y, Gt, Rout, Cout, valid, N4, lam4, V4, wk):
     """:func:`.minimal.p3p_batch` (Lambda Twist) for one triple: unit bearings y (3, 3) rows,
     ground Gt (3, 3) → up to four poses, ``valid`` as there.  Scalar code, no LAPACK, no
-    allocation (``wk`` (12, 3, 3) workspace; the rays are kept in Cout until the poses)."""
+    allocation (``wk`` (11, 3, 3) workspace; the rays are kept in Cout until the poses)."""
     for k in range(4):
         valid[k] = False
-    D1, D2, D0, Vw, Pm, S1, S2, F, Ymat, Ji, Hm, J = (wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6],
-                                                      wk[7], wk[8], wk[9], wk[10], wk[11])
+    D1, D2, D0, Vw, Pm, S1, S2, Ymat, Ji, Hm, J = (wk[0], wk[1], wk[2], wk[3], wk[4], wk[5], wk[6], wk[7],
+                                                   wk[8], wk[9], wk[10])
     o0, o1, o2 = Gt[0, 0], Gt[0, 1], Gt[0, 2]
     d12x, d12y, d12z = Gt[0, 0] - Gt[1, 0], Gt[0, 1] - Gt[1, 1], Gt[0, 2] - Gt[1, 2]
     d13x, d13y, d13z = Gt[0, 0] - Gt[2, 0], Gt[0, 1] - Gt[2, 1], Gt[0, 2] - Gt[2, 2]
