@@ -1093,8 +1093,10 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
     B, n = xy.shape[0], xy.shape[1]
     obs = np.empty((n, 2))  # every point, corrected, relative to the principal point
     fin = np.empty(n, dtype=np.bool_)
-    o = np.empty((n, 2))  # the used points, compacted
-    X = np.empty((n, 3))  # their ground coordinates, centred
+    # the used points, compacted, and their ground coordinates, centred: coordinates by rows
+    # (contiguous over the points; the normal equations' loop runs ≈ 25 % faster than on (n, 3))
+    o = np.empty((2, n))
+    X = np.empty((3, n))
     ws = _k_workspace(n)
     R = np.empty((3, 3))
     C = np.empty(3)
@@ -1117,8 +1119,8 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
             fin[k] = (np.isfinite(obs[k, 0]) and np.isfinite(obs[k, 1]) and np.isfinite(P[b, k, 0])
                       and np.isfinite(P[b, k, 1]) and np.isfinite(P[b, k, 2]))
             if fin[k] and mask[b, k]:
-                o[m, 0], o[m, 1] = obs[k, 0], obs[k, 1]
-                X[m, 0], X[m, 1], X[m, 2] = P[b, k, 0], P[b, k, 1], P[b, k, 2]
+                o[0, m], o[1, m] = obs[k, 0], obs[k, 1]
+                X[0, m], X[1, m], X[2, m] = P[b, k, 0], P[b, k, 1], P[b, k, 2]
                 g0 += P[b, k, 0]
                 g1 += P[b, k, 1]
                 g2 += P[b, k, 2]
@@ -1134,9 +1136,9 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
             continue  # no redundancy: the numpy path (its P3P roots decide)
         g0, g1, g2 = g0 / m, g1 / m, g2 / m
         for k in range(m):
-            X[k, 0] -= g0
-            X[k, 1] -= g1
-            X[k, 2] -= g2
+            X[0, k] -= g0
+            X[1, k] -= g1
+            X[2, k] -= g2
         # only clearly sound geometry here (the numpy path decides the borderline); more than
         # check_up_to points: the fast path first, the exact path for what it does not accept
         if not _k_clear_geometry(o, X, m):
@@ -1230,21 +1232,21 @@ def _k_clear_geometry(o, X, m):
     dg_max = di_max = 0.0
     for i in range(m):
         for j in range(i + 1, m):
-            dg = (X[i, 0] - X[j, 0]) ** 2 + (X[i, 1] - X[j, 1]) ** 2 + (X[i, 2] - X[j, 2]) ** 2
-            di = (o[i, 0] - o[j, 0]) ** 2 + (o[i, 1] - o[j, 1]) ** 2
+            dg = (X[0, i] - X[0, j]) ** 2 + (X[1, i] - X[1, j]) ** 2 + (X[2, i] - X[2, j]) ** 2
+            di = (o[0, i] - o[0, j]) ** 2 + (o[1, i] - o[1, j]) ** 2
             dg_min, dg_max = min(dg_min, dg), max(dg_max, dg)
             di_min, di_max = min(di_min, di), max(di_max, di)
     if not (dg_min > 1e-16 * dg_max and di_min > 1e-16 * di_max):
         return False
     cx = cy = 0.0
     for k in range(m):
-        cx += o[k, 0]
-        cy += o[k, 1]
+        cx += o[0, k]
+        cy += o[1, k]
     cx /= m
     cy /= m
     a = bb = c = 0.0
     for k in range(m):
-        ex, ey = o[k, 0] - cx, o[k, 1] - cy
+        ex, ey = o[0, k] - cx, o[1, k] - cy
         a += ex * ex
         bb += ex * ey
         c += ey * ey
@@ -1252,12 +1254,12 @@ def _k_clear_geometry(o, X, m):
         return False
     s00 = s01 = s02 = s11 = s12 = s22 = 0.0
     for k in range(m):  # X is centred
-        s00 += X[k, 0] * X[k, 0]
-        s01 += X[k, 0] * X[k, 1]
-        s02 += X[k, 0] * X[k, 2]
-        s11 += X[k, 1] * X[k, 1]
-        s12 += X[k, 1] * X[k, 2]
-        s22 += X[k, 2] * X[k, 2]
+        s00 += X[0, k] * X[0, k]
+        s01 += X[0, k] * X[1, k]
+        s02 += X[0, k] * X[2, k]
+        s11 += X[1, k] * X[1, k]
+        s12 += X[1, k] * X[2, k]
+        s22 += X[2, k] * X[2, k]
     c2 = (s00 * s11 - s01 * s01) + (s00 * s22 - s02 * s02) + (s11 * s22 - s12 * s12)
     return c2 > 3e-11 * (s00 + s11 + s22) ** 2
 
@@ -1269,8 +1271,8 @@ def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
     nz, ssum = 0, 0.0
     for i in range(m):
         for j in range(i + 1, m):
-            dg = np.sqrt((X[i, 0] - X[j, 0]) ** 2 + (X[i, 1] - X[j, 1]) ** 2 + (X[i, 2] - X[j, 2]) ** 2)
-            di = np.sqrt((o[i, 0] - o[j, 0]) ** 2 + (o[i, 1] - o[j, 1]) ** 2)
+            dg = np.sqrt((X[0, i] - X[0, j]) ** 2 + (X[1, i] - X[1, j]) ** 2 + (X[2, i] - X[2, j]) ** 2)
+            di = np.sqrt((o[0, i] - o[0, j]) ** 2 + (o[1, i] - o[1, j]) ** 2)
             D2[i, j] = D2[j, i] = dg * dg
             if di > 0:
                 nz += 1
@@ -1281,11 +1283,11 @@ def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
     for k in range(m):
         for p in range(3):
             for q in range(3):
-                Sc[p, q] += X[k, p] * X[k, q]  # X is centred
+                Sc[p, q] += X[p, k] * X[q, k]  # X is centred
     _k_eig(Sc, ws.lam, ws.V, 3)
     for k in range(m):
-        nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
-        u[k, 0], u[k, 1], u[k, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
+        nv = np.sqrt(o[0, k] ** 2 + o[1, k] ** 2 + fb * fb)
+        u[k, 0], u[k, 1], u[k, 2] = o[0, k] / nv, o[1, k] / nv, -fb / nv
     for i in range(m):
         for j in range(m):
             cosm[i, j] = u[i, 0] * u[j, 0] + u[i, 1] * u[j, 1] + u[i, 2] * u[j, 2]
@@ -1298,25 +1300,25 @@ def _k_seed_triple(o, m):
     centroid, the point farthest from it, and the one spanning the largest triangle with them."""
     cx = cy = 0.0
     for k in range(m):
-        cx += o[k, 0]
-        cy += o[k, 1]
+        cx += o[0, k]
+        cy += o[1, k]
     cx /= m
     cy /= m
     i = j = t = 0
     best = -1.0
     for k in range(m):
-        d = (o[k, 0] - cx) ** 2 + (o[k, 1] - cy) ** 2
+        d = (o[0, k] - cx) ** 2 + (o[1, k] - cy) ** 2
         if d > best:
             best, i = d, k
     best = -1.0
     for k in range(m):
-        d = (o[k, 0] - o[i, 0]) ** 2 + (o[k, 1] - o[i, 1]) ** 2
+        d = (o[0, k] - o[0, i]) ** 2 + (o[1, k] - o[1, i]) ** 2
         if d > best:
             best, j = d, k
     best = -1.0
-    ex, ey = o[j, 0] - o[i, 0], o[j, 1] - o[i, 1]
+    ex, ey = o[0, j] - o[0, i], o[1, j] - o[1, i]
     for k in range(m):
-        a = abs(ex * (o[k, 1] - o[i, 1]) - ey * (o[k, 0] - o[i, 0]))
+        a = abs(ex * (o[1, k] - o[1, i]) - ey * (o[0, k] - o[0, i]))
         if a > best:
             best, t = a, k
     return i, j, t
@@ -1330,9 +1332,9 @@ def _k_p3p_seed(o, X, fb, m, y, Gt, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, Rb, Cb
     tri = _k_seed_triple(o, m)
     for i in range(3):
         k = tri[i]
-        nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
-        y[i, 0], y[i, 1], y[i, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
-        Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[k, 0], X[k, 1], X[k, 2]
+        nv = np.sqrt(o[0, k] ** 2 + o[1, k] ** 2 + fb * fb)
+        y[i, 0], y[i, 1], y[i, 2] = o[0, k] / nv, o[1, k] / nv, -fb / nv
+        Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[0, k], X[1, k], X[2, k]
     _k_p3p(y, Gt, Rp, Cp, vp, N4, lam4, V4, wk)
     best = np.inf
     for rt in range(4):
@@ -1352,14 +1354,14 @@ def _k_root_cost(o, X, fb, m, Rp, Cp, rt):
     (indexing, not views: a view of an array costs a reference count)."""
     cost = 0.0
     for k in range(m):
-        d0, d1, d2 = X[k, 0] - Cp[rt, 0], X[k, 1] - Cp[rt, 1], X[k, 2] - Cp[rt, 2]
+        d0, d1, d2 = X[0, k] - Cp[rt, 0], X[1, k] - Cp[rt, 1], X[2, k] - Cp[rt, 2]
         qz = Rp[rt, 0, 2] * d0 + Rp[rt, 1, 2] * d1 + Rp[rt, 2, 2] * d2
         if not qz < 0:
             return np.inf
         qx = Rp[rt, 0, 0] * d0 + Rp[rt, 1, 0] * d1 + Rp[rt, 2, 0] * d2
         qy = Rp[rt, 0, 1] * d0 + Rp[rt, 1, 1] * d1 + Rp[rt, 2, 1] * d2
         iz = 1.0 / qz
-        vx, vy = o[k, 0] + fb * (qx * iz), o[k, 1] + fb * (qy * iz)
+        vx, vy = o[0, k] + fb * (qx * iz), o[1, k] + fb * (qy * iz)
         cost += vx * vx + vy * vy
     return cost
 
@@ -1371,7 +1373,7 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
     False where it finds nothing.  C is scratch."""
     tol = 1e-6
     for k in range(m):
-        S[k] = scale * np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
+        S[k] = scale * np.sqrt(o[0, k] ** 2 + o[1, k] ** 2 + fb * fb)
     # --- cosine law (eq. 6-7)
     for _ in range(iters):
         for i in range(m):
@@ -1406,13 +1408,13 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
     # --- starts: the paper's, then the trilateration candidates (eq. 1-4)
     for k in range(m):
         for a in range(3):
-            Q[k, a] = X[k, 0] * V[0, 2 - a] + X[k, 1] * V[1, 2 - a] + X[k, 2] * V[2, 2 - a]
+            Q[k, a] = X[0, k] * V[0, 2 - a] + X[1, k] * V[1, 2 - a] + X[2, k] * V[2, 2 - a]
     ntri = _k_trilat(Q, S, m, lam, cands)
     mean0 = mean1 = mean2 = 0.0
     for k in range(m):
-        mean0 += X[k, 0]
-        mean1 += X[k, 1]
-        mean2 += X[k, 2]
+        mean0 += X[0, k]
+        mean1 += X[1, k]
+        mean2 += X[2, k]
     best_key = 1e308
     for c in range(ntri + 1):
         if c == 0:
@@ -1427,7 +1429,7 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
                 for q in range(3):
                     N6[p, q] = 0.0
             for k in range(m):
-                d0, d1, d2 = X[k, 0] - C[0], X[k, 1] - C[1], X[k, 2] - C[2]
+                d0, d1, d2 = X[0, k] - C[0], X[1, k] - C[1], X[2, k] - C[2]
                 rr = S[k] * S[k] - (d0 * d0 + d1 * d1 + d2 * d2)
                 dd = (d0, d1, d2)
                 for p in range(3):
@@ -1452,7 +1454,7 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
         # attitude by Procrustes (eq. 8)
         H[:, :] = 0.0
         for k in range(m):
-            d0, d1, d2 = X[k, 0] - C[0], X[k, 1] - C[1], X[k, 2] - C[2]
+            d0, d1, d2 = X[0, k] - C[0], X[1, k] - C[1], X[2, k] - C[2]
             nd = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             dd = (d0 / nd, d1 / nd, d2 / nd)
             for p in range(3):
@@ -1465,10 +1467,10 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
         mis = 0.0
         behind = False
         for k in range(m):
-            d0, d1, d2 = X[k, 0] - C[0], X[k, 1] - C[1], X[k, 2] - C[2]
+            d0, d1, d2 = X[0, k] - C[0], X[1, k] - C[1], X[2, k] - C[2]
             nd = np.sqrt(d0 * d0 + d1 * d1 + d2 * d2)
             for p in range(3):
-                e = (X[k, p] - C[p]) / nd - (Rc[p, 0] * u[k, 0] + Rc[p, 1] * u[k, 1] + Rc[p, 2] * u[k, 2])
+                e = (X[p, k] - C[p]) / nd - (Rc[p, 0] * u[k, 0] + Rc[p, 1] * u[k, 1] + Rc[p, 2] * u[k, 2])
                 mis += e * e
             if Rc[0, 2] * d0 + Rc[1, 2] * d1 + Rc[2, 2] * d2 >= 0:
                 behind = True
@@ -1484,7 +1486,7 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
     """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged, its)."""
     smax = 0.0
     for k in range(m):
-        smax = max(smax, (X[k, 0] - C[0]) ** 2 + (X[k, 1] - C[1]) ** 2 + (X[k, 2] - C[2]) ** 2)
+        smax = max(smax, (X[0, k] - C[0]) ** 2 + (X[1, k] - C[1]) ** 2 + (X[2, k] - C[2]) ** 2)
     sc = max(np.sqrt(smax), 1e-12)
     cost = _k_gn_normal(o, X, fb, R, C, m, N6, g6, False)
     conv = False
@@ -1536,7 +1538,7 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
 
 def _k_front(X, R, C, m):
     for k in range(m):
-        d0, d1, d2 = X[k, 0] - C[0], X[k, 1] - C[1], X[k, 2] - C[2]
+        d0, d1, d2 = X[0, k] - C[0], X[1, k] - C[1], X[2, k] - C[2]
         if not (R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2 < 0):
             return False
     return True
@@ -1612,9 +1614,9 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
     for t in range(T):
         for i in range(3):
             k = tri[t, i]
-            nv = np.sqrt(o[k, 0] ** 2 + o[k, 1] ** 2 + fb * fb)
-            y[i, 0], y[i, 1], y[i, 2] = o[k, 0] / nv, o[k, 1] / nv, -fb / nv
-            Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[k, 0], X[k, 1], X[k, 2]
+            nv = np.sqrt(o[0, k] ** 2 + o[1, k] ** 2 + fb * fb)
+            y[i, 0], y[i, 1], y[i, 2] = o[0, k] / nv, o[1, k] / nv, -fb / nv
+            Gt[i, 0], Gt[i, 1], Gt[i, 2] = X[0, k], X[1, k], X[2, k]
         _k_p3p(y, Gt, Rp, Cp, vp, N4, lam4, V4, wk)
         for rt in range(4):
             if not vp[rt]:
@@ -1640,7 +1642,7 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
         order[j] = k
     smax = 0.0
     for k in range(m):
-        smax = max(smax, (X[k, 0] - C[0]) ** 2 + (X[k, 1] - C[1]) ** 2 + (X[k, 2] - C[2]) ** 2)
+        smax = max(smax, (X[0, k] - C[0]) ** 2 + (X[1, k] - C[1]) ** 2 + (X[2, k] - C[2]) ** 2)
     scale = np.sqrt(smax)
     best_ok = conv and _k_front(X, R, C, m)
     bound = _AMBIGUOUS_COST_RATIO * cost if best_ok else np.inf
@@ -2056,71 +2058,73 @@ def _k_rodrigues(w0, w1, w2, E):
 
 def _k_gn_normal(o, X, f, R, C, m, N, g, build):
     """Cost Σ v² at (R, C); with ``build`` also N, g of _normal_equations (camera side).  The
-    sums run in scalars (registers), not in N and g, in the same order as there."""
+    sums run in scalars (registers), not in N and g."""
     r00, r01, r02, r10, r11, r12, r20, r21, r22 = (R[0, 0], R[0, 1], R[0, 2], R[1, 0], R[1, 1], R[1, 2],
                                                    R[2, 0], R[2, 1], R[2, 2])
     c0, c1, c2 = C[0], C[1], C[2]
     cost = 0.0
     if not build:
         for k in range(m):
-            d0, d1, d2 = X[k, 0] - c0, X[k, 1] - c1, X[k, 2] - c2
+            d0, d1, d2 = X[0, k] - c0, X[1, k] - c1, X[2, k] - c2
             qx = r00 * d0 + r10 * d1 + r20 * d2
             qy = r01 * d0 + r11 * d1 + r21 * d2
             qz = r02 * d0 + r12 * d1 + r22 * d2
             iz = 1.0 / qz
-            vx, vy = o[k, 0] + f * (qx * iz), o[k, 1] + f * (qy * iz)
+            vx, vy = o[0, k] + f * (qx * iz), o[1, k] + f * (qy * iz)
             cost += vx * vx + vy * vy
         return cost
-    g0 = g1 = g2 = g3 = g4 = g5 = 0.0
-    n00 = n02 = n03 = n04 = n05 = n11 = n12 = n13 = n14 = n15 = 0.0
-    n22 = n23 = n24 = n25 = n33 = n34 = n35 = n44 = n45 = n55 = 0.0
+    # N and g from per-point moments of a = −f/qz, u = qx/qz, w = qy/qz (f is one per image):
+    # the entries of _normal_equations' Jᵀ J and Jᵀ v with f factored out, N25 = 0 exactly
+    saa = saau = saaw = saar = sa = sauw = sau2 = saw2 = sau = saw = sawr = saur = 0.0
+    suw2 = sw1 = su1 = suwr = su = sw = sr = 0.0
+    ga = gb = gc = gd = ge = gf = 0.0
     for k in range(m):
-        d0, d1, d2 = X[k, 0] - c0, X[k, 1] - c1, X[k, 2] - c2
+        d0, d1, d2 = X[0, k] - c0, X[1, k] - c1, X[2, k] - c2
         qx = r00 * d0 + r10 * d1 + r20 * d2
         qy = r01 * d0 + r11 * d1 + r21 * d2
         qz = r02 * d0 + r12 * d1 + r22 * d2
         iz = 1.0 / qz
-        uu, ww = qx * iz, qy * iz
-        vx, vy = o[k, 0] + f * uu, o[k, 1] + f * ww
+        u, w = qx * iz, qy * iz
+        vx, vy = o[0, k] + f * u, o[1, k] + f * w
         cost += vx * vx + vy * vy
         a = -f * iz
-        fu, fw = f * uu, f * ww
-        # the rows of _normal_equations' J, unrolled (J[x, 1] = J[y, 0] = 0)
-        x2, x3, x4, x5 = -a * uu, -fu * ww, f + fu * uu, -fw
-        y2, y3, y4, y5 = -a * ww, -f - fw * ww, fu * ww, fu
-        g0 += a * vx
-        g1 += a * vy
-        g2 += x2 * vx + y2 * vy
-        g3 += x3 * vx + y3 * vy
-        g4 += x4 * vx + y4 * vy
-        g5 += x5 * vx + y5 * vy
-        n00 += a * a
-        n02 += a * x2
-        n03 += a * x3
-        n04 += a * x4
-        n05 += a * x5
-        n11 += a * a
-        n12 += a * y2
-        n13 += a * y3
-        n14 += a * y4
-        n15 += a * y5
-        n22 += x2 * x2 + y2 * y2
-        n23 += x2 * x3 + y2 * y3
-        n24 += x2 * x4 + y2 * y4
-        n25 += x2 * x5 + y2 * y5
-        n33 += x3 * x3 + y3 * y3
-        n34 += x3 * x4 + y3 * y4
-        n35 += x3 * x5 + y3 * y5
-        n44 += x4 * x4 + y4 * y4
-        n45 += x4 * x5 + y4 * y5
-        n55 += x5 * x5 + y5 * y5
-    g[0], g[1], g[2], g[3], g[4], g[5] = g0, g1, g2, g3, g4, g5
-    N[0, 0], N[0, 1], N[0, 2], N[0, 3], N[0, 4], N[0, 5] = n00, 0.0, n02, n03, n04, n05
-    N[1, 1], N[1, 2], N[1, 3], N[1, 4], N[1, 5] = n11, n12, n13, n14, n15
-    N[2, 2], N[2, 3], N[2, 4], N[2, 5] = n22, n23, n24, n25
-    N[3, 3], N[3, 4], N[3, 5] = n33, n34, n35
-    N[4, 4], N[4, 5] = n44, n45
-    N[5, 5] = n55
+        u2, w2, uw = u * u, w * w, u * w
+        r = u2 + w2
+        aa = a * a
+        saa += aa
+        saau += aa * u
+        saaw += aa * w
+        saar += aa * r
+        sa += a
+        sauw += a * uw
+        sau2 += a * u2
+        saw2 += a * w2
+        sau += a * u
+        saw += a * w
+        ar1 = a * (1.0 + r)
+        sawr += ar1 * w
+        saur += ar1 * u
+        suw2 += uw * uw
+        sw1 += (1.0 + w2) * (1.0 + w2)
+        su1 += (1.0 + u2) * (1.0 + u2)
+        suwr += uw * (2.0 + r)
+        su += u
+        sw += w
+        sr += r
+        ga += a * vx
+        gb += a * vy
+        gc += a * (u * vx + w * vy)
+        gd += uw * vx + (1.0 + w2) * vy
+        ge += (1.0 + u2) * vx + uw * vy
+        gf += u * vy - w * vx
+    ff = f * f
+    g[0], g[1], g[2], g[3], g[4], g[5] = ga, gb, -gc, -f * gd, f * ge, f * gf
+    N[0, 0], N[0, 1], N[0, 2], N[0, 3], N[0, 4], N[0, 5] = saa, 0.0, -saau, -f * sauw, f * (sa + sau2), -f * saw
+    N[1, 1], N[1, 2], N[1, 3], N[1, 4], N[1, 5] = saa, -saaw, -f * (sa + saw2), f * sauw, f * sau
+    N[2, 2], N[2, 3], N[2, 4], N[2, 5] = saar, f * sawr, -f * saur, 0.0
+    N[3, 3], N[3, 4], N[3, 5] = ff * (suw2 + sw1), -ff * suwr, -ff * su
+    N[4, 4], N[4, 5] = ff * (su1 + suw2), -ff * sw
+    N[5, 5] = ff * sr
     for p in range(6):
         for q in range(p):
             N[p, q] = N[q, p]
