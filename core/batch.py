@@ -2119,7 +2119,8 @@ def _k_gn_normal(o, X, f, R, C, m, N, g, build):
         gf += u * vy - w * vx
     ff = f * f
     g[0], g[1], g[2], g[3], g[4], g[5] = ga, gb, -gc, -f * gd, f * ge, f * gf
-    N[0, 0], N[0, 1], N[0, 2], N[0, 3], N[0, 4], N[0, 5] = saa, 0.0, -saau, -f * sauw, f * (sa + sau2), -f * saw
+    N[0, 0], N[0, 1], N[0, 2] = saa, 0.0, -saau
+    N[0, 3], N[0, 4], N[0, 5] = -f * sauw, f * (sa + sau2), -f * saw
     N[1, 1], N[1, 2], N[1, 3], N[1, 4], N[1, 5] = saa, -saaw, -f * (sa + saw2), f * sauw, f * sau
     N[2, 2], N[2, 3], N[2, 4], N[2, 5] = saar, f * sawr, -f * saur, 0.0
     N[3, 3], N[3, 4], N[3, 5] = ff * (suw2 + sw1), -ff * suwr, -ff * su
