@@ -2041,13 +2041,16 @@ def _k_trilat(Q, S, m, lam, cands):
 
 
 def _k_rodrigues(w0, w1, w2, E):
-    ang = np.sqrt(w0 * w0 + w1 * w1 + w2 * w2)
-    if ang > 1e-12:
-        a = np.sin(ang) / ang
-        bb = (1.0 - np.cos(ang)) / (ang * ang)
+    """E = exp([w]×) (Rodrigues).  Below 0.01 rad sin θ/θ and (1 − cos θ)/θ² by their series to
+    θ⁶ (the next terms are below 1e-21): no sin or cos, and no cancellation in 1 − cos θ."""
+    t2 = w0 * w0 + w1 * w1 + w2 * w2
+    if t2 < 1e-4:
+        a = 1.0 - t2 / 6.0 * (1.0 - t2 / 20.0 * (1.0 - t2 / 42.0))
+        bb = 0.5 - t2 / 24.0 * (1.0 - t2 / 30.0 * (1.0 - t2 / 56.0))
     else:
-        a = 1.0 - ang * ang / 6.0
-        bb = 0.5 - ang * ang / 24.0
+        ang = np.sqrt(t2)
+        a = np.sin(ang) / ang
+        bb = (1.0 - np.cos(ang)) / t2
     K = ((0.0, -w2, w1), (w2, 0.0, -w0), (-w1, w0, 0.0))
     for p in range(3):
         for q in range(3):
