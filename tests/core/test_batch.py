@@ -124,16 +124,18 @@ def test_batch_equals_single_every_geometry(n, engine):
         _assert_same(res, b, single, np.linalg.norm(single.position - gr[b].mean(0)))
 
 
-def test_failing_image_does_not_spoil_others():
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_failing_image_does_not_spoil_others(engine):
+    engine = _engine(engine)
     xy, gr = _scenes(21, 9, 8)
     bx, bg = _behind_camera_image()
     cam = Camera(focal_length=100.0)
-    alone = solve_batch(xy, gr, cam)
+    alone = solve_batch(xy, gr, cam, engine=engine)
     bad_xy = xy.copy()
     bad_gr = gr.copy()
     bad_xy[4], bad_gr[4] = bx, bg  # behind the camera
     bad_xy[6, :, :] = np.nan  # no usable point at all
-    mixed = solve_batch(bad_xy, bad_gr, cam)
+    mixed = solve_batch(bad_xy, bad_gr, cam, engine=engine)
     single, code = _single(bx, bg, np.ones(8, bool), cam)
     assert code == "behind_camera" == mixed.status[4]
     assert mixed.status[6] == "too_few_points" and mixed.n_used[6] == 0
@@ -144,12 +146,14 @@ def test_failing_image_does_not_spoil_others():
     assert np.abs(cov_a - cov_b).max() <= 1e-10 * np.abs(cov_b).max()
 
 
-def test_chunking_and_threads_do_not_change_results():
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_chunking_and_threads_do_not_change_results(engine):
+    engine = _engine(engine)
     xy, gr, mask, _ = _mixed_batch()
     cam = Camera(focal_length=100.0)
-    one = solve_batch(xy, gr, cam, mask=mask, chunk_size=10_000, threads=1)
+    one = solve_batch(xy, gr, cam, mask=mask, chunk_size=10_000, threads=1, engine=engine)
     seen = []
-    many = solve_batch(xy, gr, cam, mask=mask, chunk_size=5, threads=2, progress=seen.append)
+    many = solve_batch(xy, gr, cam, mask=mask, chunk_size=5, threads=2, progress=seen.append, engine=engine)
     assert sum(seen) == len(xy) and len(seen) == -(-len(xy) // 5)
     assert np.array_equal(one.status, many.status)
     ok = one.ok
@@ -159,17 +163,20 @@ def test_chunking_and_threads_do_not_change_results():
         assert np.all(np.abs(a - b).reshape(len(a), -1).max(1) <= 1e-10 * size), name
 
 
-def test_cameras_per_image_and_pixels():
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_cameras_per_image_and_pixels(engine):
     rng = np.random.default_rng(8)
-    cams = [Camera(focal_length=f, pixel_size=(0.005, 0.005), width=16000, height=16000)
-            for f in (100.0, 80.0, 120.0)]
+    dist = Distortion(k1=2e-6, k2=-1e-10, k3=1e-14, p1=1e-7, p2=-2e-7)
+    cams = [Camera(focal_length=f, principal_point=pp, pixel_size=(0.005, 0.0051), width=16000, height=15000,
+                   distortion=d) for f, pp, d in ((100.0, (0.0, 0.0), Distortion()), (80.0, (0.01, -0.02), dist),
+                                                  (120.0, (-0.03, 0.01), dist))]
     xy, gr = [], []
     for k, cam in enumerate(cams * 2):
         _, _, _, g, noisy = make_scene(rng, KINDS[k % 3], 7, f=cam.focal_length, noise=0.005)
         xy.append(cam.photo_to_pixel(noisy))
         gr.append(g)
     xy, gr = np.array(xy), np.array(gr)
-    res = solve_batch(xy, gr, cams * 2, unit="px")
+    res = solve_batch(xy, gr, cams * 2, unit="px", engine=_engine(engine))
     for b, cam in enumerate(cams * 2):
         single, code = _single(xy[b], gr[b], np.ones(7, bool), cam, unit="px")
         assert code is None
@@ -305,6 +312,7 @@ def test_many_images_of_eight_points_equal_single(engine):
     xy, gr = _scenes(77, 150, 8, noise=0.005)
     cam = Camera(focal_length=100.0)
     res = solve_batch(xy, gr, cam, engine=_engine(engine), threads=2, chunk_size=64)
+    assert res.ok.all()
     for b in range(len(xy)):
         single, code = _single(xy[b], gr[b], np.ones(8, bool), cam)
         if single is None:
@@ -353,3 +361,93 @@ def test_compiled_kernel_decides_checked_images(n, noise, monkeypatch):
         single, code = _single(xy[b], gr[b], np.ones(n, bool), cam)
         assert code is None, code
         _assert_same(res, b, single, np.linalg.norm(single.position - gr[b].mean(0)))
+
+
+@pytest.mark.parametrize("kind", KINDS)
+def test_compiled_fast_path_takes_every_image_of_eight_points(kind, monkeypatch):
+    """The P3P seed lands every clean 8-point image of each geometry in solve()'s basin within
+    the fast path's iterations (the two-iteration pyramid seed lost 1.5–6.5 % of them): no image
+    is left to the numpy path, and the iterations stay few."""
+    pytest.importorskip("numba")
+    from resect.core import batch
+
+    rng = np.random.default_rng(900 + KINDS.index(kind))
+    xy, gr = [], []
+    for _ in range(60):
+        _, _, _, g, noisy = make_scene(rng, kind, 8, noise=0.005)
+        xy.append(noisy)
+        gr.append(g)
+    xy, gr = np.array(xy), np.array(gr)
+    left = _numpy_rows(monkeypatch)
+    cam = Camera(focal_length=100.0)
+    res = solve_batch(xy, gr, cam, engine="numba")
+    assert left == [] and res.ok.all()
+    assert np.all(res.iterations <= batch._FAST_MAX_ITER) and np.median(res.iterations) <= 5
+    for b in range(0, len(xy), 6):
+        single, _ = _single(xy[b], gr[b], np.ones(8, bool), cam)
+        _assert_same(res, b, single, np.linalg.norm(single.position - gr[b].mean(0)))
+
+
+def _kernel_helpers():
+    pytest.importorskip("numba")
+    from resect.core import batch
+
+    batch._engine_kernel("numba")
+    return batch
+
+
+def test_compiled_p3p_equals_minimal():
+    """The kernel's scalar Lambda Twist (closed-form eigen-problems, Shepperd rotation) gives
+    the poses of minimal.p3p_batch: the same valid roots, each within rounding."""
+    from resect.core.minimal import p3p_batch
+
+    batch = _kernel_helpers()
+    rng = np.random.default_rng(12)
+    vs, gs = [], []
+    for k in range(90):
+        _, _, _, g, noisy = make_scene(rng, KINDS[k % 3], 3 + k % 4, noise=0.005 * (k % 2))
+        pick = rng.choice(len(g), 3, replace=False)
+        vs.append(np.hstack([noisy[pick], np.full((3, 1), -100.0)]))
+        gs.append(g[pick])
+    v, G = np.array(vs), np.array(gs)
+    R, C, valid = p3p_batch(v, G)
+    wk = np.empty((11, 3, 3))
+    for b in range(len(v)):
+        y = v[b] / np.linalg.norm(v[b], axis=1, keepdims=True)
+        Rk, Ck, vk = np.empty((4, 3, 3)), np.empty((4, 3)), np.empty(4, dtype=bool)
+        batch._k_p3p(y, G[b], Rk, Ck, vk, np.empty((4, 4)), np.empty(4), np.empty((4, 4)), wk)
+        ours = [(Rk[k], Ck[k]) for k in range(4) if vk[k]]
+        theirs = [(R[b, k], C[b, k]) for k in range(4) if valid[b, k]]
+        assert len(ours) == len(theirs), b
+        size = np.abs(G[b]).max() + np.linalg.norm(C[b][valid[b]], axis=1).max(initial=1.0)
+        for Rt, Ct in theirs:
+            assert min(max(np.abs(Ro - Rt).max(), np.abs(Co - Ct).max() / size) for Ro, Co in ours) < 1e-8
+        for Ro, _ in ours:
+            assert np.abs(Ro.T @ Ro - np.eye(3)).max() < 1e-14 and np.linalg.det(Ro) > 0
+
+
+def test_compiled_normal_equations_and_rotation_step():
+    """The kernel's moment form of the normal equations equals _normal_equations' J products,
+    and its Rodrigues series equals rotation.small_rotation on both sides of 0.01 rad."""
+    from resect.core.rotation import small_rotation
+
+    batch = _kernel_helpers()
+    xy, gr = _scenes(5, 9, 8)
+    rng = np.random.default_rng(4)
+    for b in range(len(xy)):
+        G = gr[b] - gr[b].mean(0)
+        single, _ = _single(xy[b], gr[b], np.ones(8, bool), Camera(focal_length=100.0))
+        R = small_rotation(rng.normal(0, 0.01, 3)) @ single.rotation
+        C = single.position - gr[b].mean(0) + rng.normal(0, 1.0, 3)
+        sc = batch._Scene(xy[b][None], G[None], np.array([100.0]))
+        N_ref, g_ref, cost_ref, _ = batch._normal_equations(sc, R[..., None], C[:, None])
+        N, g = np.empty((6, 6)), np.empty(6)
+        cost = batch._k_gn_normal(np.ascontiguousarray(xy[b].T), np.ascontiguousarray(G.T), 100.0, R, C, 8, N, g,
+                                  True)
+        assert np.abs(N - N_ref[..., 0]).max() <= 1e-12 * np.abs(N_ref).max()
+        assert np.abs(g - g_ref[:, 0]).max() <= 1e-12 * np.abs(g_ref).max()
+        assert abs(cost - cost_ref[0]) <= 1e-12 * cost_ref[0]
+    for angle in (0.0, 1e-13, 1e-7, 3e-3, 0.0099, 0.0101, 0.3, 2.0):
+        w = angle * np.array([0.36, -0.48, 0.8])
+        E = batch._k_rodrigues(w[0], w[1], w[2], np.empty((3, 3)))
+        assert np.abs(E - small_rotation(w)).max() <= 2e-16
