@@ -167,9 +167,9 @@ def test_chunking_and_threads_do_not_change_results(engine):
 def test_cameras_per_image_and_pixels(engine):
     rng = np.random.default_rng(8)
     dist = Distortion(k1=2e-6, k2=-1e-10, k3=1e-14, p1=1e-7, p2=-2e-7)
+    kinds = ((100.0, (0.0, 0.0), Distortion()), (80.0, (0.01, -0.02), dist), (120.0, (-0.03, 0.01), dist))
     cams = [Camera(focal_length=f, principal_point=pp, pixel_size=(0.005, 0.0051), width=16000, height=15000,
-                   distortion=d) for f, pp, d in ((100.0, (0.0, 0.0), Distortion()), (80.0, (0.01, -0.02), dist),
-                                                  (120.0, (-0.03, 0.01), dist))]
+                   distortion=d) for f, pp, d in kinds]
     xy, gr = [], []
     for k, cam in enumerate(cams * 2):
         _, _, _, g, noisy = make_scene(rng, KINDS[k % 3], 7, f=cam.focal_length, noise=0.005)
@@ -442,8 +442,8 @@ def test_compiled_normal_equations_and_rotation_step():
         sc = batch._Scene(xy[b][None], G[None], np.array([100.0]))
         N_ref, g_ref, cost_ref, _ = batch._normal_equations(sc, R[..., None], C[:, None])
         N, g = np.empty((6, 6)), np.empty(6)
-        cost = batch._k_gn_normal(np.ascontiguousarray(xy[b].T), np.ascontiguousarray(G.T), 100.0, R, C, 8, N, g,
-                                  True)
+        o, X = np.ascontiguousarray(xy[b].T), np.ascontiguousarray(G.T)
+        cost = batch._k_gn_normal(o, X, 100.0, R, C, 8, N, g, True)
         assert np.abs(N - N_ref[..., 0]).max() <= 1e-12 * np.abs(N_ref).max()
         assert np.abs(g - g_ref[:, 0]).max() <= 1e-12 * np.abs(g_ref).max()
         assert abs(cost - cost_ref[0]) <= 1e-12 * cost_ref[0]
