@@ -1224,26 +1224,30 @@ def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov)
 
 def _k_clear_geometry(o, X, m):
     """True where the geometry is clearly sound — a sufficient test, stricter than
-    :func:`_check_geometry`'s (1e-8 instead of 1e-9 on distances, 1e-11 instead of 1e-12 on
-    scatter eigenvalue ratios), without eigen-solves: for symmetric S ≥ 0 with eigenvalues
-    λ0 ≤ λ1 ≤ λ2, λ1/λ2 ≥ c2/(3 tr²) (c2 the sum of the principal 2×2 minors), and for 2×2
-    λ_small/λ_big ≥ det/tr²."""
-    dg_min = di_min = np.inf
-    dg_max = di_max = 0.0
-    for i in range(m):
-        for j in range(i + 1, m):
-            dg = (X[0, i] - X[0, j]) ** 2 + (X[1, i] - X[1, j]) ** 2 + (X[2, i] - X[2, j]) ** 2
-            di = (o[0, i] - o[0, j]) ** 2 + (o[1, i] - o[1, j]) ** 2
-            dg_min, dg_max = min(dg_min, dg), max(dg_max, dg)
-            di_min, di_max = min(di_min, di), max(di_max, di)
-    if not (dg_min > 1e-16 * dg_max and di_min > 1e-16 * di_max):
-        return False
+    :func:`_check_geometry`'s, without eigen-solves: no two points closer than 1e-8 of twice
+    the largest distance from the centroid (image and ground; ≥ the extent, 1e-9 of it there),
+    and scatter eigenvalue ratios above 1e-11 (1e-12 there) by the invariants: for symmetric
+    S ≥ 0 with eigenvalues λ0 ≤ λ1 ≤ λ2, λ1/λ2 ≥ c2/(3 tr²) (c2 the sum of the principal 2×2
+    minors), for 2×2 λ_small/λ_big ≥ det/tr²."""
     cx = cy = 0.0
     for k in range(m):
         cx += o[0, k]
         cy += o[1, k]
     cx /= m
     cy /= m
+    ri = rg = 0.0  # X is centred
+    for k in range(m):
+        ri = max(ri, (o[0, k] - cx) ** 2 + (o[1, k] - cy) ** 2)
+        rg = max(rg, X[0, k] ** 2 + X[1, k] ** 2 + X[2, k] ** 2)
+    ti, tg = 4e-16 * ri, 4e-16 * rg
+    close = 0  # pairs too close (image or ground)
+    for i in range(m):
+        for j in range(i + 1, m):
+            dg = (X[0, i] - X[0, j]) ** 2 + (X[1, i] - X[1, j]) ** 2 + (X[2, i] - X[2, j]) ** 2
+            di = (o[0, i] - o[0, j]) ** 2 + (o[1, i] - o[1, j]) ** 2
+            close += (dg <= tg) + (di <= ti)
+    if close or not (ri > 0 and rg > 0):
+        return False
     a = bb = c = 0.0
     for k in range(m):
         ex, ey = o[0, k] - cx, o[1, k] - cy
