@@ -1191,10 +1191,11 @@ def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4
     of 31 arrays costs ≈ 0.6 µs a call.)"""
     if not _k_p3p_seed(o, X, fb, m, y3, G3, Rp, Cp, vp, N4, lam4, V4, wk, N6, g6, R, C):
         return False, 0.0, 0
-    cost, conv, its = _k_gn(o, X, fb, R, C, m, min(max_iter, _FAST_MAX_ITER), N6, g6, L6, st, E, Rt, Ct)
+    cost, conv, its, fresh = _k_gn(o, X, fb, R, C, m, min(max_iter, _FAST_MAX_ITER), N6, g6, L6, st, E, Rt,
+                                   Ct)
     s0 = np.sqrt(cost / (2 * m - 6))
     if conv and s0 <= prec_ratio * fb and _k_front(X, R, C, m) and _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6,
-                                                                          Q6, cov):
+                                                                          Q6, cov, fresh):
         return True, s0, its
     return False, 0.0, 0
 
@@ -1207,7 +1208,7 @@ def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov)
     r = 2 * m - 6
     if not _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
         return False, 0.0, 0
-    cost, conv, its = _k_gn(o, X, fb, R, C, m, max_iter, ws.N6, ws.g6, ws.L6, ws.st, ws.E, ws.Rt, ws.Ct)
+    cost, conv, its, _ = _k_gn(o, X, fb, R, C, m, max_iter, ws.N6, ws.g6, ws.L6, ws.st, ws.E, ws.Rt, ws.Ct)
     s0 = np.sqrt(cost / r)
     suspicious = not conv or not np.isfinite(cost) or s0 > prec_ratio * fb
     if suspicious or m <= check_up_to:
@@ -1217,7 +1218,7 @@ def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov)
     # the single solve's checks: converged, every point in front, a consistent fit
     if not (conv and _k_front(X, R, C, m) and s0 <= _NO_SOLUTION_RATIO * fb):
         return False, 0.0, 0
-    if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.Q6, cov):
+    if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.Q6, cov, False):
         return False, 0.0, 0
     return True, s0, its
 
@@ -1487,7 +1488,10 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
 
 
 def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
-    """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged, its)."""
+    """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged,
+    iterations, fresh).  The same convergence test; a full step below it is not taken (it
+    moves the pose by less than 1e-11, the test's own tolerance), so that N6 and its factor
+    L6 are those at the returned pose (``fresh``) and the covariance needs no new ones."""
     smax = 0.0
     for k in range(m):
         smax = max(smax, (X[0, k] - C[0]) ** 2 + (X[1, k] - C[1]) ** 2 + (X[2, k] - C[2]) ** 2)
@@ -1512,6 +1516,8 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
         dcm = max(abs(dC0), abs(dC1), abs(dC2))
         if not (np.isfinite(dcm) and np.isfinite(th)):
             break
+        if th < 1e-11 and dcm < 1e-11 * sc:
+            return cost, True, its, True
         t = 1.0
         acc = False
         newcost = 0.0
@@ -1527,8 +1533,7 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
                 break
             t *= 0.5
         if not acc:
-            conv = (th < 1e-11) and (dcm < 1e-11 * sc)
-            break
+            break  # (a negligible full step returned above, converged)
         for p in range(3):  # loops, not slices: a slice is a view with a reference count
             C[p] = Ct[p]
             for q in range(3):
@@ -1537,7 +1542,7 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
         if (th * t < 1e-11) and (dcm * t < 1e-11 * sc):
             conv = True
             break
-    return cost, conv, its
+    return cost, conv, its, False
 
 
 def _k_front(X, R, C, m):
@@ -1548,13 +1553,14 @@ def _k_front(X, R, C, m):
     return True
 
 
-def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, W, cov):
+def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, W, cov, fresh):
     """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into cov (6, 6), N⁻¹ = L⁻ᵀ L⁻¹ from the Cholesky
     factor's inverse W (6, 6, scratch); plain loops, no BLAS (numba's linear algebra would need
-    scipy).  False where N is singular."""
-    _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
-    if not _k_chol(N6, L6, 6):
-        return False
+    scipy).  ``fresh``: L6 is N's factor at (R, C) already.  False where N is singular."""
+    if not fresh:
+        _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
+        if not _k_chol(N6, L6, 6):
+            return False
     for j in range(6):  # W = L⁻¹, lower triangular, column by column
         W[j, j] = L6[j, j]
         for i in range(j + 1, 6):
@@ -1689,7 +1695,7 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
             continue
         Ra[:, :] = RK[k]
         Ca[:] = CK[k]
-        ca, cva, ita = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
+        ca, cva, ita, _ = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
         if not (cva and _k_front(X, Ra, Ca, m)):
             continue
         dup = False
@@ -1718,7 +1724,7 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
             continue
         Ra[:, :] = RK[k]
         Ca[:] = CK[k]
-        ca, cva, ita = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
+        ca, cva, ita, _ = _k_gn(o, X, fb, Ra, Ca, m, max_iter, N6, g6, L6, st, E, Rt, Ct)
         if cva and ca < cost:
             R[:, :] = Ra
             C[:] = Ca
