@@ -1742,11 +1742,12 @@ def _k_det3(M):
 def _k_inv3(M, out):
     """out = M⁻¹ by the adjugate; returns det M."""
     d = _k_det3(M)
+    inv = 1.0 / d
     for r in range(3):
         r1, r2 = (r + 1) % 3, (r + 2) % 3
         for c in range(3):
             c1, c2 = (c + 1) % 3, (c + 2) % 3
-            out[c, r] = (M[r1, c1] * M[r2, c2] - M[r1, c2] * M[r2, c1]) / d
+            out[c, r] = (M[r1, c1] * M[r2, c2] - M[r1, c2] * M[r2, c1]) * inv
     return d
 
 
@@ -2222,16 +2223,17 @@ def _k_line_pair_eig(D, V):
 
 def _k_quat_to_matrix(q0, qx, qy, qz, R):
     """R of the (not necessarily unit) quaternion q, as :func:`_k_rotation` builds it."""
-    nq = q0 * q0 + qx * qx + qy * qy + qz * qz
-    R[0, 0] = (q0 * q0 + qx * qx - qy * qy - qz * qz) / nq
-    R[0, 1] = 2 * (qx * qy - q0 * qz) / nq
-    R[0, 2] = 2 * (qx * qz + q0 * qy) / nq
-    R[1, 0] = 2 * (qy * qx + q0 * qz) / nq
-    R[1, 1] = (q0 * q0 - qx * qx + qy * qy - qz * qz) / nq
-    R[1, 2] = 2 * (qy * qz - q0 * qx) / nq
-    R[2, 0] = 2 * (qz * qx - q0 * qy) / nq
-    R[2, 1] = 2 * (qz * qy + q0 * qx) / nq
-    R[2, 2] = (q0 * q0 - qx * qx - qy * qy + qz * qz) / nq
+    s = 1.0 / (q0 * q0 + qx * qx + qy * qy + qz * qz)
+    t = 2.0 * s
+    R[0, 0] = (q0 * q0 + qx * qx - qy * qy - qz * qz) * s
+    R[0, 1] = (qx * qy - q0 * qz) * t
+    R[0, 2] = (qx * qz + q0 * qy) * t
+    R[1, 0] = (qy * qx + q0 * qz) * t
+    R[1, 1] = (q0 * q0 - qx * qx + qy * qy - qz * qz) * s
+    R[1, 2] = (qy * qz - q0 * qx) * t
+    R[2, 0] = (qz * qx - q0 * qy) * t
+    R[2, 1] = (qz * qy + q0 * qx) * t
+    R[2, 2] = (q0 * q0 - qx * qx - qy * qy + qz * qz) * s
 
 
 def _k_near_rotation(H, R):
@@ -2246,18 +2248,19 @@ def _k_near_rotation(H, R):
         return False
     t = H[0, 0] + H[1, 1] + H[2, 2]
     # the largest of 4 q0², 4 qx², 4 qy², 4 qz² (minus 1) keeps the divisions well away from 0
+    # (the quaternion's scale does not matter: the largest component is set to its square)
     if t >= max(H[0, 0], H[1, 1], H[2, 2]):
-        q0 = np.sqrt(1.0 + t)
-        _k_quat_to_matrix(q0, (H[2, 1] - H[1, 2]) / q0, (H[0, 2] - H[2, 0]) / q0, (H[1, 0] - H[0, 1]) / q0, R)
+        q = 1.0 + t
+        _k_quat_to_matrix(q, H[2, 1] - H[1, 2], H[0, 2] - H[2, 0], H[1, 0] - H[0, 1], R)
     elif H[0, 0] >= H[1, 1] and H[0, 0] >= H[2, 2]:
-        qx = np.sqrt(1.0 + H[0, 0] - H[1, 1] - H[2, 2])
-        _k_quat_to_matrix((H[2, 1] - H[1, 2]) / qx, qx, (H[0, 1] + H[1, 0]) / qx, (H[0, 2] + H[2, 0]) / qx, R)
+        q = 1.0 + H[0, 0] - H[1, 1] - H[2, 2]
+        _k_quat_to_matrix(H[2, 1] - H[1, 2], q, H[0, 1] + H[1, 0], H[0, 2] + H[2, 0], R)
     elif H[1, 1] >= H[2, 2]:
-        qy = np.sqrt(1.0 - H[0, 0] + H[1, 1] - H[2, 2])
-        _k_quat_to_matrix((H[0, 2] - H[2, 0]) / qy, (H[0, 1] + H[1, 0]) / qy, qy, (H[1, 2] + H[2, 1]) / qy, R)
+        q = 1.0 - H[0, 0] + H[1, 1] - H[2, 2]
+        _k_quat_to_matrix(H[0, 2] - H[2, 0], H[0, 1] + H[1, 0], q, H[1, 2] + H[2, 1], R)
     else:
-        qz = np.sqrt(1.0 - H[0, 0] - H[1, 1] + H[2, 2])
-        _k_quat_to_matrix((H[1, 0] - H[0, 1]) / qz, (H[0, 2] + H[2, 0]) / qz, (H[1, 2] + H[2, 1]) / qz, qz, R)
+        q = 1.0 - H[0, 0] - H[1, 1] + H[2, 2]
+        _k_quat_to_matrix(H[1, 0] - H[0, 1], H[0, 2] + H[2, 0], H[1, 2] + H[2, 1], q, R)
     return True
 
 
