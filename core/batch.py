@@ -1489,9 +1489,9 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
 
 def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
     """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged,
-    iterations, fresh).  The same convergence test; a full step below it is not taken (it
-    moves the pose by less than 1e-11, the test's own tolerance), so that N6 and its factor
-    L6 are those at the returned pose (``fresh``) and the covariance needs no new ones."""
+    iterations, fresh).  The same steps and convergence test; ``fresh``: N6 and its factor L6
+    were built within the last step (< 1e-11 relative) of the returned pose, and serve for
+    the covariance (which then differs from one built at the pose by ~1e-11 relative)."""
     smax = 0.0
     for k in range(m):
         smax = max(smax, (X[0, k] - C[0]) ** 2 + (X[1, k] - C[1]) ** 2 + (X[2, k] - C[2]) ** 2)
@@ -1517,6 +1517,17 @@ def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
         if not (np.isfinite(dcm) and np.isfinite(th)):
             break
         if th < 1e-11 and dcm < 1e-11 * sc:
+            # converged: the step is taken without its line search (at this size the cost changes
+            # in the 20th digit), and N6/L6, built one step (< 1e-11) before, stand for the
+            # covariance's — one cost and one normal-equation build fewer per image
+            _k_rodrigues(st[3], st[4], st[5], E)
+            for p in range(3):
+                for q in range(3):
+                    Rt[p, q] = R[p, 0] * E[0, q] + R[p, 1] * E[1, q] + R[p, 2] * E[2, q]
+            for p in range(3):
+                for q in range(3):
+                    R[p, q] = Rt[p, q]
+            C[0], C[1], C[2] = C[0] + dC0, C[1] + dC1, C[2] + dC2
             return cost, True, its, True
         t = 1.0
         acc = False
@@ -1556,7 +1567,8 @@ def _k_front(X, R, C, m):
 def _k_cov(o, X, fb, R, C, m, s0, N6, g6, L6, W, cov, fresh):
     """σ0²·M N⁻¹ Mᵀ with M = blockdiag(−R, R) into cov (6, 6), N⁻¹ = L⁻ᵀ L⁻¹ from the Cholesky
     factor's inverse W (6, 6, scratch); plain loops, no BLAS (numba's linear algebra would need
-    scipy).  ``fresh``: L6 is N's factor at (R, C) already.  False where N is singular."""
+    scipy).  ``fresh``: L6 is N's factor at (R, C) already (up to the last negligible step).
+    False where N is singular."""
     if not fresh:
         _k_gn_normal(o, X, fb, R, C, m, N6, g6, True)
         if not _k_chol(N6, L6, 6):
