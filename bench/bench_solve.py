@@ -6,6 +6,7 @@ n = 4, 8, 50; 1 px Gaussian noise, 5 µm pixels, f = 100 mm) every method's thro
 (solves/s) and accuracy: the distance of its centre to the maximum-likelihood pose (the
 collinearity adjustment started from the true pose) and the share more than 0.1 % of the
 camera distance away ("wrong"; a method that returns nothing counts as wrong too).
+Throughputs of solve_batch and the OpenCV/PoseLib loops are the median of 3 runs (REPEATS).
 Also: single-solve latency for n = 8 and 50 (issue 2), and the peak memory of solve_batch on
 B = 1,000,000 images of 8 points (in a fresh process).  OpenCV and PoseLib are optional (the
 ``bench`` extra); without them their rows are left out.
@@ -108,13 +109,26 @@ def batch_engine():
 ENGINE = {"name": "numpy"}
 
 
+# throughput runs are repeated and the median taken: one run of a fraction of a second on the
+# shared 2-core machine varies by ±15 % (a busy core slows one of the two worker threads)
+REPEATS = 3
+
+
+def median_seconds(run):
+    """The median wall time of REPEATS calls of ``run()`` and its last result."""
+    times = []
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        out = run()
+        times.append(time.perf_counter() - t0)
+    return float(np.median(times)), out
+
+
 def run_batch(xy, gr, reps, **kw):
     big_xy = np.tile(xy, (reps, 1, 1))
     big_gr = np.tile(gr, (reps, 1, 1))
     kw.setdefault("engine", ENGINE["name"])
-    t0 = time.perf_counter()
-    res = solve_batch(big_xy, big_gr, CAMERA, **kw)
-    dt = time.perf_counter() - t0
+    dt, res = median_seconds(lambda: solve_batch(big_xy, big_gr, CAMERA, **kw))
     C = np.where(res.ok[:, None], res.position, np.nan)[: len(xy)]
     return C, len(big_xy) / dt, res
 
@@ -137,17 +151,20 @@ def run_opencv(xy, gr, flag):
 
     K = np.array([[F / PIXEL, 0, SIZE / 2], [0, F / PIXEL, SIZE / 2], [0, 0, 1.0]])
     px = to_pixels(xy)
-    C = np.full((len(xy), 3), np.nan)
-    t0 = time.perf_counter()
-    for b in range(len(xy)):
-        try:
-            ok, rvec, tvec = cv2.solvePnP(gr[b], px[b], K, None, flags=flag)
-        except cv2.error:
-            continue
-        if ok:
-            Rcv, _ = cv2.Rodrigues(rvec)
-            C[b] = (-Rcv.T @ tvec).ravel()  # x_cam = R X + t  →  centre −Rᵀt
-    dt = time.perf_counter() - t0
+
+    def loop():
+        C = np.full((len(xy), 3), np.nan)
+        for b in range(len(xy)):
+            try:
+                ok, rvec, tvec = cv2.solvePnP(gr[b], px[b], K, None, flags=flag)
+            except cv2.error:
+                continue
+            if ok:
+                Rcv, _ = cv2.Rodrigues(rvec)
+                C[b] = (-Rcv.T @ tvec).ravel()  # x_cam = R X + t  →  centre −Rᵀt
+        return C
+
+    dt, C = median_seconds(loop)
     return C, len(xy) / dt
 
 
@@ -157,13 +174,16 @@ def run_poselib(xy, gr):
     cam = {"model": "PINHOLE", "width": SIZE, "height": SIZE,
            "params": [F / PIXEL, F / PIXEL, SIZE / 2, SIZE / 2]}
     px = to_pixels(xy)
-    C = np.full((len(xy), 3), np.nan)
-    t0 = time.perf_counter()
-    for b in range(len(xy)):
-        pose, info = poselib.estimate_absolute_pose(px[b], gr[b], cam, {"max_reproj_error": 4.0}, {})
-        if info.get("num_inliers", 0) >= 3:
-            C[b] = pose.center()
-    dt = time.perf_counter() - t0
+
+    def loop():
+        C = np.full((len(xy), 3), np.nan)
+        for b in range(len(xy)):
+            pose, info = poselib.estimate_absolute_pose(px[b], gr[b], cam, {"max_reproj_error": 4.0}, {})
+            if info.get("num_inliers", 0) >= 3:
+                C[b] = pose.center()
+        return C
+
+    dt, C = median_seconds(loop)
     return C, len(xy) / dt
 
 
