@@ -12,7 +12,8 @@ B = 1,000,000 images of 8 points (in a fresh process).  OpenCV and PoseLib are o
 ``bench`` extra); without them their rows are left out.
 
 Options: ``--scenes N`` per (geometry, n) (default 200), ``--quick`` (50 scenes, B = 100,000
-for the memory run), ``--no-memory``.
+for the memory run), ``--no-memory``, ``--batch-only`` (solve_batch alone on 1 and 2 threads,
+the median of 5 runs: the per-image cost without the other methods' runs in between).
 """
 
 from __future__ import annotations
@@ -221,8 +222,12 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--no-memory", action="store_true")
     ap.add_argument("--single-limit", type=int, default=100, help="scenes timed with the single solve")
+    ap.add_argument("--batch-only", action="store_true",
+                    help="only solve_batch's throughput on 1 and 2 threads (median of 5 runs each)")
     args = ap.parse_args(argv)
     count = 50 if args.quick else args.scenes
+    if args.batch_only:
+        return batch_threads(count)
     try:
         import cv2  # noqa: F401
 
@@ -279,6 +284,30 @@ def main(argv=None):
 
     write_text_atomic(out, json.dumps(results, indent=1) + "\n")
     print(f"wrote {out}")
+    return 0
+
+
+def batch_threads(count, repeats=5):
+    """solve_batch alone, per case: solves/s on 1 and 2 worker threads and µs per image on one
+    (the median of ``repeats`` runs; the bench's scenes tiled as in the main run)."""
+    ENGINE["name"] = batch_engine()
+    print(f"solve_batch, engine {ENGINE['name']}, median of {repeats} runs, load {os.getloadavg()[0]:.2f}")
+    for n in NS:
+        for kind in KINDS:
+            xy, gr, _, _ = scenes(kind, n, count, seed=2024)
+            reps = max(1, BATCH_IMAGES[n] // count)
+            big_xy, big_gr = np.tile(xy, (reps, 1, 1)), np.tile(gr, (reps, 1, 1))
+            rate = {}
+            for threads in (1, 2):
+                times = []
+                for _ in range(repeats):
+                    t0 = time.perf_counter()
+                    solve_batch(big_xy, big_gr, CAMERA, engine=ENGINE["name"], threads=threads)
+                    times.append(time.perf_counter() - t0)
+                rate[threads] = len(big_xy) / float(np.median(times))
+            print(f"{kind:<12}{n:>3}  1 thread {rate[1]:>9.0f}/s ({1e6 / rate[1]:6.2f} µs)   "
+                  f"2 threads {rate[2]:>9.0f}/s", flush=True)
+    print(f"load {os.getloadavg()[0]:.2f}")
     return 0
 
 
