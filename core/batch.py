@@ -12,6 +12,9 @@ coordinate of every point of every image, shape (n, B)), so that each step is a 
 element-wise numpy operations over long contiguous arrays; small linear systems (3×3 … n×n)
 are solved by an unrolled Cholesky over those arrays instead of one LAPACK call per image.
 
+With numba (the ``fast`` extra, ``engine="numba"``) one compiled loop per chunk makes the same
+decisions image by image, with a P3P seed on the fast path (the ``_k_*`` functions at the end).
+
 One bad image never raises: each image gets a status (:data:`STATUSES`) and a message.
 """
 
@@ -58,7 +61,7 @@ _MIN_SHARE = 256
 _P3P_CHUNK = 1024
 # Cholesky pivots below this (relative to the diagonal) count as singular
 _PIVOT_TOL = 1e-300
-# iterations of the cosine law and of the centre in the fast seed (see _pyramid)
+# iterations of the cosine law and of the centre in the numpy engine's fast seed (see _pyramid)
 _FAST_ITER = 2
 # Gauss–Newton iterations on the fast path before an image is handed to the exact path
 _FAST_MAX_ITER = 12
@@ -1018,12 +1021,13 @@ def _p3p_check(obs, G, f, sc, R, C, cost, conv, its, max_iter):
 
 
 # ------------------------------------------------------------- optional compiled fast path
-# With numba installed (the ``fast`` extra) one compiled loop over the images (no GIL, so the
-# worker threads over chunks run in parallel) runs _fast_path's steps and, for the images it
-# rejects or that are always checked, the exact path's (the paper's pyramid, the adjustment,
-# _p3p_check with a scalar Lambda Twist); an image that does not end converged there goes to
-# the numpy exact path.  RESECT_BATCH_ENGINE=numpy (or engine="numpy") keeps the pure numpy
-# path, which is the tested reference.
+# With numba installed (the ``fast`` extra) one compiled call per chunk (no GIL, so the worker
+# threads over chunks run in parallel) takes each image from the raw input to its result row:
+# _fast_path's acceptance with a P3P seed instead of the two-iteration pyramid and, for the
+# images it rejects or that are always checked, the exact path's steps (the paper's pyramid,
+# the adjustment, _p3p_check with a scalar Lambda Twist); an image that does not end converged
+# there goes to the numpy exact path.  RESECT_BATCH_ENGINE=numpy (or engine="numpy") keeps the
+# pure numpy path, which is the tested reference.
 _KERNEL = None
 
 
@@ -1038,7 +1042,7 @@ _P3P_RESIDUAL_TOL = _minimal.P3P_RESIDUAL_TOL
 _CONVERGED_CODE = _CODE[CONVERGED]
 _TOO_FEW_CODE = _CODE[TOO_FEW]
 
-# "auto" compiles the kernel (about 10 s, once per process) only for batches this large
+# "auto" compiles the kernel (about 30 s, once per process) only for batches this large
 AUTO_NUMBA_FROM = 50_000
 
 # the kernel's scratch arrays for images of at most n points, allocated once per chunk
