@@ -147,7 +147,8 @@ def to_pixels(xy):
     return np.stack([xy[..., 0] / PIXEL + SIZE / 2, SIZE / 2 - xy[..., 1] / PIXEL], -1)
 
 
-def run_opencv(xy, gr, flag):
+def opencv_loop(xy, gr, flag):
+    """The Python loop over solvePnP that the bench times: the centre of every scene."""
     import cv2
 
     K = np.array([[F / PIXEL, 0, SIZE / 2], [0, F / PIXEL, SIZE / 2], [0, 0, 1.0]])
@@ -165,8 +166,34 @@ def run_opencv(xy, gr, flag):
                 C[b] = (-Rcv.T @ tvec).ravel()  # x_cam = R X + t  →  centre −Rᵀt
         return C
 
-    dt, C = median_seconds(loop)
+    return loop
+
+
+def run_opencv(xy, gr, flag):
+    dt, C = median_seconds(opencv_loop(xy, gr, flag))
     return C, len(xy) / dt
+
+
+PAIRS = 5  # paired batch / SQPNP timings per case
+
+
+def paired_ratio(xy, gr, reps):
+    """solve_batch's throughput over the SQPNP loop's, timed in pairs (one batch run, then one
+    loop) and the median of the PAIRS ratios: the shared machine's speed drifts by up to 1.6×
+    from minute to minute, and a pair sees the same minute, two separate medians do not."""
+    import cv2
+
+    big_xy, big_gr = np.tile(xy, (reps, 1, 1)), np.tile(gr, (reps, 1, 1))
+    loop = opencv_loop(xy, gr, cv2.SOLVEPNP_SQPNP)
+    ratios = []
+    for _ in range(PAIRS):
+        t0 = time.perf_counter()
+        solve_batch(big_xy, big_gr, CAMERA, engine=ENGINE["name"])
+        t1 = time.perf_counter()
+        loop()
+        t2 = time.perf_counter()
+        ratios.append((len(big_xy) / (t1 - t0)) / (len(xy) / (t2 - t1)))
+    return float(np.median(ratios)), float(min(ratios)), float(max(ratios))
 
 
 def run_poselib(xy, gr):
@@ -269,6 +296,8 @@ def main(argv=None):
                 for name, flag in opencv_methods(n).items():
                     C, rate = run_opencv(xy, gr, flag)
                     case["methods"][name] = {"solves_per_s": rate, **accuracy(C, ml, dist)}
+                case["batch_over_sqpnp_paired"] = dict(zip(("median", "min", "max"),
+                                                           paired_ratio(xy, gr, reps)))
             if have_pl:
                 C, rate = run_poselib(xy, gr)
                 case["methods"]["poselib"] = {"solves_per_s": rate, **accuracy(C, ml, dist)}
@@ -343,6 +372,12 @@ def _print_table(rows, results):
     print("batch vs single, max relative difference: " + ", ".join(
         f"{c['kind']} n={c['n']}: {c['methods']['resect batch']['max_rel_diff_to_single']:.1e}"
         for c in results["cases"]))
+    paired = [c for c in results["cases"] if "batch_over_sqpnp_paired" in c]
+    if paired:
+        print(f"solve_batch / SQPNP loop, {PAIRS} paired runs, median (min–max): " + ", ".join(
+            f"{c['kind']} n={c['n']}: {c['batch_over_sqpnp_paired']['median']:.1f}× "
+            f"({c['batch_over_sqpnp_paired']['min']:.1f}–{c['batch_over_sqpnp_paired']['max']:.1f})"
+            for c in paired))
     if "memory" in results:
         m = results["memory"]
         print(f"batch engine: {results['machine']['batch_engine']}")
