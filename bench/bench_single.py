@@ -47,20 +47,18 @@ def prepared(xy, gr, f):
     return out
 
 
-def median_us(fn, items, reps):
-    """Median µs of fn(item) over reps passes of the items (one warm-up pass first)."""
+def timings(fn, items):
+    """Seconds of fn(item) for each item."""
+    out = []
     for it in items:
+        t0 = time.perf_counter()
         fn(it)
-    times = []
-    for _ in range(reps):
-        for it in items:
-            t0 = time.perf_counter()
-            fn(it)
-            times.append(time.perf_counter() - t0)
-    return 1e6 * float(np.median(times))
+        out.append(time.perf_counter() - t0)
+    return out
 
 
-def measure(kind, n, count, reps):
+def parts(kind, n, count):
+    """The timed parts of one case: {name: (function, items)}."""
     cam = bench_solve.CAMERA
     f = cam.focal_length
     xy, gr = bench_solve.scenes(kind, n, count, seed=1)[:2]
@@ -77,42 +75,55 @@ def measure(kind, n, count, reps):
         s = pyramid.pyramid(v, G)
         return collinearity.adjust(o, G, f, s.rotation, s.position)
 
-    row = {
-        "solve": median_us(lambda p: single.solve(p, cam), points, reps),
-        "pyramid + collinearity": median_us(method, data, reps),
-        "pyramid": median_us(lambda d: pyramid.pyramid(d[1], d[2]), data, reps),
-        "collinearity": median_us(lambda t: collinearity.adjust(t[0][0], t[0][2], f, t[1].rotation,
-                                                                t[1].position), both, reps),
-        "geometry check": median_us(lambda d: single.check_geometry(d[0], d[2], ids_used), data, reps),
-        "w-tests": median_us(lambda t: snooping.w_tests(t[2], ids_used, bench_solve.NOISE), both, reps),
-        "diagnostics": median_us(lambda t: diagnostics.notes(t[0][0], t[2].residuals, t[2].covariance,
-                                                             t[2].rotation, t[2].jacobian), both, reps),
-        "geometry notes": median_us(lambda t: geometry.notes(t[2], t[0][2], t[0][0], ids_used), both, reps),
+    out = {
+        "solve": (lambda p: single.solve(p, cam), points),
+        "pyramid + collinearity": (method, data),
+        "pyramid": (lambda d: pyramid.pyramid(d[1], d[2]), data),
+        "collinearity": (lambda t: collinearity.adjust(t[0][0], t[0][2], f, t[1].rotation, t[1].position),
+                         both),
+        "geometry check": (lambda d: single.check_geometry(d[0], d[2], ids_used), data),
+        "w-tests": (lambda t: snooping.w_tests(t[2], ids_used, bench_solve.NOISE), both),
+        "diagnostics": (lambda t: diagnostics.notes(t[0][0], t[2].residuals, t[2].covariance, t[2].rotation,
+                                                    t[2].jacobian), both),
+        "geometry notes": (lambda t: geometry.notes(t[2], t[0][2], t[0][0], ids_used), both),
     }
     if n <= single.CHECK_ALWAYS_UP_TO:
-        row["P3P check"] = median_us(lambda d: starts.p3p_candidates(d[1], d[0], d[2], f), data, reps)
+        out["P3P check"] = (lambda d: starts.p3p_candidates(d[1], d[0], d[2], f), data)
     if 4 <= n <= single.LEAVE_ONE_OUT_UP_TO:
-        row["leave-one-out"] = median_us(lambda t: snooping.leave_one_out(t[0][0], t[0][2], f, t[2],
-                                                                          ids_used), both, reps)
+        out["leave-one-out"] = (lambda t: snooping.leave_one_out(t[0][0], t[0][2], f, t[2], ids_used), both)
     if n >= single.DLT_FROM:
-        row["DLT"] = median_us(lambda d: dlt(d[0], d[2]), data, reps)
-    return row
+        out["DLT"] = (lambda d: dlt(d[0], d[2]), data)
+    return out
+
+
+def measure(cases, reps):
+    """Median µs of every part of every case.  The passes are interleaved — pass 1 of every case,
+    then pass 2, … — so that a slow minute of the (shared) machine spreads over all the cases
+    instead of falling on one."""
+    times = {c: {p: [] for p in ps} for c, ps in cases.items()}
+    for ps in cases.values():  # warm-up
+        for fn, items in ps.values():
+            timings(fn, items)
+    for _ in range(reps):
+        for c, ps in cases.items():
+            for p, (fn, items) in ps.items():
+                times[c][p] += timings(fn, items)
+    return {c: {p: 1e6 * float(np.median(t)) for p, t in ps.items()} for c, ps in times.items()}
 
 
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--scenes", type=int, default=100, help="scenes per (geometry, n), cycled")
-    ap.add_argument("--reps", type=int, default=3, help="passes over the scenes")
+    ap.add_argument("--reps", type=int, default=5, help="passes over the scenes, interleaved")
     args = ap.parse_args(argv)
-    results = {}
-    for n in bench_solve.NS:
-        for kind in bench_solve.KINDS:
-            results[f"{kind} n={n}"] = measure(kind, n, args.scenes, args.reps)
-    parts = list(dict.fromkeys(k for r in results.values() for k in r))
-    width = max(len(k) for k in parts)
+    cases = {f"{kind} n={n}": parts(kind, n, args.scenes)
+             for n in bench_solve.NS for kind in bench_solve.KINDS}
+    results = measure(cases, args.reps)
+    names = list(dict.fromkeys(k for r in results.values() for k in r))
+    width = max(len(k) for k in names)
     print(f"single-image latency, median µs over {args.scenes} scenes × {args.reps} (one thread)")
     print(f"{'':{width}}" + "".join(f"{k:>18}" for k in results))
-    for part in parts:
+    for part in names:
         print(f"{part:{width}}" + "".join(f"{r[part]:>18.0f}" if part in r else f"{'—':>18}"
                                            for r in results.values()))
     for n, target in TARGETS_MS.items():
