@@ -98,26 +98,26 @@ def cosine_law_distances(image_vectors, ground, initial, tol=1e-6, max_iter=50):
     # element-wise products — about ten numpy calls per iteration whatever n is.  With
     # a_ij = S_i − S_j cos_ij (half the coefficient of dS_i in the equation of pair (i, j); zero
     # on the diagonal, where cos = 1) the model is S_i a_ij + S_j a_ji, the normal matrix is
-    # 4(a ∘ aᵀ + diag Σ_j a_ij²) and the right side 2 Σ_j a_ij l_ij; the factors 2 and 4 are
-    # folded into l/2 (exact: powers of two).
+    # 4(a ∘ aᵀ + diag Σ_j a_ij²) and the right side 2 Σ_j a_ij l_ij: dS is half the solution
+    # with a alone (exact: powers of two).
     u = image_vectors / np.linalg.norm(image_vectors, axis=-1, keepdims=True)
     cos = u @ u.T
     cos.flat[::n + 1] = 1.0
     d = ground[:, None] - ground[None]
-    half_D2 = 0.5 * np.einsum("ijk,ijk->ij", d, d)
+    D2 = np.einsum("ijk,ijk->ij", d, d)
     S = np.array(initial, dtype=float)
     history = []
     converged = False
-    X = np.empty((2, n, n))  # a and l/2
-    AX = np.empty((2, n, n))  # a·a and a·l/2, summed over rows in one call
+    X = np.empty((2, n, n))  # a and the misclosures l
+    AX = np.empty((2, n, n))  # a·a and a·l, summed over rows in one call
     N = np.empty((n, n))
     N_diag = N.reshape(-1)[::n + 1]  # a view: the diagonal written in place
-    a, half_l = X[0], X[1]
+    a, mis = X[0], X[1]
     for _ in range(max_iter):
         col = S[:, None]
         np.subtract(col, cos * S, out=a)
-        M = (0.5 * col) * a
-        np.subtract(half_D2, M + M.T, out=half_l)
+        M = col * a
+        np.subtract(D2, M + M.T, out=mis)
         np.multiply(a, a.T, out=N)
         np.multiply(a, X, out=AX)
         sums = AX.sum(axis=2)
@@ -126,6 +126,7 @@ def cosine_law_distances(image_vectors, ground, initial, tol=1e-6, max_iter=50):
             dS = np.linalg.solve(N, sums[1])
         except np.linalg.LinAlgError:
             dS = np.linalg.lstsq(N, sums[1], rcond=None)[0]
+        dS *= 0.5
         S = S + dS
         history.append(dS)
         Sl, dl = S.tolist(), dS.tolist()
@@ -138,7 +139,7 @@ def cosine_law_distances(image_vectors, ground, initial, tol=1e-6, max_iter=50):
     # the dense matrix is twice the sum over the pairs
     npairs = n * (n - 1) // 2
     M = S[:, None] * (S[:, None] - cos * S)
-    misclosure = 2 * half_D2 - (M + M.T)
+    misclosure = D2 - (M + M.T)
     # misclosure is in m²; dividing by 2·mean S gives an equivalent distance error in metres
     rms = (math.sqrt(float(np.sum(misclosure * misclosure)) / (2 * npairs))
            / (2 * float(np.abs(S).sum()) / n)) if npairs else 0.0
@@ -228,7 +229,6 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
     p0, p1, p2 = (Pc.T @ a).tolist()
     q0, q1, q2 = Pc.sum(axis=0).tolist()
     sa, n = float(a.sum()), float(len(S))
-    moments = (m00, m01, m02, m11, m12, m22, p0, p1, p2, q0, q1, q2, sa, n)
     S2 = S * S
     # the moment sums cancel when the centre is far from the points compared with their extent
     # (relative rounding grows like (|C|/extent)²): beyond this ratio the step is formed point by point
@@ -242,7 +242,25 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
         for _ in range(max_iter):
             cc = x * x + y * y + z * z
             if cc <= near2:
-                dx, dy, dz = _centre_step_moments(moments, x, y, z, cc)
+                # the moment form, inline (this loop is the pyramid's hottest Python): the 3 × 3
+                # normal equations Σ d dᵀ and Σ d l, then Cramer's rule (the matrix is symmetric)
+                sr = sa + 2.0 * (q0 * x + q1 * y + q2 * z) - n * cc
+                r0 = p0 + 2.0 * (m00 * x + m01 * y + m02 * z) - cc * q0 - x * sr
+                r1 = p1 + 2.0 * (m01 * x + m11 * y + m12 * z) - cc * q1 - y * sr
+                r2 = p2 + 2.0 * (m02 * x + m12 * y + m22 * z) - cc * q2 - z * sr
+                a00 = m00 - 2.0 * q0 * x + n * x * x
+                a11 = m11 - 2.0 * q1 * y + n * y * y
+                a22 = m22 - 2.0 * q2 * z + n * z * z
+                a01 = m01 - q0 * y - q1 * x + n * x * y
+                a02 = m02 - q0 * z - q2 * x + n * x * z
+                a12 = m12 - q1 * z - q2 * y + n * y * z
+                c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
+                det = a00 * c00 + a01 * c01 + a02 * c02
+                c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
+                h = -0.5 / det if det != 0.0 else math.nan
+                dx = h * (c00 * r0 + c01 * r1 + c02 * r2)
+                dy = h * (c01 * r0 + c11 * r1 + c12 * r2)
+                dz = h * (c02 * r0 + c12 * r1 + c22 * r2)
             else:
                 dx, dy, dz = _centre_step_direct(Pc, S2, x, y, z)
             x, y, z = x + dx, y + dy, z + dz
@@ -254,28 +272,6 @@ def _centre_iterations(ground, S, C0, limit, max_iter):
         done.append(finished)
         finals.append((x, y, z))
     return rows, np.array(done, dtype=bool), np.array(finals).reshape(K, 3) + centroid
-
-
-def _centre_step_moments(moments, x, y, z, cc):
-    """One correction of eq. 1–4 from the moment sums of :func:`_centre_iterations` (plain
-    floats): dC = −½ (Σ d dᵀ)⁻¹ Σ d l by Cramer's rule (the matrix is symmetric)."""
-    m00, m01, m02, m11, m12, m22, p0, p1, p2, q0, q1, q2, sa, n = moments
-    sr = sa + 2.0 * (q0 * x + q1 * y + q2 * z) - n * cc
-    r0 = p0 + 2.0 * (m00 * x + m01 * y + m02 * z) - cc * q0 - x * sr
-    r1 = p1 + 2.0 * (m01 * x + m11 * y + m12 * z) - cc * q1 - y * sr
-    r2 = p2 + 2.0 * (m02 * x + m12 * y + m22 * z) - cc * q2 - z * sr
-    a00 = m00 - 2.0 * q0 * x + n * x * x
-    a11 = m11 - 2.0 * q1 * y + n * y * y
-    a22 = m22 - 2.0 * q2 * z + n * z * z
-    a01 = m01 - q0 * y - q1 * x + n * x * y
-    a02 = m02 - q0 * z - q2 * x + n * x * z
-    a12 = m12 - q1 * z - q2 * y + n * y * z
-    c00, c01, c02 = a11 * a22 - a12 * a12, a02 * a12 - a01 * a22, a01 * a12 - a02 * a11
-    det = a00 * c00 + a01 * c01 + a02 * c02
-    c11, c12, c22 = a00 * a22 - a02 * a02, a01 * a02 - a00 * a12, a00 * a11 - a01 * a01
-    h = -0.5 / det if det != 0.0 else math.nan
-    return (h * (c00 * r0 + c01 * r1 + c02 * r2), h * (c01 * r0 + c11 * r1 + c12 * r2),
-            h * (c02 * r0 + c12 * r1 + c22 * r2))
 
 
 def _centre_step_direct(Pc, S2, x, y, z):
