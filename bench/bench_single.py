@@ -1,6 +1,6 @@
 """Benchmark (not a timed test): the latency of one image's solve, and where it goes (issue 2).
 
-Run by ``make bench`` (``.venv/bin/python bench/bench_single.py [--scenes N]``); prints a table
+Run by ``make bench`` (``.venv/bin/python bench/bench_single.py [--scenes N] [--reps K]``); prints a table
 and writes bench/results_single.json.  On the seeded scenes of ``bench_solve.py`` (vertical,
 oblique, terrestrial; n = 4, 8, 50; 1 px noise, 5 µm pixels, f = 100 mm), the median over the
 scenes of:
@@ -30,6 +30,7 @@ import bench_solve  # first: it sets OPENBLAS_NUM_THREADS=1 before numpy is impo
 import numpy as np
 from resect.core import collinearity, diagnostics, geometry, pyramid, snooping, starts
 from resect.core import solve as single
+from resect.core.atomic import write_text_atomic
 from resect.core.control import ControlPoints
 from resect.core.minimal import dlt
 
@@ -131,7 +132,8 @@ def main(argv=None):
         full = max(r["solve"] for k, r in results.items() if k.endswith(f"n={n}"))
         print(f"n = {n}: pyramid + collinearity ≤ {worst / 1e3:.2f} ms (target {target:g} ms: "
               f"{'met' if worst <= 1e3 * target else 'NOT met'}); the full solve ≤ {full / 1e3:.2f} ms")
-    OUT.write_text(json.dumps({"median_us": results, "scenes": args.scenes, "reps": args.reps}, indent=1))
+    write_text_atomic(OUT, json.dumps({"median_us": results, "scenes": args.scenes, "reps": args.reps},
+                                      indent=1) + "\n")
     print(f"written {OUT}")
     return 0
 
