@@ -2,5 +2,18 @@
 
 import os
 
+import pytest
+
 # pytest-qgis (installed in the full environment) starts a QgsApplication even for core tests
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+@pytest.fixture()
+def no_network():
+    """PROJ must not fetch grids (there is no network, and the tests must not depend on one)."""
+    import pyproj
+
+    before = pyproj.network.is_network_enabled()
+    pyproj.network.set_network_enabled(False)
+    yield
+    pyproj.network.set_network_enabled(before)

@@ -29,13 +29,7 @@ WGS84 = Ellipsoid(6378137.0, 1 / 298.257223563)
 CGCS2000 = Ellipsoid(6378137.0, 1 / 298.257222101)
 
 
-@pytest.fixture(autouse=True)
-def _no_network():
-    """PROJ must not fetch grids (there is no network, and the tests must not depend on one)."""
-    before = pyproj.network.is_network_enabled()
-    pyproj.network.set_network_enabled(False)
-    yield
-    pyproj.network.set_network_enabled(before)
+pytestmark = pytest.mark.usefixtures("no_network")  # tests/core/conftest.py
 
 
 def block(lon0, lat0, n=30, half=5000.0, h=(350.0, 450.0), ell=WGS84, seed=0):

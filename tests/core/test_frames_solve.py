@@ -10,7 +10,6 @@ import sys
 import textwrap
 
 import numpy as np
-import pyproj
 import pytest
 from pyproj import CRS, Transformer
 from resect.core import collinearity
@@ -29,12 +28,7 @@ F_MM = 100.0
 NOISE_MM = 0.002
 
 
-@pytest.fixture(autouse=True)
-def _no_network():
-    before = pyproj.network.is_network_enabled()
-    pyproj.network.set_network_enabled(False)
-    yield
-    pyproj.network.set_network_enabled(before)
+pytestmark = pytest.mark.usefixtures("no_network")  # tests/core/conftest.py
 
 
 def scene(lon0, lat0, ell=WGS84, n=30, half=5000.0, height=3000.0, noise=NOISE_MM, seed=3,
