@@ -14,19 +14,11 @@ ALGORITHMS = ("resect:resection", "resect:writemetadata", "resect:exportorientat
 
 
 @pytest.fixture()
-def registry(qgis_processing, qgis_iface, monkeypatch):
-    """The provider registered; the iface stub given the browserModel() Processing's panel asks for."""
-    from resect.plugin.processing.provider import ResectProvider
-
+def registry(processing, qgis_iface, monkeypatch):
+    """The registry with the provider (conftest's ``processing``); the iface stub given the
+    browserModel() Processing's panel asks for."""
     monkeypatch.setattr(qgis_iface, "browserModel", lambda: None, raising=False)
-    reg = QgsApplication.processingRegistry()
-    added = None
-    if reg.providerById("resect") is None:
-        added = ResectProvider()
-        assert reg.addProvider(added)
-    yield reg
-    if added is not None:
-        reg.removeProvider(added)
+    return QgsApplication.processingRegistry()
 
 
 @pytest.mark.parametrize("alg_id", ALGORITHMS)
