@@ -1234,12 +1234,7 @@ def _k_clear_geometry(o, X, m):
     and scatter eigenvalue ratios above 1e-11 (1e-12 there) by the invariants: for symmetric
     S ≥ 0 with eigenvalues λ0 ≤ λ1 ≤ λ2, λ1/λ2 ≥ c2/(3 tr²) (c2 the sum of the principal 2×2
     minors), for 2×2 λ_small/λ_big ≥ det/tr²."""
-    cx = cy = 0.0
-    for k in range(m):
-        cx += o[0, k]
-        cy += o[1, k]
-    cx /= m
-    cy /= m
+    cx, cy = _k_centroid2(o, m)
     ri = rg = 0.0  # X is centred
     for k in range(m):
         ri = max(ri, (o[0, k] - cx) ** 2 + (o[1, k] - cy) ** 2)
@@ -1304,15 +1299,19 @@ def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
                    ws.cands, ws.N6, ws.g6, ws.L6, ws.H, ws.Rc, ws.N4, ws.lam4, ws.V4, ws.Ct, R, C)
 
 
-def _k_seed_triple(o, m):
-    """Three well-spread image points for the P3P seed, O(m): the point farthest from the
-    centroid, the point farthest from it, and the one spanning the largest triangle with them."""
+def _k_centroid2(o, m):
+    """The mean of the first m image points (o stored by coordinate rows)."""
     cx = cy = 0.0
     for k in range(m):
         cx += o[0, k]
         cy += o[1, k]
-    cx /= m
-    cy /= m
+    return cx / m, cy / m
+
+
+def _k_seed_triple(o, m):
+    """Three well-spread image points for the P3P seed, O(m): the point farthest from the
+    centroid, the point farthest from it, and the one spanning the largest triangle with them."""
+    cx, cy = _k_centroid2(o, m)
     i = j = t = 0
     best = -1.0
     for k in range(m):
