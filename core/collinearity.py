@@ -197,7 +197,7 @@ def adjust(observed, ground, f, R0, C0, weights: Optional[np.ndarray] = None,
         return _adjust_unit(obs, P, float(f), np.array(R0, dtype=float), np.array(C0, dtype=float),
                             max_iter, tol)
     n = len(P)
-    W_img = np.broadcast_to(np.eye(2), (n, 2, 2)) if weights is None else np.asarray(weights, dtype=float)
+    W_img = unit_weights(n) if weights is None else np.asarray(weights, dtype=float)
     W = W_img
     # unit weights (the common case): vᵀPv and JᵀPJ are plain dot products of the stacked rows
     unit = weights is None and ground_cov is None
