@@ -103,9 +103,9 @@ def _residual_pattern(xy, residuals, Q, model):
 
 
 def _two_column_lstsq(A, v):
-    """min |A c − v| for the two scaled model columns: the 2 × 2 normal equations in closed form
-    (the columns have unit norm, so they are as well conditioned as A); the SVD's least squares
-    when the columns are (nearly) parallel."""
+    """min |A c − v| for the two model columns (scaled to unit norm, then the pose's part taken
+    out): the 2 × 2 normal equations in closed form; the SVD's least squares when the columns
+    are (nearly) parallel or vanish, where the normal equations would lose the fit."""
     (a00, a01), (_, a11) = (A.T @ A).tolist()
     b0, b1 = (A.T @ v).tolist()
     det = a00 * a11 - a01 * a01

@@ -136,17 +136,17 @@ def angle_jacobian(R, convention: str = "pok"):
     z = R[..., :, 2]  # R e_z: the κ axis in both conventions
     M = np.zeros(R.shape)
     M[..., :, 2] = z
-    if convention == "opk":
-        # R e_z = (sin φ, −sin ω cos φ, cos ω cos φ): Rx(ω)e_y = (0, cos ω, sin ω)
-        c = np.hypot(z[..., 1], z[..., 2])
-        M[..., 0, 0] = 1.0
-        M[..., 1, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 1] / c
-    else:
-        # R e_z = (−sin φ cos ω, −sin ω, cos φ cos ω): Ry(−φ)e_x = (cos φ, 0, sin φ)
-        c = np.hypot(z[..., 0], z[..., 2])
-        M[..., 1, 0] = -1.0
-        M[..., 0, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 0] / c
-    with np.errstate(invalid="ignore", divide="ignore"):
+    with np.errstate(invalid="ignore", divide="ignore"):  # c = 0 exactly at gimbal lock: NaN
+        if convention == "opk":
+            # R e_z = (sin φ, −sin ω cos φ, cos ω cos φ): Rx(ω)e_y = (0, cos ω, sin ω)
+            c = np.hypot(z[..., 1], z[..., 2])
+            M[..., 0, 0] = 1.0
+            M[..., 1, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 1] / c
+        else:
+            # R e_z = (−sin φ cos ω, −sin ω, cos φ cos ω): Ry(−φ)e_x = (cos φ, 0, sin φ)
+            c = np.hypot(z[..., 0], z[..., 2])
+            M[..., 1, 0] = -1.0
+            M[..., 0, 1], M[..., 2, 1] = z[..., 2] / c, -z[..., 0] / c
         return np.linalg.inv(M)
 
 
