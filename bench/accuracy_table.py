@@ -16,10 +16,9 @@ from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
-from resect.core import importers
+from resect.core import importers, solve
 from resect.core.camera import Distortion
 from resect.core.rotation import angle_between
-from resect.core.solve import solve
 
 ROOT = Path(__file__).resolve().parents[1]
 DEFAULT_DATA = ROOT.parent / "shared" / "realdata" / "dbat"

@@ -5,7 +5,7 @@ and writes bench/results_single.json.  On the seeded scenes of ``bench_solve.py`
 oblique, terrestrial; n = 4, 8, 50; 1 px noise, 5 µm pixels, f = 100 mm), the median over the
 scenes of:
 
-- ``solve``: :func:`resect.core.solve.solve` with its whole default report (the safeguards,
+- ``solve``: :func:`resect.core.solve` with its whole default report (the safeguards,
   data snooping, the global test, leave-one-out for n ≤ 8, the DLT for n ≥ 6, the residual and
   geometry diagnostics);
 - ``pyramid + collinearity``: the method alone, on the corrected, centred arrays —
@@ -29,7 +29,7 @@ from pathlib import Path
 import bench_solve  # first: it sets OPENBLAS_NUM_THREADS=1 before numpy is imported (see there)
 import numpy as np
 from resect.core import collinearity, diagnostics, geometry, pyramid, snooping, starts
-from resect.core import solve as single
+from resect.core import solver as single
 from resect.core.atomic import write_text_atomic
 from resect.core.control import ControlPoints
 from resect.core.minimal import dlt

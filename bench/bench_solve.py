@@ -38,13 +38,13 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 
-from resect.core import collinearity  # noqa: E402
+from resect.core import collinearity, solve  # noqa: E402
 from resect.core.batch import solve_batch  # noqa: E402
 from resect.core.camera import Camera  # noqa: E402
 from resect.core.control import ControlPoints  # noqa: E402
 from resect.core.errors import ResectError  # noqa: E402
-from resect.core.solve import CHECK_ALWAYS_UP_TO, solve  # noqa: E402
 from resect.core.synthetic import make_scene  # noqa: E402
+from resect.core.thresholds import CHECK_ALWAYS_UP_TO  # noqa: E402
 
 F, PIXEL, SIZE = 100.0, 0.005, 16000  # mm, mm, px: 80 mm frame, like a large-format aerial camera
 NOISE = 1.0 * PIXEL

@@ -1,10 +1,10 @@
-"""Batch resection: :func:`solve_batch` runs :func:`.solve.solve`'s algorithm on B images at once.
+"""Batch resection: :func:`solve_batch` runs :func:`.solver.solve`'s algorithm on B images at once.
 
 The same steps as the single solve, vectorised over the batch: the geometry checks, the pyramid
 seed (cosine-law least squares as batched normal equations, eq. 5–7; the centre from the
 distance equations from the paper's start and the trilateration candidates, eq. 1–4; the
 attitude by Procrustes, eq. 8), the collinearity Gauss–Newton with per-image damping and
-convergence masks, and — for the images :func:`.solve.solve` checks (few points, or a
+convergence masks, and — for the images :func:`.solver.solve` checks (few points, or a
 suspicious result) — the independent P3P starts of :mod:`.starts`, lowest cost wins.
 
 Internally every array keeps the batch axis *last* (structure of arrays: ``X[k]`` is the k-th
@@ -29,7 +29,7 @@ from typing import Callable, Optional, Sequence, Union
 import numpy as np
 
 from . import minimal as _minimal
-from . import solve as _single
+from . import thresholds as _single
 from .camera import Camera
 from .errors import ResectError
 from .minimal import p3p_batch
@@ -72,7 +72,7 @@ class BatchResult:
     """B solved images.  Rows whose ``status`` is not ``converged`` hold NaN.
 
     ``position`` (B, 3), ``rotation`` (B, 3, 3) in the control's frame; ``covariance`` (B, 6, 6)
-    over [Xs, Ys, Zs, θx, θy, θz] exactly as :class:`.solve.Resection` (θ a small rotation on the
+    over [Xs, Ys, Zs, θx, θy, θz] exactly as :class:`.results.Resection` (θ a small rotation on the
     ground side); ``sigma0`` (B,) mm; ``residuals`` (B, n, 2) observed − computed, photo mm, for
     every point with finite coordinates (NaN elsewhere); ``status`` (B,) strings of
     :data:`STATUSES`; ``iterations`` and ``n_used`` (B,).
@@ -121,7 +121,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
                 unit: str = "mm", max_iter: int = 50, chunk_size: int = DEFAULT_CHUNK,
                 threads: Optional[int] = None, check_up_to: Optional[int] = None,
                 progress: Optional[Callable[[int], None]] = None, engine: str = "auto") -> BatchResult:
-    """Exterior orientation of B images: the answer of :func:`.solve.solve` for each.
+    """Exterior orientation of B images: the answer of :func:`.solver.solve` for each.
 
     ``image_xy`` (B, n, 2): photo mm (``unit="mm"``) or pixels (``unit="px"``, the camera needs
     pixel geometry), measured (the camera's distortion is corrected here); ``ground_xyz``
@@ -129,7 +129,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     ``mask`` (B, n) bool, True where a point is used (default: every point with finite
     coordinates; non-finite points are always left out).
     ``check_up_to``: the independent P3P starts are tried for every image with at most this many
-    points (default :data:`.solve.CHECK_ALWAYS_UP_TO`, which makes the answer equal the single
+    points (default :data:`.thresholds.CHECK_ALWAYS_UP_TO`, which makes the answer equal the single
     solve's; lower it for speed — suspicious results are always checked).
     ``threads``: worker threads over chunks (numpy releases the GIL; default the CPU count).
     ``progress``: called with the number of images finished after each chunk.
@@ -447,7 +447,7 @@ def _fast_path(obs, G, f, lam, Vt, max_iter):
 
 # ------------------------------------------------------------------------- geometry check
 def _check_geometry(obs, G):
-    """:func:`.solve.check_geometry` for every image: coincident or collinear points.
+    """:func:`.solver.check_geometry` for every image: coincident or collinear points.
 
     Returns the degenerate mask and, for the trilateration, the eigenvalues (ascending) and
     principal axes (rows, normal first) of the centred ground points' scatter.
@@ -874,7 +874,7 @@ def _finish(sc, R, C, cost):
 
 # ------------------------------------------------------------------- the P3P check
 def _adjust_checked(obs, G, f, R0, C0, max_iter, check_up_to):
-    """:func:`.solve._adjust_checked` for every image: the adjustment from the seed, and for the
+    """:func:`.solver._adjust_checked` for every image: the adjustment from the seed, and for the
     images the single solve checks, the best distinct P3P starts; lowest cost wins."""
     B, m = obs.shape[:2]
     sc = _Scene(obs, G, f)
@@ -909,8 +909,8 @@ def _same_pose(R1, C1, R2, C2, scale, tol):
 
 
 def _p3p_check(obs, G, f, sc, R, C, cost, conv, its, max_iter):
-    """:func:`.solve._adjust_checked`'s check for B images of m points: the P3P poses of
-    :func:`.starts.p3p_candidates`, the first :data:`.solve.MAX_EXTRA_STARTS` distinct promising
+    """:func:`.solver._adjust_checked`'s check for B images of m points: the P3P poses of
+    :func:`.starts.p3p_candidates`, the first :data:`.thresholds.MAX_EXTRA_STARTS` distinct promising
     ones adjusted, lowest cost wins.  R (3, 3, B), C (3, B): the seed's adjustment."""
     B, m = obs.shape[:2]
     idx = triples(m)

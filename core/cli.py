@@ -18,7 +18,7 @@ from .report import to_json, to_text
 from .robust import DEFAULT_CONFIDENCE, DEFAULT_MAX_ITERATIONS
 from .rotation import CONVENTIONS, UNITS
 from .snooping import SNOOP_MODES
-from .solve import METHODS, solve
+from .solver import METHODS, solve
 from .version import __version__
 
 FRAMES = ("local", "grid")  # frames.FRAMES, repeated so that the parser does not import pyproj

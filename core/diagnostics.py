@@ -8,7 +8,7 @@
 * :func:`high_correlations` — pairs of elements correlated above 95 % (DBAT's threshold):
   the control cannot separate them, e.g. the along-Y position and ω of a narrow-angle
   vertical photograph.
-* :func:`notes` — both, as :class:`~.solve.Note` s, for ``solve`` to add to its warnings.
+* :func:`notes` — both, as :class:`~.results.Note` s, for ``solve`` to add to its warnings.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from .results import Note
 from .rotation import angle_names, elements_covariance
 
 CORRELATION_THRESHOLD = 0.95  # DBAT's "Correlations over 95%"
@@ -182,8 +183,6 @@ _WHY = {
 
 def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRESHOLD):
     """One ``high_correlation`` note per pair of strongly correlated elements."""
-    from .solve import Note
-
     out = []
     sigma = np.sqrt(np.abs(np.diag(np.asarray(covariance, dtype=float))))
     for a, b, rho in high_correlations(covariance, rotation, threshold):
@@ -200,8 +199,6 @@ def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRES
 
 def pattern_notes(xy, residuals, jacobian=None):
     """A ``systematic_residuals`` note when the residuals follow a distortion pattern."""
-    from .solve import Note
-
     v = np.asarray(residuals, dtype=float)
     if v.size - 6 - 2 < MIN_REDUNDANCY:  # too few points for a verdict: no QR at all
         return []

@@ -55,6 +55,7 @@ from pyproj.transformer import TransformerGroup
 
 from .crs import describe, label, parse_crs
 from .errors import ResectError
+from .results import Note
 from .rotation import (
     angle_jacobian,
     angle_names,
@@ -570,7 +571,7 @@ class GroundFrame:
                 f"(meridian convergence {np.degrees(gamma):.6f}° applied)")
 
     def express(self, result, points):
-        """A :class:`~.solve.Resection` solved in this frame, carried to the input CRS.
+        """A :class:`~.results.Resection` solved in this frame, carried to the input CRS.
 
         ``points``: the control as given (in the CRS), for the grid approximation.
         ``position`` in the CRS (easting/longitude first), ``rotation`` relative to the CRS's
@@ -648,8 +649,6 @@ def _express_pose(gf, C, R, cov):
 
 
 def _express(gf: GroundFrame, result, points):
-    from .solve import Note  # the core's report note type (imported late: solve imports us lazily)
-
     C, R, cov = np.asarray(result.position, dtype=float), np.asarray(result.rotation), result.covariance
     C_crs, R_grid, cov_crs = _express_pose(gf, C, R, cov)
     notes = [Note(code, message) for code, message in gf.notes]

@@ -25,6 +25,7 @@ from typing import List
 
 import numpy as np
 
+from .results import Note
 from .rotation import angle_names, elements_covariance
 
 CONDITION_LIMIT = 1e7  # scaled condition number; random 4-point scenes stay below ~3e5
@@ -37,8 +38,6 @@ PARAMETERS = ("Xs", "Ys", "Zs", "θx", "θy", "θz")
 
 
 def _note(code, message, point=None):
-    from .solve import Note
-
     return Note(code, message, point)
 
 

@@ -210,7 +210,7 @@ def _odm_solve(args) -> int:
 
     from .camera import Camera
     from .report import format_text, to_dict
-    from .solve import solve
+    from .solver import solve
 
     gl = odm.read_gcp_list(args.gcp_list)
     crs = CRS.from_user_input(gl.crs)

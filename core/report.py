@@ -1,4 +1,4 @@
-"""A :class:`~.solve.Resection` as the report JSON of DESIGN.md, or as a surveyor's text report.
+"""A :class:`~.results.Resection` as the report JSON of DESIGN.md, or as a surveyor's text report.
 
 The JSON keys named in DESIGN.md are a contract other programs read; more may be added,
 none renamed.  Non-finite numbers (σ with no redundancy) become ``null``.

@@ -9,7 +9,7 @@ the result is deterministic for the analyst and the tests.  Bigger sets run in a
 (the core is pure numpy and touches no Qt object) and only the result of the newest request
 is shown: each request carries a generation number and stale answers are dropped.
 
-The solver calls only the core (:func:`resect.core.solve.solve`, :mod:`resect.core.report`);
+The solver calls only the core (:func:`resect.core.solve`, :mod:`resect.core.report`);
 a :class:`ResectError` becomes the ``failed`` signal's one-line message, and so does any
 other exception (logged with its traceback to the QGIS log, never shown as a dialog).
 """
@@ -25,7 +25,7 @@ from qgis.core import QgsApplication, QgsMessageLog, QgsTask
 from qgis.PyQt.QtCore import QObject, QTimer, pyqtSignal
 
 from ..core import report as core_report
-from ..core import solve as core_solve
+from ..core import solver as core_solve
 from ..core.errors import ResectError
 from .compat import MSG_WARNING
 from .i18n import tr

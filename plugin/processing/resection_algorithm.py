@@ -1,7 +1,7 @@
 """Processing algorithm ``resect:resection``: space resection from control points.
 
 A thin adapter: control points from a layer/table (or the GCP CSV), the camera from a camera
-JSON and/or single values, then :func:`resect.core.solve.solve` and
+JSON and/or single values, then :func:`resect.core.solve` and
 :func:`resect.core.report.to_json`, the same calls ``resect solve --format json`` makes.
 """
 
@@ -404,7 +404,7 @@ class ResectionAlgorithm(ResectAlgorithm):
     # ------------------------------------------------------------------------ run
     def execute(self, parameters, context, feedback):
         from ...core import report as core_report
-        from ...core.solve import solve
+        from ...core import solve
 
         prep = self._prepare(parameters, context)
         feedback.setProgress(0)

@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from resect.core import solve
 from resect.core.batch import STATUSES, solve_batch
 from resect.core.camera import Camera, Distortion
 from resect.core.control import ControlPoints
 from resect.core.errors import ResectError
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 KINDS = ("vertical", "oblique", "terrestrial")
@@ -348,7 +348,7 @@ def test_compiled_kernel_decides_checked_images(n, noise, monkeypatch):
     few points always, and images whose fast answer it rejects (noise 0.03 mm: σ0 above
     PRECISION_RATIO·f, every fit suspicious); every image is decided there and equals solve()."""
     pytest.importorskip("numba")
-    from resect.core.solve import PRECISION_RATIO
+    from resect.core.thresholds import PRECISION_RATIO
 
     xy, gr = _scenes(500 + n, 30, n, noise=noise)
     left = _numpy_rows(monkeypatch)

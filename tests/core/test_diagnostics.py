@@ -4,10 +4,9 @@ import math
 
 import numpy as np
 import pytest
-from resect.core import diagnostics
+from resect.core import diagnostics, solve
 from resect.core.camera import Camera
 from resect.core.control import ControlPoints
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 

@@ -12,7 +12,7 @@ import textwrap
 import numpy as np
 import pytest
 from pyproj import CRS, Transformer
-from resect.core import collinearity
+from resect.core import collinearity, solve
 from resect.core.camera import Camera
 from resect.core.cli import main
 from resect.core.control import ControlPoints, write_csv
@@ -20,7 +20,6 @@ from resect.core.errors import ResectError
 from resect.core.frames import Ellipsoid, ecef_to_geodetic, enu_matrix, geodetic_to_ecef, rotation_about_up
 from resect.core.report import to_dict
 from resect.core.rotation import angle_between, matrix_from_angles
-from resect.core.solve import solve
 
 WGS84 = Ellipsoid(6378137.0, 1 / 298.257223563)
 CGCS2000 = Ellipsoid(6378137.0, 1 / 298.257222101)
@@ -205,7 +204,7 @@ def test_without_crs_nothing_changes_and_pyproj_is_not_imported(tmp_path):
         from resect.core.camera import Camera
         from resect.core.control import ControlPoints
         from resect.core.report import to_dict
-        from resect.core.solve import solve
+        from resect.core import solve
         rng = np.random.default_rng(0)
         G = np.c_[rng.uniform(-500, 500, 8), rng.uniform(-500, 500, 8), rng.uniform(0, 30, 8)]
         C = np.array([10.0, -20.0, 800.0])

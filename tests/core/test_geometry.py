@@ -2,10 +2,9 @@
 
 import numpy as np
 import pytest
-from resect.core import Camera, ControlPoints, ResectError
+from resect.core import Camera, ControlPoints, ResectError, solve
 from resect.core.geometry import cylinder_distance, scaled_condition, spread_ratio
 from resect.core.minimal import p3p
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 CAM = Camera(focal_length=100.0)

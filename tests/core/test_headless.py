@@ -10,7 +10,7 @@ SCRIPT = r"""
 import sys
 import resect.core
 from resect.core import Camera, read_csv
-from resect.core.solve import solve
+from resect.core import solve
 from resect.core.report import to_json, to_text
 ex = sys.argv[1]
 r = solve(read_csv(ex + "/gcps.csv"), Camera.from_json(ex + "/camera.json"))

@@ -25,12 +25,12 @@ except ImportError:  # the headless-core venv (make test-core) has no GDAL: meta
         raise
     pytest.skip("GDAL/pyexiv2 are not part of the headless core venv", allow_module_level=True)
 
+from resect.core import solve
 from resect.core.camera import Camera
 from resect.core.control import read_csv
 from resect.core.metadata import export, read_metadata, write_metadata
 from resect.core.metadata.xmp import CAMERA_NS, parse
 from resect.core.report import to_dict
-from resect.core.solve import solve
 
 gdal.UseExceptions()
 EXAMPLE = Path(__file__).resolve().parents[2] / "resources" / "examples" / "textbook"

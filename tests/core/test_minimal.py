@@ -293,9 +293,9 @@ def brute_force_minima(xy, G, f, truth, rng, rotations=3000, starts=30):
 
 @pytest.mark.parametrize("kind", ["vertical", "oblique", "terrestrial"])
 def test_four_points_solve_to_the_maximum_likelihood_pose(kind):
-    from resect.core import Camera, ControlPoints
-    from resect.core.solve import AMBIGUOUS_COST_RATIO, solve
+    from resect.core import Camera, ControlPoints, solve
     from resect.core.synthetic import make_scene
+    from resect.core.thresholds import AMBIGUOUS_COST_RATIO
 
     rng = np.random.default_rng({"vertical": 41, "oblique": 42, "terrestrial": 43}[kind])
     cam = Camera(focal_length=100.0)
@@ -323,8 +323,7 @@ def test_four_points_solve_to_the_maximum_likelihood_pose(kind):
 def test_solve_reports_the_dlt_estimate_of_the_interior_orientation():
     """A camera file with the wrong focal length and principal point: the DLT (free interior
     orientation, ≥ 6 non-coplanar points) reports the true ones beside the pose."""
-    from resect.core import Camera, ControlPoints
-    from resect.core.solve import solve
+    from resect.core import Camera, ControlPoints, solve
 
     rng = np.random.default_rng(50)
     R, C, f, xy, ground = make_scene("oblique60", 10, rng, principal_point=(0.2, -0.1))

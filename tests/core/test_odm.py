@@ -6,11 +6,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import import_commands, importers, odm
+from resect.core import import_commands, importers, odm, solve
 from resect.core.camera import Camera
 from resect.core.control import ControlPoints, read_csv, write_csv
 from resect.core.errors import ResectError
-from resect.core.solve import solve
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT.parent / "shared" / "realdata" / "dbat"

@@ -9,11 +9,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import importers
+from resect.core import importers, solve
 from resect.core.camera import Distortion
 from resect.core.report import to_dict
 from resect.core.rotation import angle_between
-from resect.core.solve import solve
 
 ROOT = Path(__file__).resolve().parents[2]
 DATA = ROOT.parent / "shared" / "realdata" / "dbat"

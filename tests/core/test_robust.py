@@ -4,11 +4,10 @@ import json
 
 import numpy as np
 import pytest
-from resect.core import Camera, ControlPoints, ResectError
+from resect.core import Camera, ControlPoints, ResectError, solve
 from resect.core.cli import main
 from resect.core.control import write_csv
 from resect.core.robust import needed_iterations, parse_threshold, ransac
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 PX = 0.005  # mm

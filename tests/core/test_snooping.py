@@ -4,7 +4,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import Camera, ControlPoints, read_csv
+from resect.core import Camera, ControlPoints, read_csv, solve
 from resect.core.collinearity import adjust, jacobian
 from resect.core.snooping import (
     chi2_cdf,
@@ -14,7 +14,6 @@ from resect.core.snooping import (
     noncentrality,
     w_tests,
 )
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"

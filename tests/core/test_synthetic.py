@@ -3,9 +3,8 @@ and predicted precision against Monte Carlo scatter."""
 
 import numpy as np
 import pytest
-from resect.core import Camera, ControlPoints
+from resect.core import Camera, ControlPoints, solve
 from resect.core.rotation import angle_between, angles_from_matrix, matrix_from_angles
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 CAM = Camera(focal_length=100.0)

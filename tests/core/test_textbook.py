@@ -4,9 +4,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import Camera, read_csv
+from resect.core import Camera, read_csv, solve
 from resect.core.report import to_dict
-from resect.core.solve import solve
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "resources" / "examples"
 

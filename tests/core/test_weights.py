@@ -4,13 +4,12 @@ import json
 
 import numpy as np
 import pytest
-from resect.core import Camera, ControlPoints, ResectError, parse_csv
+from resect.core import Camera, ControlPoints, ResectError, parse_csv, solve
 from resect.core.cli import main
 from resect.core.collinearity import ground_jacobian
 from resect.core.control import write_csv
 from resect.core.priors import Prior
 from resect.core.rotation import angles_from_matrix
-from resect.core.solve import solve
 from resect.core.synthetic import make_scene
 
 CAM = Camera(focal_length=100.0)

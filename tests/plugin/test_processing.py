@@ -24,10 +24,10 @@ from qgis.core import (
     QgsVectorLayer,
     QgsWkbTypes,
 )
+from resect.core import solve
 from resect.core.camera import Camera
 from resect.core.cli import main as cli_main
 from resect.core.control import read_csv
-from resect.core.solve import solve
 
 ROOT = Path(__file__).resolve().parents[2]
 TEXTBOOK = ROOT / "resources" / "examples" / "textbook"

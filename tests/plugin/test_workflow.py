@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from qgis.core import QgsPointXY, QgsProject, QgsRectangle
 from qgis.PyQt.QtCore import QCoreApplication, QPoint, Qt
+from resect.core import solve
 from resect.core.camera import Camera
 from resect.core.control import ControlPoints, read_csv
 from resect.core.errors import ResectError
 from resect.core.points_file import read_points
-from resect.core.solve import solve
 from resect.plugin.pair_model import COL
 from resect.plugin.pairs import CHECK, CONTROL
 

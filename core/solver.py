@@ -10,7 +10,7 @@ returned as if it were right.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Optional, Tuple
 
 import numpy as np
@@ -22,108 +22,22 @@ from .control import UNUSED, ControlPoints
 from .errors import ResectError
 from .minimal import dlt
 from .priors import Prior
-from .rotation import angle_names, angles_from_matrix, elements_covariance, near_gimbal_lock, to_unit
+from .results import PARAMETERS, Note, Resection
+from .rotation import angle_names, near_gimbal_lock
+from .thresholds import (
+    AMBIGUOUS_COST_RATIO,
+    CHECK_ALWAYS_UP_TO,
+    DLT_FROM,
+    LEAVE_ONE_OUT_UP_TO,
+    MAX_EXTRA_STARTS,
+    NO_SOLUTION_RATIO,
+    POOR_FIT_RATIO,
+    PRECISION_RATIO,
+    SAME_BASIN,
+)
 
 METHODS = ("auto", "pyramid", "collinearity")
-# independent P3P starts are always tried up to this many points (the pyramid iteration's
-# failure rate is measurable below it), and beyond it when the residuals look wrong
-CHECK_ALWAYS_UP_TO = 6
-MAX_EXTRA_STARTS = 4
-# σ0 above this fraction of f (ray misalignment > 0.1 mrad, several pixels) triggers the check
-PRECISION_RATIO = 1e-4
-# σ0 above these fractions of f: a doubtful fit (1 mrad, tens of pixels), no pose at all (1.1°)
-POOR_FIT_RATIO = 1e-3
-NO_SOLUTION_RATIO = 2e-2
-# another minimum within this factor of the best cost makes the pose ambiguous
-AMBIGUOUS_COST_RATIO = 4.0
-# a start this close to a found minimum (rotation, centre relative to distance) lies in its basin
-SAME_BASIN = 1e-2
-PARAMETERS = ("Xs", "Ys", "Zs", "phi", "omega", "kappa")
 SNOOP_MODES = snooping.SNOOP_MODES
-# leave-one-out residuals are reported up to this many used points (low redundancy)
-LEAVE_ONE_OUT_UP_TO = 8
-# the DLT (an estimate of f and the principal point) from this many points on
-DLT_FROM = 6
-
-
-@dataclass(frozen=True)
-class Note:
-    """A warning in the report: a machine-readable ``code``, a sentence, the point if any."""
-
-    code: str
-    message: str
-    point: Optional[str] = None
-
-    def to_dict(self):
-        return {"code": self.code, "message": self.message, "point": self.point}
-
-
-@dataclass(frozen=True)
-class Resection:
-    """A solved exterior orientation.
-
-    ``position`` and ``rotation`` are in the solving frame (the control's own Cartesian
-    coordinates unless a CRS frame says otherwise); ``covariance`` is over
-    [Xs, Ys, Zs, θx, θy, θz], θ a small rotation of R on the ground side (R' = exp([θ]×)·R),
-    so it does not depend on an angle convention; :meth:`angles_covariance` converts it.
-    """
-
-    method: str
-    ids: Tuple[str, ...]
-    roles: Tuple[str, ...]
-    position: np.ndarray
-    rotation: np.ndarray
-    covariance: np.ndarray
-    sigma0: float
-    residuals: np.ndarray  # (n, 2) observed − computed, photo mm, every point (used or not)
-    converged: bool
-    iterations: int
-    camera: Camera
-    pyramid: Optional[pyramid.PyramidResult] = None
-    adjustment: Optional[collinearity.Adjustment] = None
-    warnings: Tuple[Note, ...] = ()
-    alternatives: Tuple[Tuple[np.ndarray, np.ndarray], ...] = ()  # other (R, C) solutions, n = 3
-    extras: dict = field(default_factory=dict)  # further report sections (frames, snooping, …)
-
-    @property
-    def n_points(self) -> int:
-        return len(self.ids)
-
-    @property
-    def used(self) -> np.ndarray:
-        return np.array([r == "control" for r in self.roles], dtype=bool)
-
-    @property
-    def check_mask(self) -> np.ndarray:
-        return np.array([r == "check" for r in self.roles], dtype=bool)
-
-    @property
-    def n_used(self) -> int:
-        return int(self.used.sum())
-
-    @property
-    def position_std(self) -> np.ndarray:
-        return np.sqrt(np.abs(np.diag(self.covariance)[:3]))
-
-    def angles(self, convention: str = "pok", unit: str = "rad") -> np.ndarray:
-        """Attitude angles in the order of :func:`rotation.angle_names` (φ, ω, κ for pok)."""
-        return to_unit(angles_from_matrix(self.rotation, convention), unit)
-
-    def elements_covariance(self, convention: str = "pok") -> np.ndarray:
-        """6×6 covariance of [Xs, Ys, Zs, a1, a2, a3] with the angles of ``convention`` in rad."""
-        return elements_covariance(self.covariance, self.rotation, convention)
-
-    def angles_std(self, convention: str = "pok", unit: str = "rad") -> np.ndarray:
-        return to_unit(np.sqrt(np.abs(np.diag(self.elements_covariance(convention))[3:])), unit)
-
-    def correlation(self, convention: str = "pok") -> np.ndarray:
-        cov = self.elements_covariance(convention)
-        s = np.sqrt(np.abs(np.diag(cov)))
-        with np.errstate(invalid="ignore", divide="ignore"):
-            return cov / np.outer(s, s)
-
-    def parameter_names(self, convention: str = "pok"):
-        return ("Xs", "Ys", "Zs") + angle_names(convention)
 
 
 def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_iter: int = 50,
