@@ -38,7 +38,7 @@ core-venv: $(CORE_VENV)/.installed
 
 $(CORE_VENV)/.installed: pyproject.toml
 	@[ -x $(CORE_PY) ] || $(CLEAN_PYTHON) -m venv $(CORE_VENV)
-	$(CORE_PY) -m pip install -q --disable-pip-version-check 'numpy>=2' pyproj pytest numba
+	$(CORE_PY) -m pip install -q --disable-pip-version-check 'numpy>=2' pyproj pytest hypothesis numba
 	$(CORE_PY) -m pip install -q --disable-pip-version-check --no-deps -e .
 	@touch $@
 
