@@ -3,7 +3,8 @@
 Pixel (col, row): origin at the top-left corner of the top-left pixel (GDAL), so the first
 pixel's centre is (0.5, 0.5).  Photo (x, y) in mm: x right, y up, origin at the image centre.
 From pixels: x = (col − W/2)·px, y = (H/2 − row)·py.  The image vector of a point is
-(x_c − x0, y_c − y0, −f), x_c/y_c the distortion-corrected coordinates (DESIGN.md).
+(x_c − x0, y_c − y0, −f), x_c/y_c the distortion-corrected coordinates (README, section
+Conventions).
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .textfile import read_text
 
 PRINCIPAL_POINT_ORIGINS = ("center", "top-left-y-down")
 
@@ -42,11 +44,41 @@ class Distortion:
 
 @dataclass(frozen=True)
 class Camera:
-    """A frame camera.  ``principal_point`` is always stored relative to the image centre (y up).
+    """A frame camera: focal length, principal point, pixel geometry and Brown distortion.
 
-    Use :meth:`from_dict` to read DESIGN.md's camera JSON, which may also give the principal
-    point from the top-left corner with y down (``"principal_point_origin": "top-left-y-down"``,
-    the way DBAT and many calibration reports state it).
+    ``principal_point`` is always stored relative to the image centre (y up).  Use
+    :meth:`from_json` or :meth:`from_dict` to read the camera JSON (README, section Input
+    files), which may also give the principal point from the top-left corner with y down
+    (``"principal_point_origin": "top-left-y-down"``, the way DBAT and many calibration reports
+    state it).
+
+    Parameters
+    ----------
+    focal_length : float
+        The principal distance f in mm, positive.
+    principal_point : tuple of float, optional
+        (x0, y0) in photo mm from the image centre, x right, y up; default (0, 0).
+    pixel_size : tuple of float, optional
+        (px, py) in mm.  With ``width`` and ``height`` it lets pixel coordinates be used.
+    width, height : int, optional
+        The image size in pixels.
+    distortion : Distortion, optional
+        Brown's coefficients, a correction of the measured photo coordinates; default none.
+    name : str, optional
+        A label, carried into the report.
+
+    Raises
+    ------
+    ResectError
+        A value is not finite, not positive, or (width, height) not a whole number of pixels;
+        the message names the field.
+
+    Examples
+    --------
+    >>> from resect.core import Camera
+    >>> camera = Camera(153.24, pixel_size=(0.01, 0.01), width=2300, height=2300)
+    >>> camera.pixel_to_photo([[1150.0, 1150.0], [0.5, 0.5]]).round(3).tolist()
+    [[0.0, 0.0], [-11.495, 11.495]]
     """
 
     focal_length: float
@@ -114,7 +146,7 @@ class Camera:
 
     # -- distortion and image vectors ---------------------------------------------------
     def correct(self, xy) -> np.ndarray:
-        """Measured photo coordinates → distortion-corrected ones (DESIGN.md's Brown form)."""
+        """Measured photo coordinates → distortion-corrected ones (Brown, see :class:`Distortion`)."""
         xy = np.asarray(xy, dtype=float)
         d = self.distortion
         if d.is_zero:
@@ -136,7 +168,7 @@ class Camera:
 
     # -- JSON ---------------------------------------------------------------------------
     def to_dict(self) -> dict:
-        """DESIGN.md's camera JSON (principal point relative to the centre, y up)."""
+        """The camera JSON (README, section Input files), principal point from the centre, y up."""
         out = {"focal_length": self.focal_length, "principal_point": list(self.principal_point)}
         if self.pixel_size is not None:
             out["pixel_size"] = list(self.pixel_size)
@@ -151,7 +183,43 @@ class Camera:
 
     @classmethod
     def from_dict(cls, data: dict, source: str = "camera") -> Camera:
-        """Build from DESIGN.md's camera JSON; messages name ``source`` and the field."""
+        """A camera from the parsed camera JSON (README, section Input files).
+
+        Parameters
+        ----------
+        data : dict
+            ``focal_length`` (mm, required); optional ``principal_point`` [x0, y0] (mm),
+            ``principal_point_origin`` (``"center"``, the default, or ``"top-left-y-down"``:
+            x0, y0 measured from the image's top-left corner, y down, as DBAT states it; needs
+            the pixel geometry), ``pixel_size`` [px, py] or one number (mm), ``width`` and
+            ``height`` (pixels), ``distortion`` {k1, k2, k3, p1, p2} and ``name``.
+        source : str, optional
+            What to call the camera in error messages (a file name).
+
+        Returns
+        -------
+        Camera
+            With the principal point converted to the centre-based, y-up form.
+
+        Raises
+        ------
+        ResectError
+            ``data`` is not an object, a field is unknown, missing or not a finite number; the
+            message names ``source`` and the field.
+
+        Examples
+        --------
+        >>> from resect.core import Camera
+        >>> camera = Camera.from_dict({"focal_length": 35.0, "pixel_size": 0.005, "width": 6000,
+        ...                            "height": 4000, "principal_point": [15.1, 9.9],
+        ...                            "principal_point_origin": "top-left-y-down"})
+        >>> [round(v, 6) for v in camera.principal_point]
+        [0.1, 0.1]
+        >>> Camera.from_dict({"focal_length": 35.0, "lens": "50mm"})
+        Traceback (most recent call last):
+            ...
+        resect.core.errors.ResectError: camera: unknown camera field 'lens'
+        """
         if not isinstance(data, dict):
             raise ResectError(f"{source}: a camera must be a JSON object", path=source)
         known = {"focal_length", "principal_point", "pixel_size", "width", "height",
@@ -192,11 +260,36 @@ class Camera:
 
     @classmethod
     def from_json(cls, path) -> Camera:
+        """A camera from a camera JSON file (README, section Input files).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file, UTF-8 (a byte-order mark is accepted).
+
+        Returns
+        -------
+        Camera
+
+        Raises
+        ------
+        ResectError
+            The file cannot be read or is not valid JSON, or a field is wrong (see
+            :meth:`from_dict`); the message names the file.
+
+        Examples
+        --------
+        >>> from pathlib import Path
+        >>> import resect
+        >>> from resect.core import Camera
+        >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+        >>> camera = Camera.from_json(textbook / "camera.json")
+        >>> camera.focal_length, camera.principal_point
+        (153.24, (0.0, 0.0))
+        """
+        text = read_text(path, "camera file")
         try:
-            with open(path, encoding="utf-8-sig") as fh:
-                data = json.load(fh)
-        except OSError as exc:
-            raise ResectError(f"{path}: cannot read camera file ({exc.strerror})", path=str(path)) from None
+            data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise ResectError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})",
                               path=str(path)) from None
