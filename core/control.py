@@ -1,6 +1,6 @@
 """Control point sets: ids, image measurements, ground coordinates, weights and roles.
 
-GCP CSV (DESIGN.md): UTF-8 (BOM accepted), comma, semicolon or tab, ``#`` comments,
+GCP CSV (README, section Input files): UTF-8 (BOM accepted), comma, semicolon or tab, ``#`` comments,
 case-insensitive header ``id, x, y, X, Y, Z`` (photo mm) or ``id, col, row, X, Y, Z`` (pixels);
 optional ``sx, sy`` (image σ, unit of x/y), ``sX, sY, sZ`` (ground σ, m), ``use``
 (1/0, yes/no, true/false, or ``check``).  X, Y, Z in easting/longitude-first order.
@@ -39,10 +39,46 @@ def parse_use(value, where: str = "use") -> str:
 
 @dataclass(frozen=True)
 class ControlPoints:
-    """n points: ``image`` (n, 2) in ``unit`` ('mm' photo or 'px' pixel), ``ground`` (n, 3).
+    """n control points: ids, image measurements, ground coordinates, σ and roles (immutable).
 
-    ``image_sigma`` (n, 2) in the same unit and ``ground_sigma`` (n, 3) in metres are optional
-    a-priori standard deviations; ``roles`` holds ``control``, ``unused`` or ``check`` per point.
+    Parameters
+    ----------
+    ids : sequence of str
+        One unique id per point (numbers are turned into strings).
+    image : array_like, shape (n, 2)
+        Measured image coordinates in ``unit``: photo (x, y) mm, or pixel (col, row).
+    ground : array_like, shape (n, 3)
+        Ground X, Y, Z (easting/longitude first when a CRS is given to :func:`~.solver.solve`).
+    unit : {"mm", "px"}, optional
+        The unit of ``image``; pixels need a camera with pixel size and image size.
+    image_sigma : array_like, shape (n, 2), optional
+        A-priori σ of the image coordinates in ``unit``, positive.
+    ground_sigma : array_like, shape (n, 3), optional
+        A-priori σ of the ground coordinates in metres, non-negative.
+    roles : sequence of str, optional
+        ``control`` (the default), ``unused`` or ``check`` per point; check points are not
+        adjusted, their residuals are reported.
+
+    Raises
+    ------
+    ResectError
+        The shapes disagree, an id repeats, a value is not finite, a σ is out of range, or a
+        role or unit is unknown; the message names the point and the field.
+
+    Examples
+    --------
+    >>> from resect.core import ControlPoints
+    >>> points = ControlPoints(["a", "b", "c", "d"],
+    ...                        image=[[-86.15, -68.99], [-53.40, 82.21], [10.46, 64.43], [-14.78, -76.63]],
+    ...                        ground=[[36589.41, 25273.32, 2195.17], [37631.08, 31324.51, 728.69],
+    ...                                [40426.54, 30319.81, 757.31], [39100.97, 24934.98, 2386.50]],
+    ...                        roles=["control", "control", "control", "check"])
+    >>> len(points), points.unit, points.used.tolist()
+    (4, 'mm', [True, True, True, False])
+    >>> ControlPoints(["a", "a"], image=[[0, 0], [1, 1]], ground=[[0, 0, 0], [1, 1, 1]])
+    Traceback (most recent call last):
+        ...
+    resect.core.errors.ResectError: point a: duplicate id (rows 1 and 2)
     """
 
     ids: Tuple[str, ...]
@@ -143,12 +179,72 @@ _REQUIRED_GROUND = ("X", "Y", "Z")
 
 
 def read_csv(path) -> ControlPoints:
-    """Read a GCP CSV file; every error names the file, the line and the field."""
+    """Read a GCP CSV file (README, section Input files).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file: UTF-8 (BOM accepted), comma, semicolon or tab separated, ``#`` comments.
+
+    Returns
+    -------
+    ControlPoints
+        In photo mm with columns ``x, y``, in pixels with ``col, row``.
+
+    Raises
+    ------
+    ResectError
+        The file cannot be read, a column is missing, a cell is not a finite number, an id
+        repeats, ...; the message names the file, the line, the point and the field.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import read_csv
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> points = read_csv(textbook / "gcps.csv")
+    >>> points.ids, points.unit, points.ground.shape
+    (('1', '2', '3', '4'), 'mm', (4, 3))
+    """
     return parse_csv(read_text(path, "control file"), source=str(path))
 
 
 def parse_csv(text: str, source: str = "control points") -> ControlPoints:
-    """Parse GCP CSV text (see module docstring)."""
+    """Parse the text of a GCP CSV (README, section Input files).
+
+    Parameters
+    ----------
+    text : str
+        The file's text.  The header names ``id, x, y, X, Y, Z`` (photo mm) or
+        ``id, col, row, X, Y, Z`` (pixels), case-insensitive for all but x/X and y/Y; optional
+        ``sx, sy`` (image σ), ``sX, sY, sZ`` (ground σ, m) and ``use`` (1/0, yes/no, check).
+        Other columns are ignored.
+    source : str, optional
+        What to call the text in error messages (a file name).
+
+    Returns
+    -------
+    ControlPoints
+
+    Raises
+    ------
+    ResectError
+        As :func:`read_csv`; the message names ``source``, the line and the field.
+
+    Examples
+    --------
+    >>> from resect.core import parse_csv
+    >>> points = parse_csv("id;col;row;X;Y;Z;use\\n"
+    ...                    "p1;100.5;200.5;10;20;1.5;1\\n"
+    ...                    "p2;300;50;12;25;1.2;check\\n")
+    >>> points.unit, points.roles, points.image[1].tolist()
+    ('px', ('control', 'check'), [300.0, 50.0])
+    >>> parse_csv("id,x,y,X,Y,Z\\n1,0.5,oops,1,2,3\\n", source="gcps.csv")
+    Traceback (most recent call last):
+        ...
+    resect.core.errors.ResectError: gcps.csv, line 2, point 1: y is not a number ('oops')
+    """
     lines = [(k + 1, ln) for k, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
