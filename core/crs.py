@@ -15,15 +15,19 @@ import re
 import warnings
 from pathlib import Path
 
-from pyproj import CRS
-from pyproj.exceptions import CRSError
+import numpy as np
+from pyproj import CRS, Transformer
+from pyproj.exceptions import CRSError, ProjError
+from pyproj.transformer import TransformerGroup
 
 from .errors import ResectError
+from .geodesy import Ellipsoid
 
 # EPSG:4326, IAU_2015:49900, compound EPSG:32632+5773
 _AUTH_CODE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*:[A-Za-z0-9_.]+(\+[A-Za-z0-9_.:]+)?$")
 _WKT_START = re.compile(r"^\s*[A-Z_0-9]+\s*\[", re.IGNORECASE)
 _CRS_FILE_SUFFIXES = (".prj", ".wkt", ".json", ".projjson")
+WGS84_3D = "EPSG:4979"
 
 
 def _short(value, limit: int = 60) -> str:
@@ -134,4 +138,112 @@ def describe(crs: CRS) -> dict:
     return {"wkt": crs.to_wkt(), "epsg": epsg_code(crs), "name": crs.name}
 
 
-__all__ = ["describe", "epsg_code", "label", "parse_crs"]
+# ------------------------------------------------------------------ operations between CRSs
+def ellipsoid_of(crs: CRS) -> Ellipsoid:
+    """The ellipsoid of ``crs``'s datum (semi-major axis in metres, flattening)."""
+    ell = crs.ellipsoid
+    if ell is None:
+        raise ResectError(f"crs: {label(crs)} has no ellipsoid", field="crs")
+    a = float(ell.semi_major_metre)
+    inv_f = float(ell.inverse_flattening or 0.0)
+    f = 1.0 / inv_f if inv_f > 0 else 1.0 - float(ell.semi_minor_metre) / a
+    return Ellipsoid(a, f, ell.name)
+
+
+def horizontal_kind(crs: CRS) -> str:
+    horizontal = crs.sub_crs_list[0] if crs.is_compound else crs
+    if horizontal.is_projected:
+        return "projected"
+    if horizontal.is_geographic:
+        return "geographic"
+    raise ResectError(f"crs: {label(crs)} is of type {crs.type_name}; ground control needs a geographic, "
+                      "projected, compound or geocentric CRS", field="crs")
+
+
+def require_metres(crs: CRS, axes, what: str):
+    bad = [a for a in axes if a.unit_name and a.unit_conversion_factor != 1.0]
+    if crs.is_compound:
+        bad += [a for a in crs.sub_crs_list[1].axis_info if a.unit_conversion_factor != 1.0]
+    if bad:
+        raise ResectError(f"{what}: {label(crs)} has axes in {bad[0].unit_name}; solving in them needs "
+                          "metres (use frame 'local')", field="frame")
+
+
+def geometry_transformer(crs: CRS, geod3: CRS) -> Transformer:
+    """The operation CRS → its own geographic 3-D CRS: a conversion, plus a geoid model for
+    gravity-related heights.  Ballpark operations (which treat such heights as ellipsoidal) and
+    operations whose grids PROJ lacks are refused with a message naming the grid or the CRSs."""
+    src, dst = label(crs), label(geod3)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # pyproj warns about missing grids; we say it better
+            group = TransformerGroup(crs, geod3, always_xy=True, allow_ballpark=False)
+    except ProjError as exc:
+        raise ResectError(f"crs: PROJ cannot transform {src} to {dst} ({_first_line(exc)})",
+                          field="crs", code="crs_transform") from None
+    usable = [t for t in group.transformers if "ballpark" not in t.description.lower()]
+    if usable:
+        return usable[0]
+    grids = []
+    for op in group.unavailable_operations:
+        for g in op.grids:
+            if not g.available and g.short_name not in grids:
+                grids.append(g.short_name)
+    vertical = crs.sub_crs_list[1].name if crs.is_compound else None
+    if grids:
+        what = f"the heights ({vertical}) need" if vertical else "it needs"
+        raise ResectError(f"crs: {src}: {what} the grid {' or '.join(grids)}, which PROJ does not have "
+                          "(no network here); install it in a PROJ data directory, or give the control "
+                          "with ellipsoidal heights", field="crs", code="crs_grid_missing")
+    if vertical:
+        raise ResectError(f"crs: PROJ knows no transformation from {src} to {dst}: nothing converts "
+                          f"'{vertical}' heights to ellipsoidal heights (PROJ would only treat them as "
+                          "ellipsoidal); give ellipsoidal heights, or the horizontal CRS alone to take "
+                          "Z as ellipsoidal", field="crs", code="crs_transform")
+    raise ResectError(f"crs: PROJ cannot transform {src} to {dst}", field="crs", code="crs_transform")
+
+
+def wgs84_transformer(src: CRS, probe_point):
+    """src → WGS 84 (3-D) for the reported position; (None, notes) when PROJ cannot.
+
+    A datum transformation whose grid is missing gives inf at ``probe_point`` (a point of the
+    block in ``src``); then the ballpark one is used, and a note says so."""
+    notes = []
+    dst = CRS.from_user_input(WGS84_3D)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            strict = Transformer.from_crs(src, dst, always_xy=True, allow_ballpark=False)
+            probe = strict.transform(*probe_point)
+        if np.all(np.isfinite(probe)):
+            return strict, notes
+    except ProjError:
+        pass
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            loose = Transformer.from_crs(src, dst, always_xy=True)
+    except ProjError as exc:
+        notes.append(("crs_no_wgs84", f"PROJ cannot transform {label(src)} to {label(dst)} "
+                      f"({_first_line(exc)}): position_wgs84 is null"))
+        return None, notes
+    notes.append(("crs_wgs84_ballpark", f"PROJ knows no datum transformation from {label(src)} to WGS 84: "
+                  "position_wgs84 takes the two datums as coinciding (a ballpark value: decimetres "
+                  "to metres off, depending on the datum)"))
+    return loose, notes
+
+
+def to_3d(crs: CRS) -> CRS:
+    try:
+        return crs.to_3d()
+    except Exception:  # noqa: BLE001 - pyproj raises various errors for CRSs it cannot extend
+        return crs
+
+
+def _first_line(exc: Exception) -> str:
+    text = " ".join(str(exc).split())
+    return text[:200]
+
+
+__all__ = ["WGS84_3D", "describe", "ellipsoid_of", "epsg_code", "geometry_transformer", "horizontal_kind",
+           "label", "parse_crs", "require_metres", "to_3d", "wgs84_transformer"]

@@ -246,3 +246,42 @@ def nearest_rotation(M):
         U[flip, ..., -1] *= -1.0
         R = U @ Vt
     return R
+
+
+# ------------------------------------------------ yaw/pitch/roll: aerospace Z-Y-X relative to NED
+# Body frame (aerospace, right-handed): x = image top (camera +y), y = image right (camera +x),
+# z = line of sight (camera −z).  ENU → NED swaps the first two axes and flips the third; both
+# are the same involutory matrix.
+_SWAP = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
+
+
+def yaw_pitch_roll(R_enu):
+    """(yaw, pitch, roll) in radians from R (image vectors → local East-North-Up), batched.
+
+    Convention (aerospace Z-Y-X, body relative to North-East-Down): body x = the image's top,
+    y = its right side, z = the line of sight; R_ned_body = Rz(yaw)·Ry(pitch)·Rx(roll).
+    Yaw: azimuth of the image top, clockwise from true north (about down); pitch: about the
+    image's right-pointing axis, positive when the top comes up (the line of sight tilts
+    forward, towards where the top points); roll: about the top-pointing axis, positive when
+    the image's right side goes down.
+    All three are 0 for a nadir image with its top towards north; pitch = ±90° (a horizontal
+    line of sight) is the gimbal lock of this convention.  This is the iFDO image-camera-*
+    convention and Pix4D's nadir-zero yaw/pitch/roll.
+    """
+    B = _SWAP @ np.asarray(R_enu, dtype=float) @ _SWAP
+    yaw = np.arctan2(B[..., 1, 0], B[..., 0, 0])
+    pitch = np.arcsin(np.clip(-B[..., 2, 0], -1.0, 1.0))
+    roll = np.arctan2(B[..., 2, 1], B[..., 2, 2])
+    return np.stack([yaw, pitch, roll], -1)
+
+
+def matrix_from_yaw_pitch_roll(ypr) -> np.ndarray:
+    """The inverse of :func:`yaw_pitch_roll`: (yaw, pitch, roll) radians → R_enu."""
+    a = np.asarray(ypr, dtype=float)
+    B = rot_z(a[..., 0]) @ rot_y(a[..., 1]) @ rot_x(a[..., 2])
+    return _SWAP @ B @ _SWAP
+
+
+def yaw_pitch_roll_jacobian(R_enu) -> np.ndarray:
+    """d(yaw, pitch, roll)/dθ for R' = exp([θ]×)·R_enu (θ in ENU), central differences."""
+    return rotation_jacobian(yaw_pitch_roll, R_enu)

@@ -85,7 +85,7 @@ def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_it
     if prior is not None:
         raise ResectError("prior: a-priori elements are given in Cartesian control coordinates; "
                           "with a CRS they are not supported yet", field="prior")
-    from .frames import solve_in_frame  # pyproj only when a CRS is given
+    from .crs_solve import solve_in_frame  # pyproj only when a CRS is given
 
     return solve_in_frame(_solve_cartesian, points, camera, crs, frame or "local", method=method,
                           **options)

@@ -1,4 +1,5 @@
-"""core/frames.py and core/crs.py: CRS parsing, CRS ↔ local ENU, rotations, heights, covariance.
+"""core/geodesy.py, core/ground_frame.py and core/crs.py: CRS parsing, CRS ↔ local ENU, rotations,
+heights, covariance.
 
 Every scene is built in ECEF/geodetic coordinates here (closed-form formulas) and carried into
 the CRS under test with pyproj, so each comparison is between independent computations.
@@ -13,17 +14,11 @@ import pytest
 from pyproj import CRS, Proj, Transformer
 from resect.core import collinearity
 from resect.core.crs import describe, label, parse_crs
+from resect.core.crs_solve import attitude
 from resect.core.errors import ResectError
-from resect.core.frames import (
-    Ellipsoid,
-    GroundFrame,
-    ecef_to_geodetic,
-    enu_matrix,
-    geodetic_to_ecef,
-    matrix_from_yaw_pitch_roll,
-    yaw_pitch_roll,
-)
-from resect.core.rotation import matrix_from_angles
+from resect.core.geodesy import Ellipsoid, ecef_to_geodetic, enu_matrix, geodetic_to_ecef
+from resect.core.ground_frame import GroundFrame
+from resect.core.rotation import matrix_from_angles, matrix_from_yaw_pitch_roll, yaw_pitch_roll
 
 WGS84 = Ellipsoid(6378137.0, 1 / 298.257223563)
 CGCS2000 = Ellipsoid(6378137.0, 1 / 298.257222101)
@@ -240,7 +235,7 @@ def test_attitude_blocks_relate_by_the_convergence():
     R_enu = matrix_from_angles(np.radians([0.5, -1.0, 25.0]), "opk")
     R = F.rotation_solve_to_enu_at(C).T @ R_enu
     cov = np.diag([1e-8, 2e-8, 3e-8])
-    att = F.attitude(C, R, cov)
+    att = attitude(F, C, R, cov)
     assert np.allclose(att["enu"]["rotation_matrix"], R_enu, atol=1e-14)
     gamma, _ = F.grid_factors_at(C)
     kappa_enu, kappa_grid = att["enu"]["angles"]["kappa"], att["grid"]["angles"]["kappa"]

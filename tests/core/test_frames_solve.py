@@ -1,4 +1,4 @@
-"""Issue 3 end to end: solve(…, crs=, frame=) and `resect solve --crs/--frame`.
+"""Control in a CRS end to end: solve(…, crs=, frame=) and `resect solve --crs/--frame`.
 
 Scenes are generated exactly in ECEF (closed-form ellipsoid formulas); the control is then
 expressed in the CRS under test with pyproj, and the truth is compared with what comes back.
@@ -17,7 +17,7 @@ from resect.core.camera import Camera
 from resect.core.cli import main
 from resect.core.control import ControlPoints, write_csv
 from resect.core.errors import ResectError
-from resect.core.frames import Ellipsoid, ecef_to_geodetic, enu_matrix, geodetic_to_ecef, rotation_about_up
+from resect.core.geodesy import Ellipsoid, ecef_to_geodetic, enu_matrix, geodetic_to_ecef, rotation_about_up
 from resect.core.report import to_dict
 from resect.core.rotation import angle_between, matrix_from_angles
 
