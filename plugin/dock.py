@@ -21,7 +21,7 @@ from qgis.core import (
 )
 from qgis.gui import QgsMapToolPan
 from qgis.PyQt.QtCore import QItemSelectionModel, QPoint, QRectF, Qt, pyqtSignal
-from qgis.PyQt.QtGui import QColor, QKeySequence, QPainter, QPen
+from qgis.PyQt.QtGui import QColor, QIcon, QKeySequence, QPainter, QPen
 from qgis.PyQt.QtWidgets import (
     QAbstractItemView,
     QAction,
@@ -69,6 +69,7 @@ from .inputs_widget import InputsWidget
 from .map_tools import ControlPointTool, ImagePointTool
 from .pair_model import COL, PairTableModel, RoleDelegate
 from .pairs import CHECK, CONTROL, UNUSED, Pair, pairs_from_dicts, to_control_points
+from .resources import ICON
 from .result_widget import ResultWidget
 from .solver import LOG_TAG, LiveSolver, SolveJob
 
@@ -80,10 +81,6 @@ SUSPECT_CODES = ("blunder", "blunder_removed", "outlier", "suspect")  # the core
 def theme_icon(name):
     icon = QgsApplication.getThemeIcon(name)
     if icon.isNull():  # a theme without it: the plugin's own icon rather than a text button
-        from qgis.PyQt.QtGui import QIcon
-
-        from .resect_plugin import ICON
-
         icon = QIcon(ICON)
     return icon
 

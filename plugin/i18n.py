@@ -12,8 +12,9 @@ from typing import Optional
 from qgis.core import QgsSettings
 from qgis.PyQt.QtCore import QCoreApplication, QLocale, QTranslator
 
+from .resources import I18N_DIR
+
 CONTEXT = "Resect"
-I18N_DIR = os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(__file__))), "resources", "i18n")
 
 
 def tr(text: str) -> str:

@@ -8,8 +8,6 @@ any number of times leaves QGIS as it was.
 
 from __future__ import annotations
 
-import os
-
 from qgis.core import QgsApplication, QgsMessageLog
 from qgis.PyQt.QtCore import Qt
 from qgis.PyQt.QtGui import QIcon
@@ -17,9 +15,7 @@ from qgis.PyQt.QtWidgets import QAction
 
 from .compat import MSG_WARNING
 from .i18n import install_translator, remove_translator, tr
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-ICON = os.path.join(ROOT, "resources", "icons", "resect.svg")
+from .resources import ICON
 
 
 class ResectPlugin:

@@ -2,18 +2,17 @@
 
 from __future__ import annotations
 
-from pathlib import Path
+import os
 
 from qgis.core import QgsProcessingProvider
 from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
 from ...core.version import __version__
+from ..resources import ICON
 from .export_algorithm import ExportOrientationsAlgorithm
 from .metadata_algorithm import WriteMetadataAlgorithm
 from .resection_algorithm import ResectionAlgorithm
-
-ICON = Path(__file__).resolve().parents[2] / "resources" / "icons" / "resect.svg"
 
 
 class ResectProvider(QgsProcessingProvider):
@@ -36,7 +35,7 @@ class ResectProvider(QgsProcessingProvider):
         return __version__
 
     def icon(self):
-        return QIcon(str(ICON)) if ICON.exists() else super().icon()
+        return QIcon(ICON) if os.path.exists(ICON) else super().icon()
 
     def svgIconPath(self):
-        return str(ICON) if ICON.exists() else super().svgIconPath()
+        return ICON if os.path.exists(ICON) else super().svgIconPath()
