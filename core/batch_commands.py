@@ -35,7 +35,7 @@ from .batch import DEFAULT_CHUNK, solve_batch
 from .camera import Camera
 from .control import parse_csv
 from .errors import ResectError
-from .report import _clean, _cov_in_unit
+from .report import clean_json, covariance_in_unit
 from .rotation import angle_names
 from .version import __version__
 
@@ -233,7 +233,7 @@ def _json_items(images, points, cams, res, conv, unit):
             v = res.residuals[b, k]
             residuals.append({"id": pid, "vx": v[0], "vy": v[1], "v": float(np.hypot(*v)),
                               "use": pts.roles[k]})
-        items.append(_clean({
+        items.append(clean_json({
             "image": image, "status": str(res.status[b]), "message": res.messages[b],
             "resect_version": __version__, "method": "collinearity", "converged": ok,
             "iterations": int(res.iterations[b]), "n_points": len(pts), "n_used": int(res.n_used[b]),
@@ -242,7 +242,7 @@ def _json_items(images, points, cams, res, conv, unit):
             "angles": {"convention": conv, "unit": unit, **dict(zip(names, ang[b]))},
             "angles_std": {"convention": conv, "unit": unit, **dict(zip(names, ang_s[b]))},
             "sigma0": res.sigma0[b], "parameters": ["Xs", "Ys", "Zs", *names],
-            "covariance": _cov_in_unit(cov[b], unit) if ok else None,
+            "covariance": covariance_in_unit(cov[b], unit) if ok else None,
             "residuals": residuals, "camera": cams[b].to_dict(),
         }))
     return items

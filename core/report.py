@@ -16,14 +16,26 @@ from .snooping import format_checks
 from .version import __version__
 
 
-def _clean(value):
-    """numpy → plain JSON values; NaN/inf → None."""
+def clean_json(value):
+    """Plain JSON values from numpy ones, non-finite numbers as ``None``.
+
+    Parameters
+    ----------
+    value : object
+        A dict, list, tuple, numpy array or scalar, nested to any depth.
+
+    Returns
+    -------
+    object
+        The same structure of dicts, lists, floats, ints and bools that :func:`json.dumps`
+        writes; NaN and ±inf become ``None`` (JSON ``null``).
+    """
     if isinstance(value, dict):
-        return {k: _clean(v) for k, v in value.items()}
+        return {k: clean_json(v) for k, v in value.items()}
     if isinstance(value, (list, tuple)):
-        return [_clean(v) for v in value]
+        return [clean_json(v) for v in value]
     if isinstance(value, np.ndarray):
-        return _clean(value.tolist())
+        return clean_json(value.tolist())
     if isinstance(value, (np.floating, float)):
         v = float(value)
         return v if math.isfinite(v) else None
@@ -72,7 +84,7 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
         "rms": {"used_mm": _rms(v[used]), "check_mm": _rms(v[result.check_mask]) if
                 result.check_mask.any() else None},
         "parameters": list(result.parameter_names(angles)),
-        "covariance": _cov_in_unit(result.elements_covariance(angles), unit),
+        "covariance": covariance_in_unit(result.elements_covariance(angles), unit),
         "correlation": result.correlation(angles),
         "residuals": residuals,
         "pyramid": _pyramid_dict(result),
@@ -87,15 +99,29 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
     if len(result.alternatives):
         out["alternatives"] = [{"position": C, "rotation_matrix": R} for R, C in result.alternatives]
     out.update(result.extras)
-    return _clean(out)
+    return clean_json(out)
 
 
 def _rms(v):
     return float(np.sqrt(np.mean(np.sum(v * v, axis=1)))) if len(v) else None
 
 
-def _cov_in_unit(cov, unit):
-    """Scale the angle rows/columns of a 6×6 covariance from radians to ``unit``."""
+def covariance_in_unit(cov, unit):
+    """The covariance of the six elements with its angle rows and columns in ``unit``.
+
+    Parameters
+    ----------
+    cov : array_like, shape (6, 6)
+        Covariance of Xs, Ys, Zs (m) and three angles (rad).
+    unit : {"deg", "rad", "gon"}
+        The angle unit of the result.
+
+    Returns
+    -------
+    numpy.ndarray, shape (6, 6)
+        ``cov`` with each angle row and column (the last three) multiplied by the factor from
+        radians to ``unit``, so the angle variances by its square.
+    """
     s = np.ones(6)
     s[3:] = to_unit(1.0, unit)
     return cov * np.outer(s, s)
