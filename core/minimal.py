@@ -1,7 +1,8 @@
 """Closed-form starts: the minimal three-point solver (P3P) and the DLT.
 
-Conventions of DESIGN.md: an image vector is v = (x − x0, y − y0, −f); R maps image vectors
-to ground directions and a ground point is P = C + λ·R·v with λ > 0 (in front of the camera).
+Conventions (README, section Conventions): an image vector is v = (x − x0, y − y0, −f); R maps
+image vectors to ground directions and a ground point is P = C + λ·R·v with λ > 0 (in front of
+the camera).
 
 P3P follows Lambda Twist (Persson & Nordberg, "Lambda Twist: An Accurate Fast Robust
 Perspective Three Point (P3P) Solver", ECCV 2018): the three cosine-law equations
@@ -35,9 +36,39 @@ P3P_RESIDUAL_TOL = 1e-6
 def p3p(image_vectors, ground) -> List[Tuple[np.ndarray, np.ndarray]]:
     """Every real pose (R, C) that sees the three ground points along the three image vectors.
 
-    ``image_vectors`` (3, 3): rows (x − x0, y − y0, −f) (any positive scale); ``ground`` (3, 3).
-    Returns 0 to 4 distinct solutions, each R (3, 3) and C (3,), ordered as found.  Raises
-    :class:`ResectError` when the three ground points are collinear (no pose is determined).
+    Lambda Twist (Persson & Nordberg 2018), every real root kept and polished.
+
+    Parameters
+    ----------
+    image_vectors : array_like, shape (3, 3)
+        One row (x − x0, y − y0, −f) per point, any positive scale.
+    ground : array_like, shape (3, 3)
+        The three ground points, one per row.
+
+    Returns
+    -------
+    list of (numpy.ndarray, numpy.ndarray)
+        0 to 4 distinct solutions, each R (3, 3) (image vectors → ground directions) and the
+        centre C (3,), ordered as found, every point in front of the camera.
+
+    Raises
+    ------
+    ResectError
+        The three ground points are collinear (no pose is determined).
+
+    Examples
+    --------
+    A nadir camera 1000 m above three points on the ground, f = 100 mm:
+
+    >>> import numpy as np
+    >>> vectors = np.array([[10.0, 0.0, -100.0], [0.0, 10.0, -100.0], [-10.0, -10.0, -100.0]])
+    >>> ground = np.array([[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [-100.0, -100.0, 0.0]])
+    >>> poses = p3p(vectors, ground)
+    >>> len(poses)
+    4
+    >>> R, C = min(poses, key=lambda pose: np.abs(pose[1] - [0.0, 0.0, 1000.0]).max())
+    >>> np.allclose(R, np.eye(3)), np.allclose(C, [0.0, 0.0, 1000.0])
+    (True, True)
     """
     v = np.asarray(image_vectors, dtype=float).reshape(3, 3)
     X = np.asarray(ground, dtype=float).reshape(3, 3)
@@ -57,11 +88,33 @@ def p3p(image_vectors, ground) -> List[Tuple[np.ndarray, np.ndarray]]:
 
 
 def p3p_batch(image_vectors, ground):
-    """Vectorised P3P over B triples.
+    """Vectorised P3P over B triples (:func:`p3p` without the checks and the de-duplication).
 
-    ``image_vectors`` (B, 3, 3) and ``ground`` (B, 3, 3) → ``R`` (B, 4, 3, 3), ``C`` (B, 4, 3) and
-    ``valid`` (B, 4): up to four candidate poses per triple, ``valid`` where a candidate is a
-    real solution with all three points in front.  Duplicates (double roots) are not removed.
+    Parameters
+    ----------
+    image_vectors : array_like, shape (B, 3, 3)
+        Rows (x − x0, y − y0, −f) per triple, any positive scale.
+    ground : array_like, shape (B, 3, 3)
+        The ground triples; collinear ones give no valid candidate.
+
+    Returns
+    -------
+    R : numpy.ndarray, shape (B, 4, 3, 3)
+        Up to four candidate rotations per triple.
+    C : numpy.ndarray, shape (B, 4, 3)
+        Their centres.
+    valid : numpy.ndarray of bool, shape (B, 4)
+        True where a candidate is a real solution with all three points in front.  Duplicates
+        (double roots) are not removed.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> vectors = np.array([[10.0, 0.0, -100.0], [0.0, 10.0, -100.0], [-10.0, -10.0, -100.0]])
+    >>> ground = np.array([[100.0, 0.0, 0.0], [0.0, 100.0, 0.0], [-100.0, -100.0, 0.0]])
+    >>> R, C, valid = p3p_batch(vectors[None], ground[None])
+    >>> R.shape, C.shape, int(valid.sum())
+    ((1, 4, 3, 3), (1, 4, 3), 4)
     """
     v = np.asarray(image_vectors, dtype=float)
     G = np.asarray(ground, dtype=float)
@@ -285,10 +338,43 @@ DLT_PLANAR_RATIO = 1e-6
 def dlt(photo_xy, ground, ids=None) -> DLTResult:
     """The 11-parameter direct linear transformation from n ≥ 6 non-coplanar points.
 
-    ``photo_xy`` (n, 2): distortion-corrected photo coordinates (mm); ``ground`` (n, 3).
     P = K·D·Rᵀ·[I | −C] with K = [[fx, s, x0], [0, fy, y0], [0, 0, 1]] and D = diag(1, 1, −1)
     (the camera looks along −z), solved linearly on Hartley-normalised coordinates and split by
     RQ.  An estimate of f and the principal point for users whose interior orientation is doubtful.
+
+    Parameters
+    ----------
+    photo_xy : array_like, shape (n, 2)
+        Distortion-corrected photo coordinates (mm).
+    ground : array_like, shape (n, 3)
+        The ground points, not all in one plane.
+    ids : sequence of str, optional
+        The point ids; not used by the computation.
+
+    Returns
+    -------
+    DLTResult
+        f, the principal point, R, C, the aspect and skew the projective model found, the
+        reprojection rms (mm) and the 3×4 matrix.
+
+    Raises
+    ------
+    ResectError
+        Fewer than 6 points, coplanar or otherwise degenerate control, or a mirror-image
+        solution (``code`` says which).
+
+    Examples
+    --------
+    Seven points seen exactly by a nadir camera (f = 100 mm) at (50, 20, 1000):
+
+    >>> import numpy as np
+    >>> ground = np.array([[0, 0, 0], [300, 0, 50], [0, 300, 20], [300, 300, 80],
+    ...                    [150, -200, 10], [-250, 100, 120], [-100, -300, 60]], dtype=float)
+    >>> centre = np.array([50.0, 20.0, 1000.0])
+    >>> photo = 100.0 * (ground[:, :2] - centre[:2]) / (centre[2] - ground[:, 2:])
+    >>> camera = dlt(photo, ground)
+    >>> round(camera.focal_length, 6), np.allclose(camera.position, centre)
+    (100.0, True)
     """
     xy = np.asarray(photo_xy, dtype=float).reshape(-1, 2)
     X = np.asarray(ground, dtype=float).reshape(-1, 3)
