@@ -38,7 +38,7 @@ def exif_number(value) -> Optional[float]:
 
 
 def camera_from_exif(metadata: dict, width: int, height: int) -> dict:
-    """A partial camera dict (DESIGN.md's camera JSON keys) plus ``"sources"`` naming the tags used."""
+    """A partial camera dict (the camera JSON's keys) plus ``"sources"`` naming the tags used."""
     md = {str(k): v for k, v in (metadata or {}).items()}
     out = {"width": int(width), "height": int(height)}
     sources = []

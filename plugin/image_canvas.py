@@ -1,11 +1,12 @@
 """The image in a map canvas of its own, as the Georeferencer shows it (no georeferencing).
 
-The canvas shows the image at map x = col, map y = −row (DESIGN.md), whatever
-georeferencing the file has: it opens a private in-memory VRT of the file (``/vsimem``) with
-the geotransform (0, 1, 0, 0, 0, −1) and no CRS, GCPs or RPCs.  That also keeps QGIS 3.22's
-GDAL provider from having GDAL print "Unable to compute a transformation between pixel/line
-and georeferenced coordinates" for every render of an un-georeferenced image.  The layer is
-private to this canvas: it is never added to the project.
+The canvas shows the image at map x = col, map y = −row (pixel (col, row) with the origin at
+the top-left corner of the top-left pixel), whatever georeferencing the file has: it opens a
+private in-memory VRT of the file (``/vsimem``) with the geotransform (0, 1, 0, 0, 0, −1) and
+no CRS, GCPs or RPCs.  That also keeps QGIS 3.22's GDAL provider from having GDAL print
+"Unable to compute a transformation between pixel/line and georeferenced coordinates" for
+every render of an un-georeferenced image.  The layer is private to this canvas: it is never
+added to the project.
 """
 
 from __future__ import annotations

@@ -273,7 +273,8 @@ class InputsWidget(QWidget):
         return out
 
     def camera_dict(self, size) -> dict:
-        """The camera JSON (DESIGN.md) of the typed values; width/height from the image."""
+        """The camera JSON of the typed values (focal_length, principal_point, pixel_size,
+        distortion); width and height from the image."""
         v = self.camera_values()
         data = {}
         if v["focal_length"] is not None:

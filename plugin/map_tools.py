@@ -1,7 +1,7 @@
 """The two picking tools: a point on the image canvas, its control point on the QGIS map.
 
 Points handed over by the canvas are copied (``QgsPointXY(p)``) before they are kept: the
-event's own object goes stale (DESIGN.md).
+event's own object goes stale once the event is handled.
 """
 
 from __future__ import annotations

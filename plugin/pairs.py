@@ -1,9 +1,9 @@
 """A pair: one image measurement linked to one ground control point (no Qt here).
 
-``col``/``row`` are pixel coordinates in DESIGN.md's convention (origin at the top-left
-corner of the top-left pixel); ``X``, ``Y``, ``Z`` are in the control layer's CRS; ``role``
-is the core's ``control`` / ``unused`` / ``check``.  ``key`` identifies the pair inside the
-plugin (ids can be edited); ``fid`` is the control feature it came from, if any.
+``col``/``row`` are pixel coordinates with the origin at the top-left corner of the top-left
+pixel (the first pixel's centre is 0.5, 0.5); ``X``, ``Y``, ``Z`` are in the control layer's
+CRS; ``role`` is the core's ``control`` / ``unused`` / ``check``.  ``key`` identifies the pair
+inside the plugin (ids can be edited); ``fid`` is the control feature it came from, if any.
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ def tr(text: str) -> str:
 
 
 def conventions_help() -> str:
-    """DESIGN.md's conventions, stated in every algorithm's help (HTML: the help panel renders it)."""
+    """The pixel, photo, rotation and angle conventions, in every algorithm's help (HTML: the help panel)."""
     return tr(
         "<h3>Conventions</h3><ul>"
         "<li><b>Pixel</b> (col, row): origin at the <i>top-left corner</i> of the top-left pixel "

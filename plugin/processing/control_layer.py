@@ -1,7 +1,7 @@
 """Control points from a QGIS point layer or table: field choices, defaults, reading.
 
 Each column may be chosen explicitly; when it is not, the name is recognised the way the GCP CSV
-header is (DESIGN.md): ``id``/``name``/``point``; photo ``x``, ``y`` (mm) or ``col``, ``row``
+header is: ``id``/``name``/``point``; photo ``x``, ``y`` (mm) or ``col``, ``row``
 (pixels); ground ``X``, ``Y``, ``Z`` (or easting/northing/height names); ``use``/``role``.
 On a point layer the ground X, Y default to the geometry and Z to the geometry's Z (then to a
 Z field).  QGIS's delimited-text reader renames ``X``, ``Y`` to ``X_1``, ``Y_1`` when ``x``, ``y``

@@ -23,7 +23,7 @@ from .base import ResectAlgorithm, conventions_help, read_json, tr
 
 
 def check_report(path: str, name: str = "REPORT") -> dict:
-    """Read a report JSON and check it holds an orientation (DESIGN.md's keys)."""
+    """Read a report JSON; it must hold an orientation (``position``, ``rotation_matrix``, ``angles``)."""
     if not path:
         raise ResectError(f"{name}: give a report JSON (from Space resection or resect solve)", field=name)
     if not Path(path).is_file():

@@ -3,7 +3,7 @@
 pytest-qgis's iface stub is thin (no addPluginToRasterMenu, removePluginRasterMenu,
 removeDockWidget, addRasterToolBarIcon; a message bar without popWidget), so the plugin
 gets :class:`FullIface`: the same canvas and main window, with real menus, a real Raster
-toolbar, real dock handling and a real QgsMessageBar (DESIGN.md).
+toolbar, real dock handling and a real QgsMessageBar.
 """
 
 from __future__ import annotations
