@@ -31,9 +31,42 @@ POSITION = ("Xs", "Ys", "Zs")
 
 @dataclass(frozen=True)
 class Prior:
-    """``values`` (6,) [Xs, Ys, Zs, a1, a2, a3] (angles in radians of ``convention``, NaN = none)
-    and ``sigmas`` (6,): 0 fixes the element, a positive σ makes it a pseudo-observation
-    (metres, radians); NaN leaves it free."""
+    """Exterior-orientation elements known beforehand, for :func:`~.solver.solve`'s ``prior``.
+
+    Build it with :meth:`from_mapping` (element names, degrees) or from arrays directly.
+
+    Parameters
+    ----------
+    values : array_like, shape (6,)
+        [Xs, Ys, Zs, a1, a2, a3]: the centre in the control's coordinates (m) and the three
+        angles of ``convention`` in radians, in that convention's order; NaN where not known.
+    sigmas : array_like, shape (6,)
+        0 fixes the element (it is not adjusted, and stays exact), a positive σ makes it a
+        pseudo-observation with that σ (m, rad); NaN leaves it free.
+    convention : {"pok", "opk"}, optional
+        The convention of the angles; default ``pok``.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention (:meth:`from_mapping`: also an unknown element or a σ < 0).
+
+    Examples
+    --------
+    A known flying height, fixed:
+
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import Camera, Prior, read_csv, solve
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> prior = Prior.from_mapping({"Zs": 7570.0})
+    >>> prior.fixed.tolist()
+    [False, False, True, False, False, False]
+    >>> result = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"),
+    ...                prior=prior)
+    >>> float(result.position[2]), float(result.position_std[2])
+    (7570.0, 0.0)
+    """
 
     values: np.ndarray
     sigmas: np.ndarray
