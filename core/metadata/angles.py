@@ -32,7 +32,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..rotation import GIMBAL_LOCK_SIN, rot_x, rot_y, rot_z, rotation_jacobian
+from ..rotation import GIMBAL_LOCK_SIN, matrix_from_yaw_pitch_roll, rot_x, rot_y, rot_z, rotation_jacobian
 
 # ENU <-> NED (its own inverse)
 ENU_NED = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
@@ -70,15 +70,19 @@ def pix4d_body(R_enu):
 
 
 def pix4d_from_matrix(R_enu):
-    """R_enu → (yaw, pitch, roll) in degrees, Pix4D's convention; yaw in [0, 360)."""
+    """R_enu → (yaw, pitch, roll) in degrees, Pix4D's convention; yaw in [0, 360).
+
+    The same numbers as :func:`resect.core.rotation.yaw_pitch_roll` (the report's
+    ``attitude.enu.yaw_pitch_roll``) in degrees, except within 0.1° of the gimbal lock
+    (pitch ±90°), where roll is set to 0 and the whole heading put in yaw.
+    """
     yaw, pitch, roll = np.degrees(_zyx(pix4d_body(R_enu)))
     return float(yaw % 360.0), float(pitch), float(roll)
 
 
 def matrix_from_pix4d(yaw, pitch, roll):
-    """(yaw, pitch, roll) degrees, Pix4D's convention → R_enu."""
-    C = _zyx_matrix(*np.radians([yaw, pitch, roll]))
-    return ENU_NED @ C @ PIX4D_BODY.T
+    """(yaw, pitch, roll) degrees, Pix4D's convention → R_enu (the report's yaw/pitch/roll)."""
+    return matrix_from_yaw_pitch_roll(np.radians([yaw, pitch, roll]))
 
 
 def matrix_from_dji_gimbal(yaw, pitch, roll):
