@@ -2,7 +2,7 @@
 
 * :func:`residual_pattern` — are the image residuals random, or do they follow the pattern an
   interior-orientation error leaves (radial or decentering distortion)?  The residuals are
-  regressed on the distortion terms of DESIGN.md's Brown model, each term first made
+  regressed on the distortion terms of Brown's model (README, section Conventions), each term first made
   orthogonal to the six pose columns of the Jacobian (what the pose can absorb it already
   has), and the extra fit is tested with an F test against the residuals' own scatter.
 * :func:`high_correlations` — pairs of elements correlated above 95 % (DBAT's threshold):

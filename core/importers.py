@@ -3,8 +3,8 @@
 Each reader returns plain frozen dataclasses; :meth:`PhotoModelerProject.control_points` and
 :func:`dbat_control_points` turn them into one image's :class:`~.control.ControlPoints` (pixels),
 and the cameras come as :class:`~.camera.Camera` plus the camera JSON they were built from
-(DESIGN.md's form, the principal point kept exactly as the source states it, from the top-left
-corner with y down: ``"principal_point_origin": "top-left-y-down"``).
+(README, section Input files; the principal point kept exactly as the source states it, from
+the top-left corner with y down: ``"principal_point_origin": "top-left-y-down"``).
 
 Pixel conventions: both packages give marks as (column to the right, row downwards) measured
 continuously from the top-left corner of the image, which is Resect's pixel convention, so
@@ -13,7 +13,7 @@ for PhotoModeler's calibration project with its own stations).
 
 * PhotoModeler text export (``camcal-pmexport.txt``): line 2 ``tolerance n width height``
   (pixels); line 4 ``f xp yp format_w format_h K1 K2 K3 P1 P2`` (mm; the principal point from
-  the top-left, y down; Brown's correction of measured coordinates, DESIGN.md's form); then
+  the top-left, y down; Brown's correction of measured coordinates, Resect's own form); then
   per image ``n name``, ``n X Y Z a4 a5 a6`` (the station; κ = a4, φ = a5, ω = a6 degrees,
   ``opk``, camera to world), their standard deviations and two lines repeating the camera;
   then 3-D points ``id X Y Z σX σY σZ`` and marks ``image id col row σcol σrow``.  What follows
@@ -154,7 +154,7 @@ class Station:
 
     @property
     def rotation(self) -> np.ndarray:
-        """R (DESIGN.md): image vectors → ground directions."""
+        """R (README, section Conventions): image vectors → ground directions."""
         return matrix_from_angles(np.radians(self.angles), "opk")
 
     @property

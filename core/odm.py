@@ -14,7 +14,7 @@ are written ``%20``.
 
 Pixels: ODM's ``im_x im_y`` count from the centre of the top-left pixel (ODM turns them into
 OpenSfM coordinates as ``(im_x + 0.5 − w/2)/max(w, h)``), while Resect's (col, row) count from
-its top-left corner (DESIGN.md), so ``col = im_x + 0.5`` and ``row = im_y + 0.5``.
+its top-left corner (README, section Conventions), so ``col = im_x + 0.5`` and ``row = im_y + 0.5``.
 """
 
 from __future__ import annotations

@@ -7,7 +7,8 @@ Layout (QGIS 3.x, ``QgsGCPList::saveGcps``)::
     36589.41,25273.32,288.5,-1839.9,1,0,0,0
 
 ``sourceX``/``sourceY`` are the raster's map coordinates when it is shown un-georeferenced,
-so ``sourceY`` is negative: col = sourceX, row = −sourceY (DESIGN.md's pixel convention).
+so ``sourceY`` is negative: col = sourceX, row = −sourceY (Resect's pixel convention,
+README, section Conventions; the format is described in section Input files).
 Older Georeferencer files separate the fields by tabs; QGIS reads a line as comma-separated
 when it holds a comma, as tab-separated otherwise, and so do we.  ``enable`` is 1/0;
 ``dX``, ``dY``, ``residual`` are the Georeferencer's residuals (pixels) and are optional.

@@ -1,6 +1,6 @@
 """Observation weights from a-priori σ, and the σ0 a priori the tests are made against.
 
-The GCP CSV may give image σ (sx, sy) and ground σ (sX, sY, sZ) per point (DESIGN.md).  The
+The GCP CSV may give image σ (sx, sy) and ground σ (sX, sY, sZ) per point (README, section Input files).  The
 weights are scaled to a unit-weight σ0 (:attr:`Weighting.sigma0`, mm, the median image σ
 given): P_i = σ0²·Σ_i⁻¹, so the adjustment's σ0 stays an image-space value in mm and equals the
 unweighted one when all σ are equal; the variance factor is (σ̂0/σ0)², tested against χ²(r).

@@ -6,7 +6,8 @@ coordinates in mm) is turned into what a GIS analyst would have in QGIS:
 - ``photo.png``: a 230 mm film frame scanned at 0.1 mm per pixel (2300 × 2300, 8-bit grey),
   mostly uniform so it compresses to a few kB, with a cross (and the point's number) drawn at
   each control point so that its photo coordinates fall on the cross's centre pixel through
-  DESIGN.md's x = (col − W/2)·px, y = (H/2 − row)·py; fiducial marks at the corners and sides.
+  x = (col − W/2)·px, y = (H/2 − row)·py (README, section Conventions); fiducial marks at the
+  corners and sides.
 - ``photo.camera.json``: the camera with the pixel geometry (pixel_size, width, height).
 - ``control.gpkg``: the four control points as a PointZ layer ``control`` (fields ``pid``
   and ``Z``), without a CRS (the textbook's coordinates are a local cartesian system).
@@ -54,7 +55,7 @@ def read_textbook(path=TEXTBOOK):
 
 
 def photo_to_pixel(xy, width=SIZE, height=SIZE, px=PIXEL_MM, py=PIXEL_MM):
-    """Photo mm → pixel (col, row), DESIGN.md's convention (inverse of x = (col − W/2)·px ...)."""
+    """Photo mm → pixel (col, row), the inverse of x = (col − W/2)·px, y = (H/2 − row)·py."""
     xy = np.asarray(xy, dtype=float)
     return np.stack([xy[:, 0] / px + width / 2.0, height / 2.0 - xy[:, 1] / py], -1)
 

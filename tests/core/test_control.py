@@ -1,4 +1,5 @@
-"""GCP CSV reading: the formats DESIGN.md allows, and every error naming its line and field."""
+"""GCP CSV reading: the formats the README allows (section Input files), and every error naming
+its line and field."""
 
 import io
 

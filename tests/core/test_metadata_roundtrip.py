@@ -36,7 +36,7 @@ W, H = 96, 64
 
 # ------------------------------------------------------------------------------ fixtures
 def make_report(frame="local", width=W, height=H, alpha=30.0, tilt=5.0):
-    """A realistic report (DESIGN.md's keys + the CRS keys): UTM 32N, near-nadir camera.
+    """A realistic report (the README's report keys + the CRS keys): UTM 32N, near-nadir camera.
 
     The top of the image points ``alpha`` degrees east of north, tilted ``tilt`` degrees forward.
     """
@@ -88,7 +88,7 @@ def make_report(frame="local", width=W, height=H, alpha=30.0, tilt=5.0):
 
 
 def expected_subset(rep):
-    """What must come back exactly (DESIGN.md's shapes)."""
+    """What must come back exactly (the report's shapes, README section Report JSON)."""
     keys = ("method", "n_points", "n_used", "converged", "position", "position_std", "rotation_matrix",
             "angles", "angles_std", "sigma0", "parameters", "covariance", "correlation", "camera", "crs",
             "frame", "position_wgs84", "position_std_enu")

@@ -10,7 +10,7 @@ KINDS = ("vertical", "oblique60", "terrestrial", "kappa180")
 
 
 def make_scene(kind, n, rng, principal_point=(0.0, 0.0)):
-    """A random exact scene: (R, C, f, photo xy (n, 2), ground (n, 3)), DESIGN.md's conventions.
+    """A random exact scene: (R, C, f, photo xy (n, 2), ground (n, 3)), the README's conventions.
 
     vertical: aerial, φ, ω within ±3°, any κ; oblique60: 60° off nadir; terrestrial: the camera
     axis horizontal, points 10–60 m away; kappa180: vertical with κ within 0.1° of ±180°.

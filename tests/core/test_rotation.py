@@ -1,4 +1,5 @@
-"""Rotation matrices and the two angle conventions, exactly as DESIGN.md defines them."""
+"""Rotation matrices and the two angle conventions, exactly as the README defines them
+(section Conventions)."""
 
 import numpy as np
 import pytest
