@@ -1,4 +1,4 @@
-"""Benchmark (not a timed test): the latency of one image's solve, and where it goes (issue 2).
+"""Benchmark (not a timed test): the latency of one image's solve, and where it goes.
 
 Run by ``make bench`` (``.venv/bin/python bench/bench_single.py [--scenes N] [--reps K]``); prints a table
 and writes bench/results_single.json.  On the seeded scenes of ``bench_solve.py`` (vertical,
@@ -35,7 +35,7 @@ from resect.core.control import ControlPoints
 from resect.core.minimal import dlt
 
 OUT = Path(__file__).resolve().parent / "results_single.json"
-TARGETS_MS = {8: 1.0, 50: 5.0}  # issue 2: single solve, pyramid + collinearity
+TARGETS_MS = {8: 1.0, 50: 5.0}  # the latency aimed at for the method (pyramid + collinearity)
 
 
 def prepared(xy, gr, f):

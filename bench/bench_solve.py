@@ -7,9 +7,9 @@ n = 4, 8, 50; 1 px Gaussian noise, 5 µm pixels, f = 100 mm) every method's thro
 collinearity adjustment started from the true pose) and the share more than 0.1 % of the
 camera distance away ("wrong"; a method that returns nothing counts as wrong too).
 Throughputs of solve_batch and the OpenCV/PoseLib loops are the median of 3 runs (REPEATS).
-Also: solve_batch over the SQPNP loop timed in pairs (the issue-8 ratio within one minute of
-the machine), the single solve's latency with its full report (bench_single.py has the detail,
-issue 2), and the peak memory of solve_batch on B = 1,000,000 images of 8 points (in a fresh
+Also: solve_batch over the SQPNP loop timed in pairs (the ratio measured within one minute of
+the machine), the single solve's latency with its full report (bench_single.py has the detail),
+and the peak memory of solve_batch on B = 1,000,000 images of 8 points (in a fresh
 process).  OpenCV and PoseLib are optional (the
 ``bench`` extra); without them their rows are left out.
 
