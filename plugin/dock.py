@@ -20,8 +20,8 @@ from qgis.core import (
     QgsProject,
 )
 from qgis.gui import QgsMapToolPan
-from qgis.PyQt.QtCore import QItemSelectionModel, QPoint, QRectF, Qt, pyqtSignal
-from qgis.PyQt.QtGui import QColor, QIcon, QKeySequence, QPainter, QPen
+from qgis.PyQt.QtCore import QItemSelectionModel, QPoint, Qt, pyqtSignal
+from qgis.PyQt.QtGui import QIcon, QKeySequence
 from qgis.PyQt.QtWidgets import (
     QAbstractItemView,
     QAction,
@@ -59,7 +59,7 @@ from .canvas_items import (
     remove_item,
 )
 from .commands import AddPairCommand, DeletePairsCommand, ReplacePairCommand, ResetPairsCommand
-from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING, flag_int
+from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING
 from .control_layer import ControlSource, crs_wkt, is_point_layer
 from .exchange import pairs_from_control_points, pairs_from_points
 from .exif import read_exif_camera
@@ -67,15 +67,16 @@ from .i18n import tr
 from .image_canvas import ImageCanvas
 from .inputs_widget import InputsWidget
 from .map_tools import ControlPointTool, ImagePointTool
+from .outcome_view import bar_residual_px, residual_vector, view_of
 from .pair_model import COL, PairTableModel, RoleDelegate
 from .pairs import CHECK, CONTROL, UNUSED, Pair, pairs_from_dicts, to_control_points
 from .resources import ICON
 from .result_widget import ResultWidget
+from .scale_bar import ResidualScaleBar
 from .solver import LOG_TAG, LiveSolver, SolveJob
 
 TITLE = "Resect"
 HIT_PX = 10  # a click this close to a marker (screen pixels) grabs it
-SUSPECT_CODES = ("blunder", "blunder_removed", "outlier", "suspect")  # the core's point warnings
 
 
 def theme_icon(name):
@@ -83,72 +84,6 @@ def theme_icon(name):
     if icon.isNull():  # a theme without it: the plugin's own icon rather than a text button
         icon = QIcon(ICON)
     return icon
-
-
-def nice_exaggeration(longest_px, image_px):
-    """A round factor (1, 2, 5 × 10^k) that draws the longest residual up to 10 % of the image."""
-    if not (longest_px and math.isfinite(longest_px) and longest_px > 0 and image_px):
-        return 1
-    raw = 0.1 * image_px / longest_px
-    if raw <= 1:
-        return 1
-    exp = math.floor(math.log10(raw))
-    for m in (5, 2, 1):
-        if m * 10**exp <= raw:
-            return int(m * 10**exp)
-    return int(10**exp)
-
-
-class ResidualScaleBar(QWidget):
-    """A bar of fixed screen length with the residual it stands for at the current zoom."""
-
-    BAR_PX = 60
-
-    def __init__(self, parent=None):
-        super().__init__(parent)
-        self.setObjectName("ResectScaleBar")
-        self.setMinimumHeight(22)
-        self.setMinimumWidth(self.BAR_PX + 40)
-        self.exaggeration = 0
-        self.bar_value = None  # residual in image pixels the bar stands for
-
-    def set_scale(self, exaggeration, map_units_per_screen_px, map_units_per_image_px):
-        self.exaggeration = exaggeration
-        if exaggeration and map_units_per_screen_px and map_units_per_image_px:
-            self.bar_value = self.BAR_PX * map_units_per_screen_px / map_units_per_image_px / exaggeration
-        else:
-            self.bar_value = None
-        self.updateGeometry()
-        self.update()
-
-    def sizeHint(self):
-        hint = super().sizeHint()
-        hint.setWidth(self.BAR_PX + 16 + self.fontMetrics().horizontalAdvance(self.text()))
-        return hint
-
-    def text(self):
-        if not self.exaggeration or self.bar_value is None:
-            return tr("No residual vectors")
-        return tr("Residual vectors ×{0}: the bar is {1} px").format(
-            self.exaggeration, f"{self.bar_value:.3g}")
-
-    def paintEvent(self, event):
-        painter = QPainter(self)
-        try:
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            h = self.height()
-            if self.bar_value is not None:
-                painter.setPen(QPen(QColor(0, 160, 255), 3))
-                y = h // 2
-                painter.drawLine(4, y, 4 + self.BAR_PX, y)
-                painter.drawLine(4, y - 4, 4, y + 4)
-                painter.drawLine(4 + self.BAR_PX, y - 4, 4 + self.BAR_PX, y + 4)
-            painter.setPen(QPen(self.palette().windowText().color()))
-            align = flag_int(Qt.AlignmentFlag.AlignVCenter | Qt.AlignmentFlag.AlignLeft)
-            box = QRectF(self.BAR_PX + 12, 0, self.width() - self.BAR_PX - 12, h)
-            painter.drawText(box, align, self.text())
-        finally:
-            painter.end()
 
 
 class ResectDock(QDockWidget):
@@ -694,13 +629,9 @@ class ResectDock(QDockWidget):
                 m.set_label(pair.pid)
                 m.set_style(style)
             im.setVisible(has_image)
-            res = self.model.residual(key)
-            if res is None or not self._exaggeration:
-                im.set_vector(None)
-            else:
-                # −v (towards where the solution puts the point), exaggerated; map y up = photo y up
-                dx, dy = self.image_canvas.pixels_to_map_vector(-res[0], -res[1])
-                im.set_vector((dx * self._exaggeration, dy * self._exaggeration))
+            vector = residual_vector(self.model.residual(key), self._exaggeration)
+            # map y up = photo y up
+            im.set_vector(None if vector is None else self.image_canvas.pixels_to_map_vector(*vector))
 
     def _style(self, pair, selected):
         if selected:
@@ -719,9 +650,10 @@ class ResectDock(QDockWidget):
         self._sync_markers()
 
     def _update_scale_bar(self, *args):
-        self.scale_bar.set_scale(self._exaggeration if self.model.rowCount() else 0,
-                                 self.image_canvas.mapUnitsPerPixel(),
-                                 self.image_canvas.pixels_to_map_vector(1, 1)[0])
+        exaggeration = self._exaggeration if self.model.rowCount() else 0
+        self.scale_bar.set_scale(exaggeration, bar_residual_px(
+            ResidualScaleBar.BAR_PX, self.image_canvas.mapUnitsPerPixel(),
+            self.image_canvas.pixels_to_map_vector(1, 1)[0], exaggeration))
 
     # ------------------------------------------------------------------ changes
     def _pairs_changed(self):
@@ -759,49 +691,13 @@ class ResectDock(QDockWidget):
         self.solver.solve_now()
 
     def _solved(self, outcome):
-        camera = outcome.job.camera
-        px, py = camera.pixel_size
-        residuals = {}
-        for k, key in enumerate(outcome.job.keys):
-            vx, vy = outcome.result.residuals[k]
-            residuals[key] = (vx / px, vy / py)
-        wtest = self._wtest(outcome)
-        self._suspects = frozenset(k for k, w in wtest.items() if w[1])
-        self.model.set_results(residuals, wtest)
-        longest = max((math.hypot(*v) for v in residuals.values()), default=0.0)
-        size = self.image_canvas.image_size() or (1, 1)
-        self._exaggeration = self.inputs.options()["exaggeration"] or nice_exaggeration(longest, max(size))
+        view = view_of(outcome, self.image_canvas.image_size(), self.inputs.options()["exaggeration"])
+        self._suspects = view.suspects
+        self._exaggeration = view.exaggeration
+        self.model.set_results(view.residuals, view.tests)
         self._sync_markers()
         self._update_scale_bar()
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
-
-    @staticmethod
-    def _wtest(outcome):
-        """key -> (w or None, flagged, message) from the core's data snooping and its point warnings.
-
-        w is the larger |w| of the point's two image coordinates (Baarda's w-test, the report's
-        ``snooping`` section); flagged when above the critical value or named in a blunder /
-        outlier warning.
-        """
-        by_id = dict(zip(outcome.result.ids, outcome.job.keys))
-        out = {}
-        snooping = outcome.report.get("snooping") or {}
-        critical = snooping.get("critical_value")
-        for row in snooping.get("points") or []:
-            key = by_id.get(row.get("id"))
-            ws = [abs(w) for w in (row.get("wx"), row.get("wy")) if w is not None and math.isfinite(w)]
-            if key is None or not ws:
-                continue
-            w = max(ws)
-            flagged = critical is not None and w > critical
-            tip = tr("|w| = {0:.2f}, critical value {1:.2f}").format(w, critical) if critical else ""
-            out[key] = (w, flagged, tip)
-        for note in outcome.report.get("warnings", []):
-            key = by_id.get(note.get("point"))
-            if key is not None and note.get("code") in SUSPECT_CODES:
-                w, _, _ = out.get(key, (None, False, ""))
-                out[key] = (w, True, note.get("message", ""))
-        return out
 
     def _solve_failed(self, message):
         self._suspects = frozenset()

@@ -3,8 +3,9 @@
 Edits made in the view go onto the undo stack as :class:`~.commands.ReplacePairCommand`;
 the commands call :meth:`insert_pair` / :meth:`remove_pair` / :meth:`replace_pair` /
 :meth:`set_pairs`, which change the list and emit ``pairs_changed`` (the dock saves the
-project entry and re-solves on it).  Residuals come from the core's result and are shown in
-pixels with the core's signs: vx along the photo x axis (right), vy along photo y (up).
+project entry and re-solves on it).  Residuals and w-tests come from the solve's view
+(:mod:`.outcome_view`): pixels with the core's signs, vx along the photo x axis (right), vy
+along photo y (up).
 """
 
 from __future__ import annotations
@@ -48,7 +49,7 @@ class PairTableModel(QAbstractTableModel):
         self._undo = undo_stack
         self._pairs = []
         self._residuals = {}  # key -> (vx, vy, |v|) px
-        self._wtest = {}  # key -> (value or None, flagged: bool, message)
+        self._wtest = {}  # key -> outcome_view.PointTest
         self._next_key = 1
         # pid -> ControlFeature or None: an id typed into the table links that control point
         self.id_resolver = None
@@ -119,11 +120,10 @@ class PairTableModel(QAbstractTableModel):
         self.pairs_changed.emit()
 
     # -- results ----------------------------------------------------------------------
-    def set_results(self, residuals_px: dict, wtest: dict = None):
-        """``residuals_px``: key → (vx, vy) px; ``wtest``: key → (w or None, flagged, message)."""
-        self._residuals = {k: (float(vx), float(vy), math.hypot(vx, vy))
-                           for k, (vx, vy) in residuals_px.items()}
-        self._wtest = dict(wtest or {})
+    def set_results(self, residuals_px: dict, tests: dict = None):
+        """``residuals_px``: key → (vx, vy, |v|) px; ``tests``: key → :class:`~.outcome_view.PointTest`."""
+        self._residuals = dict(residuals_px)
+        self._wtest = dict(tests or {})
         self._emit_results_changed()
 
     def clear_results(self):
@@ -184,7 +184,7 @@ class PairTableModel(QAbstractTableModel):
             return Qt.AlignmentFlag.AlignRight | Qt.AlignmentFlag.AlignVCenter
         if role == Qt.ItemDataRole.ForegroundRole:
             w = self._wtest.get(pair.key)
-            if w and w[1] and name in ("id", "w", "v"):
+            if w and w.flagged and name in ("id", "w", "v"):
                 return QBrush(QColor(200, 30, 30))
             if pair.role == UNUSED:
                 return QBrush(QColor(140, 140, 140))
@@ -195,9 +195,9 @@ class PairTableModel(QAbstractTableModel):
             font.setItalic(True)
             return font
         if role == Qt.ItemDataRole.ToolTipRole:
-            w = self._wtest.get(pair.key)
-            if w and w[2]:
-                return w[2]
+            tip = _test_tip(self._wtest.get(pair.key))
+            if tip:
+                return tip
         if role == Qt.ItemDataRole.UserRole:
             return pair.key
         return None
@@ -220,9 +220,8 @@ class PairTableModel(QAbstractTableModel):
             w = self._wtest.get(pair.key)
             if not w:
                 return None
-            value, flagged, _ = w
-            text = "" if value is None else f"{value:.2f}"
-            return (text + " ⚠").strip() if flagged else text
+            text = "" if w.w is None else f"{w.w:.2f}"
+            return (text + " ⚠").strip() if w.flagged else text
         return None
 
     def setData(self, index, value, role=Qt.ItemDataRole.EditRole):
@@ -267,6 +266,15 @@ class PairTableModel(QAbstractTableModel):
         if not math.isfinite(number):
             raise ValueError(tr("{0} must be a finite number").format(name))
         return pair.with_(**{name: number})
+
+
+def _test_tip(test):
+    """The w column's tooltip: the core's warning on the point, else the test against its critical value."""
+    if test is None:
+        return ""
+    if test.note is not None:
+        return test.note
+    return tr("|w| = {0:.2f}, critical value {1:.2f}").format(test.w, test.critical) if test.critical else ""
 
 
 def _fmt(v, decimals):
