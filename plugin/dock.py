@@ -20,7 +20,7 @@ from qgis.core import (
     QgsProject,
 )
 from qgis.gui import QgsMapToolPan
-from qgis.PyQt.QtCore import QItemSelectionModel, QPoint, Qt, pyqtSignal
+from qgis.PyQt.QtCore import QItemSelectionModel, Qt, pyqtSignal
 from qgis.PyQt.QtGui import QIcon, QKeySequence
 from qgis.PyQt.QtWidgets import (
     QAbstractItemView,
@@ -48,16 +48,6 @@ from ..core.errors import ResectError
 from ..core.odm import write_gcp_list
 from ..core.points_file import read_points, write_points
 from . import persistence
-from .canvas_items import (
-    CHECK_STYLE,
-    NORMAL,
-    PENDING,
-    SELECTED,
-    SUSPECT,
-    UNUSED_STYLE,
-    PairMarker,
-    remove_item,
-)
 from .commands import AddPairCommand, DeletePairsCommand, ReplacePairCommand, ResetPairsCommand
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING
 from .control_layer import ControlSource, crs_wkt, is_point_layer
@@ -67,16 +57,16 @@ from .i18n import tr
 from .image_canvas import ImageCanvas
 from .inputs_widget import InputsWidget
 from .map_tools import ControlPointTool, ImagePointTool
-from .outcome_view import bar_residual_px, residual_vector, view_of
+from .markers import MarkerSync
+from .outcome_view import bar_residual_px, view_of
 from .pair_model import COL, PairTableModel, RoleDelegate
-from .pairs import CHECK, CONTROL, UNUSED, Pair, pairs_from_dicts, to_control_points
+from .pairs import CONTROL, Pair, pairs_from_dicts, to_control_points
 from .resources import ICON
 from .result_widget import ResultWidget
 from .scale_bar import ResidualScaleBar
 from .solver import LOG_TAG, LiveSolver, SolveJob
 
 TITLE = "Resect"
-HIT_PX = 10  # a click this close to a marker (screen pixels) grabs it
 
 
 def theme_icon(name):
@@ -102,10 +92,7 @@ class ResectDock(QDockWidget):
         self._control = None
         self._pending_image = None  # (col, row)
         self._pending_fid = None
-        self._pending_markers = []
-        self._markers = {}  # key -> (image PairMarker, map PairMarker)
         self._previous_map_tool = None
-        self._exaggeration = 1
 
         self.undo_stack = QUndoStack(self)
         self.model = PairTableModel(self.undo_stack, self)
@@ -242,7 +229,9 @@ class ResectDock(QDockWidget):
         layout.addWidget(split, 1)
         self.setWidget(main)
 
-        self.image_tool = ImagePointTool(self.image_canvas, self)
+        self.marker_sync = MarkerSync(self.image_canvas, self.map_canvas, self.model, self.selected_keys,
+                                      self._ground_to_canvas)
+        self.image_tool = ImagePointTool(self.image_canvas, self.marker_sync)
         self.pan_tool = QgsMapToolPan(self.image_canvas)
         self.control_tool = ControlPointTool(self.map_canvas, self._find_control, self._feature_to_canvas)
         self.control_tool.setAction(self.pick_action)
@@ -475,8 +464,7 @@ class ResectDock(QDockWidget):
             return
         self.cancel_pending()
         self._pending_image = (float(col), float(row))
-        marker = PairMarker(self.image_canvas, self.image_canvas.to_map(col, row), "?", PENDING)
-        self._pending_markers.append((self.image_canvas, marker))
+        self.marker_sync.show_pending_image(col, row)
         self.pick_status.setText(tr("Image point at col {0:.2f}, row {1:.2f}: now click its control point "
                                     "on the map, or choose its id and press Link. Right-click cancels.")
                                  .format(col, row))
@@ -500,8 +488,7 @@ class ResectDock(QDockWidget):
             return
         self.cancel_pending()
         self._pending_fid = fid
-        marker = PairMarker(self.map_canvas, self._feature_to_canvas(feature), feature.pid, PENDING)
-        self._pending_markers.append((self.map_canvas, marker))
+        self.marker_sync.show_pending_control(feature)
         self.pick_status.setText(tr("Control point {0}: now click it on the image.").format(feature.pid))
 
     def _control_missed(self):
@@ -519,9 +506,7 @@ class ResectDock(QDockWidget):
 
     def cancel_pending(self):
         self._pending_image, self._pending_fid = None, None
-        for canvas, marker in self._pending_markers:
-            remove_item(canvas, marker)
-        self._pending_markers = []
+        self.marker_sync.clear_pending()
         if self.pick_action.isChecked():
             self.pick_status.setText(tr("Click a point on the image, then its control point on the map."))
 
@@ -575,76 +560,19 @@ class ResectDock(QDockWidget):
                    QItemSelectionModel.SelectionFlag.Rows)
         self.table.scrollTo(self.model.index(row, 0))
 
-    # marker protocol used by ImagePointTool
-    def marker_at(self, pos):
-        best, best_d = None, HIT_PX
-        xform = self.image_canvas.getCoordinateTransform()
-        for key, (image_marker, _) in self._markers.items():
-            p = xform.transform(image_marker.point())
-            d = math.hypot(p.x() - pos.x(), p.y() - pos.y())
-            if d <= best_d:
-                best, best_d = key, d
-        return best
-
-    def preview_move(self, key, map_point):
-        markers = self._markers.get(key)
-        if markers:
-            markers[0].set_vector(None)
-            markers[0].set_point(map_point)
-
-    def end_preview(self, key):
-        self._sync_markers()
-
     def marker_screen_pos(self, key, which=0):
         """Where a pair's marker is on screen (image canvas: which=0, map: 1), for tests."""
-        marker = self._markers[key][which]
-        canvas = self.image_canvas if which == 0 else self.map_canvas
-        p = canvas.getCoordinateTransform().transform(marker.point())
-        return QPoint(int(round(p.x())), int(round(p.y())))
+        return self.marker_sync.screen_pos(key, which)
 
     def markers(self):
-        return dict(self._markers)
+        return self.marker_sync.markers()
 
-    # ------------------------------------------------------------------ markers
+    @property
+    def _exaggeration(self):
+        return self.marker_sync.exaggeration
+
     def _sync_markers(self, *args):
-        pairs = {p.key: p for p in self.model.pairs()}
-        for key in list(self._markers):
-            if key not in pairs:
-                im, mm = self._markers.pop(key)
-                remove_item(self.image_canvas, im)
-                remove_item(self.map_canvas, mm)
-        selected = set(self.selected_keys())
-        has_image = self.image_canvas.image_layer() is not None
-        for key, pair in pairs.items():
-            style = self._style(pair, key in selected)
-            image_pt = self.image_canvas.to_map(pair.col, pair.row)
-            ground_pt = self._ground_to_canvas(pair.X, pair.Y)
-            if key not in self._markers:
-                self._markers[key] = (PairMarker(self.image_canvas, image_pt, pair.pid, style),
-                                      PairMarker(self.map_canvas, ground_pt, pair.pid, style))
-            im, mm = self._markers[key]
-            im.set_point(image_pt)
-            mm.set_point(ground_pt)
-            for m in (im, mm):
-                m.set_label(pair.pid)
-                m.set_style(style)
-            im.setVisible(has_image)
-            vector = residual_vector(self.model.residual(key), self._exaggeration)
-            # map y up = photo y up
-            im.set_vector(None if vector is None else self.image_canvas.pixels_to_map_vector(*vector))
-
-    def _style(self, pair, selected):
-        if selected:
-            return SELECTED
-        if pair.role == UNUSED:
-            return UNUSED_STYLE
-        if pair.role == CHECK:
-            return CHECK_STYLE
-        if self._suspects and pair.key in self._suspects:
-            return SUSPECT
-        return NORMAL
-
-    _suspects = frozenset()
+        self.marker_sync.sync()
 
     def _selection_changed(self, *args):
         self._sync_markers()
@@ -692,22 +620,22 @@ class ResectDock(QDockWidget):
 
     def _solved(self, outcome):
         view = view_of(outcome, self.image_canvas.image_size(), self.inputs.options()["exaggeration"])
-        self._suspects = view.suspects
-        self._exaggeration = view.exaggeration
+        self.marker_sync.suspects = view.suspects
+        self.marker_sync.exaggeration = view.exaggeration
         self.model.set_results(view.residuals, view.tests)
         self._sync_markers()
         self._update_scale_bar()
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
 
     def _solve_failed(self, message):
-        self._suspects = frozenset()
+        self.marker_sync.suspects = frozenset()
         self.model.clear_results()
         self._sync_markers()
         self._update_scale_bar()
         self.result.clear(message, error=True)
 
     def _solve_waiting(self, message):
-        self._suspects = frozenset()
+        self.marker_sync.suspects = frozenset()
         self.model.clear_results()
         self._sync_markers()
         self._update_scale_bar()
@@ -954,10 +882,7 @@ class ResectDock(QDockWidget):
         self.image_canvas.unsetMapTool(self.image_tool)
         self.image_canvas.unsetMapTool(self.pan_tool)
         self.cancel_pending()
-        for key in list(self._markers):
-            im, mm = self._markers.pop(key)
-            remove_item(self.image_canvas, im)
-            remove_item(self.map_canvas, mm)
+        self.marker_sync.clear()
         for signal, slot in self._connections:
             try:
                 signal.disconnect(slot)
