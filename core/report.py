@@ -1,13 +1,14 @@
-"""A :class:`~.results.Resection` as the report JSON of DESIGN.md, or as a surveyor's text report.
+"""A :class:`~.results.Resection` as the report JSON, or as a surveyor's text report.
 
-The JSON keys named in DESIGN.md are a contract other programs read; more may be added,
-none renamed.  Non-finite numbers (σ with no redundancy) become ``null``.
+The JSON keys listed in the README (section Report JSON) are a contract other programs read;
+more may be added, none renamed.  Non-finite numbers (σ with no redundancy) become ``null``.
 """
 
 from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 
@@ -53,7 +54,43 @@ def angles_dict(result, convention: str, unit: str) -> dict:
 
 
 def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
-    """The report JSON (DESIGN.md).  ``angles``: pok or opk; ``unit``: deg, rad or gon."""
+    """The report as a dict of plain JSON values (README, section Report JSON).
+
+    Parameters
+    ----------
+    result : Resection
+        A result of :func:`~.solver.solve`.
+    angles : {"pok", "opk"}, optional
+        The angle convention of the angles and their σ: φ-ω-κ (default) or ω-φ-κ (README,
+        section Conventions).
+    unit : {"deg", "rad", "gon"}, optional
+        The angle unit, also of the covariance's angle rows and columns.
+
+    Returns
+    -------
+    dict
+        The report's keys (``position``, ``rotation_matrix``, ``angles``, ``sigma0``,
+        ``covariance``, ``residuals``, ``pyramid``, ``warnings``, ...): lists, floats, strings;
+        numbers that do not exist (σ without redundancy) are ``None``.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention or unit.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import Camera, read_csv, solve, to_dict
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> result = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"))
+    >>> report = to_dict(result, angles="opk", unit="deg")
+    >>> report["method"], report["n_used"], [round(v, 2) for v in report["position"]]
+    ('collinearity', 4, [39795.45, 27476.46, 7572.69])
+    >>> sorted(report["angles"])
+    ['convention', 'kappa', 'omega', 'phi', 'unit']
+    """
     check_convention(angles)
     check_unit(unit)
     names = angle_names(angles)
@@ -61,10 +98,14 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
     px = result.camera.mm_per_pixel
     residuals = []
     v = result.residuals
+    flags = _snooping_flags(result.extras.get("snooping"))
+    pixel_size = result.camera.pixel_size
     for k, pid in enumerate(result.ids):
         row = {"id": pid, "vx": v[k, 0], "vy": v[k, 1], "v": float(np.hypot(*v[k])), "use": result.roles[k]}
         if px:
             row["v_px"] = float(np.hypot(*v[k])) / px
+            row["vx_px"], row["vy_px"] = v[k, 0] / pixel_size[0], v[k, 1] / pixel_size[1]
+        row["flag"] = flags.get(pid)
         residuals.append(row)
     used = result.used
     out = {
@@ -100,6 +141,16 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
         out["alternatives"] = [{"position": C, "rotation_matrix": R} for R, C in result.alternatives]
     out.update(result.extras)
     return clean_json(out)
+
+
+def _snooping_flags(s):
+    """id → ``suspect``, ``affected`` (above the critical value because of the suspect) or
+    ``removed`` (by ``--snoop iterate``), from the snooping section; {} without one."""
+    if not s:
+        return {}
+    out = {p["id"]: p.get("flag") for p in s.get("points", ())}
+    out.update((pid, "removed") for pid in s.get("removed", ()))
+    return out
 
 
 def _rms(v):
@@ -149,18 +200,88 @@ def _used_ids(result):
 
 
 def to_json(result, angles: str = "pok", unit: str = "deg") -> str:
+    """The report JSON text: :func:`to_dict` indented, UTF-8 characters kept, a final newline.
+
+    Parameters
+    ----------
+    result : Resection
+        A result of :func:`~.solver.solve`.
+    angles : {"pok", "opk"}, optional
+        The angle convention of the angles and their σ: φ-ω-κ (default) or ω-φ-κ (README,
+        section Conventions).
+    unit : {"deg", "rad", "gon"}, optional
+        The angle unit, also of the covariance's angle rows and columns.
+
+    Returns
+    -------
+    str
+        What ``resect solve --format json`` writes.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention or unit.
+
+    Examples
+    --------
+    >>> import json
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import Camera, read_csv, solve, to_json
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> result = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"))
+    >>> text = to_json(result)
+    >>> json.loads(text)["angles"]["convention"], text.endswith("}\\n")
+    ('pok', True)
+    """
     return json.dumps(to_dict(result, angles, unit), indent=2, ensure_ascii=False) + "\n"
 
 
 # ------------------------------------------------------------------------------ text
 def to_text(result, angles: str = "pok", unit: str = "deg") -> str:
-    """A report a surveyor recognises: elements ± σ, σ0, residuals, correlations, iterations."""
+    """A report a surveyor recognises: elements ± σ, σ0, residuals, correlations, iterations.
+
+    Parameters
+    ----------
+    result : Resection
+        A result of :func:`~.solver.solve`.
+    angles : {"pok", "opk"}, optional
+        The angle convention of the angles and their σ: φ-ω-κ (default) or ω-φ-κ (README,
+        section Conventions).
+    unit : {"deg", "rad", "gon"}, optional
+        The angle unit, also of the covariance's angle rows and columns.
+
+    Returns
+    -------
+    str
+        The text of ``resect solve --format text``: the elements with their σ, σ0, R, the
+        residuals, the correlations, the pyramid seed with its iteration history, the warnings.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention or unit.
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import Camera, read_csv, solve, to_text
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> result = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"))
+    >>> text = to_text(result, unit="rad")
+    >>> print(text.splitlines()[0])  # doctest: +ELLIPSIS
+    Resect ... — space resection (collinearity)
+    >>> "σ0 = 0.00726 mm" in text
+    True
+    """
     d = to_dict(result, angles, unit)
     return format_text(d)
 
 
 def _f(value, fmt):
-    return "—" if value is None else format(value, fmt)
+    """``value`` formatted, or a dash as wide as the format asks for when it does not exist."""
+    return format("—", re.match(r"[<>^]?\d*", fmt).group(0)) if value is None else format(value, fmt)
 
 
 def format_text(d: dict) -> str:
@@ -190,6 +311,8 @@ def format_text(d: dict) -> str:
     lines.append(f"  angles: {a['convention']} ({formula})")
     s0 = d["sigma0"]
     lines.append(f"  σ0 = {_f(s0, '.5f')} mm" + (f" ({d['sigma0_px']:.3f} px)" if d.get("sigma0_px") else ""))
+    if d["method"] == "pyramid" and d.get("covariance_source"):
+        lines.append(f"  σ and correlations: {d['covariance_source']}")
     w = d.get("position_wgs84")
     if w:
         lines.append(f"  WGS 84: lat {w['lat']:.9f}°, lon {w['lon']:.9f}°, h {w['h']:.4f} m (ellipsoidal)")
@@ -200,10 +323,15 @@ def format_text(d: dict) -> str:
     lines += ["", "Rotation matrix R (image vectors → ground directions)"]
     for row in d["rotation_matrix"]:
         lines.append("  " + "".join(f"{x:>14.9f}" for x in row))
-    lines += ["", "Image residuals v = observed − computed (mm)",
-              f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}  use"]
+    pixels = any(r.get("vx_px") is not None for r in d["residuals"])
+    lines += ["", "Image residuals v = observed − computed (mm" + (", and pixels)" if pixels else ")"),
+              f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}"
+              + (f"{'vx px':>9}{'vy px':>9}{'|v| px':>9}" if pixels else "") + "  use"]
     for r in d["residuals"]:
-        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}  {r['use']}")
+        in_px = (f"{_f(r.get('vx_px'), '>9.3f')}{_f(r.get('vy_px'), '>9.3f')}{_f(r.get('v_px'), '>9.3f')}"
+                 if pixels else "")
+        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}{in_px}  {r['use']}"
+                     + (f"  {r['flag']}" if r.get("flag") else ""))
     corr = d["correlation"]
     pnames = d["parameters"]
     lines += ["", "Correlation matrix", "  " + " " * 8 + "".join(f"{n:>8}" for n in pnames)]
