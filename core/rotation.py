@@ -1,4 +1,4 @@
-"""Rotation matrices and the angle conventions of DESIGN.md.
+"""Rotation matrices and the angle conventions (README, section Conventions).
 
 R = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] maps image vectors to ground directions:
 (X − Xs, Y − Ys, Z − Zs)ᵀ = λ·R·(x − x0, y − y0, −f)ᵀ.  Camera coordinates of a ground point
@@ -80,7 +80,38 @@ def rot_z(a):
 
 
 def matrix_from_angles(angles, convention: str = "pok"):
-    """(φ, ω, κ) for ``pok`` or (ω, φ, κ) for ``opk``, radians, → R (..., 3, 3)."""
+    """The rotation matrix of three angles: R (image vectors → ground directions).
+
+    ``pok``: R = Rφ·Rω·Rκ, the seed paper's, with Rφ = [[cos φ, 0, −sin φ], [0, 1, 0],
+    [sin φ, 0, cos φ]], Rω about x and Rκ about z counter-clockwise.  ``opk``: R = Rx(ω)·Ry(φ)·Rz(κ),
+    all counter-clockwise (PATB, Pix4D, OpenDroneMap).
+
+    Parameters
+    ----------
+    angles : array_like, shape (..., 3)
+        (φ, ω, κ) for ``pok`` or (ω, φ, κ) for ``opk``, in radians; any leading batch shape.
+    convention : {"pok", "opk"}, optional
+        The angle convention; default ``pok``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        R, exactly orthonormal.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = matrix_from_angles([0.0, 0.0, np.pi / 2])        # κ = 90°: image x → ground Y
+    >>> (R @ [1.0, 0.0, 0.0]).round(12) + 0.0
+    array([0., 1., 0.])
+    >>> matrix_from_angles(np.zeros((5, 3)), "opk").shape
+    (5, 3, 3)
+    """
     check_convention(convention)
     a = np.asarray(angles, dtype=float)
     if convention == "pok":
@@ -92,10 +123,38 @@ def matrix_from_angles(angles, convention: str = "pok"):
 
 
 def angles_from_matrix(R, convention: str = "pok"):
-    """R → angles in radians: (φ, ω, κ) for ``pok``, (ω, φ, κ) for ``opk``.
+    """The three angles of a rotation matrix, the inverse of :func:`matrix_from_angles`.
 
     ``pok``: tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2 (the paper's formulas, quadrant by atan2).
-    ``opk``: ω = atan2(−R12, R22), φ = asin(R02), κ = atan2(−R01, R00).
+    ``opk``: ω = atan2(−R12, R22), φ = asin(R02), κ = atan2(−R01, R00).  Near gimbal lock (the
+    middle angle at ±90°, :func:`near_gimbal_lock`) the first and last angles trade off; the
+    matrix stays the exact answer.
+
+    Parameters
+    ----------
+    R : array_like, shape (..., 3, 3)
+        Rotation matrices (image vectors → ground directions); any leading batch shape.
+    convention : {"pok", "opk"}, optional
+        The angle convention; default ``pok``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        (φ, ω, κ) for ``pok``, (ω, φ, κ) for ``opk``, in radians.
+
+    Raises
+    ------
+    ResectError
+        An unknown convention.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = matrix_from_angles(np.radians([10.0, -5.0, 30.0]), "pok")
+    >>> np.degrees(angles_from_matrix(R, "pok")).round(6).tolist()
+    [10.0, -5.0, 30.0]
+    >>> np.degrees(angles_from_matrix(R, "opk")).round(4).tolist()   # the same R as ω, φ, κ
+    [-5.0767, -9.9616, 29.1196]
     """
     check_convention(convention)
     R = np.asarray(R, dtype=float)
