@@ -48,32 +48,83 @@ def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_it
           prior: Optional[Prior] = None) -> Resection:
     """Exterior orientation of one image from its control points.
 
-    ``method``: ``auto`` (default) — the collinearity adjustment from the pyramid seed, the
-    maximum-likelihood pose, reported with the pyramid solution beside it; ``pyramid`` — the
-    paper's method alone; ``collinearity`` — the adjustment alone.
-    ``crs``: the control's CRS (EPSG code, WKT, PROJ string, .prj path or pyproj CRS; X, Y, Z
-    easting/longitude first).  The solve then runs in ``frame`` ``local`` (default: topocentric
-    ENU at the control centroid) or ``grid`` (the map coordinates themselves) and the result is
-    carried back to the CRS (:mod:`.frames`).  Without a CRS the coordinates are taken as
-    Cartesian as they are and pyproj is not touched.
+    The pyramid method gives the seed, the collinearity adjustment the maximum-likelihood pose
+    and its precision; the result is checked (converged, every point in front of the camera,
+    independent P3P starts for few points) before it is returned.  The conventions (photo
+    coordinates, R, the angle conventions) are stated in the README, section Conventions.
 
-    Gross errors and weights (:mod:`.robust`, :mod:`.snooping`, :mod:`.weighting`):
-    ``robust`` — RANSAC with the P3P solver first, its outliers named and left out, then the
-    adjustment on the inliers; ``ransac_threshold`` on a point's image residual |v|, a number in
-    the points' image unit or a string with one (``"2px"``, ``"0.01mm"``; default 3.72 σ0 a
-    priori, the 99.9 % point of a 2-D residual), ``ransac_confidence``, ``ransac_iterations``
-    (the most triples drawn) and ``seed`` (reproducible draws).
-    ``snoop`` — after the adjustment, Baarda's w-test of every image coordinate: ``flag``
-    (default) names the point with the largest normalised residual above the critical value in
-    the warnings; ``iterate`` removes it and re-solves until none is left (at least 4 points are
-    kept); ``off``.  ``image_sigma`` — a-priori image σ in mm where the points give none (the σ0
-    a priori of the tests; default 1 px, or 10 µm without a pixel size).  The points' sx, sy
-    and sX, sY, sZ columns weight the adjustment (ground σ propagated into the image weights);
-    σ0 is then tested against χ² as a variance factor.  ``prior`` — elements fixed or observed
-    a priori with a σ (:class:`~.priors.Prior`, e.g. a GNSS centre; without a CRS only).  Check
-    points (``use`` = check) never enter the solution; their residuals are reported.
-    Raises :class:`ResectError` (one-line message naming the point or field) on bad input or
-    when no trustworthy solution exists.
+    Parameters
+    ----------
+    points : ControlPoints
+        The control (and check) points; pixel coordinates need the camera's pixel geometry.
+    camera : Camera
+        The interior orientation.
+    method : {"auto", "pyramid", "collinearity"}, optional
+        ``auto`` (default): the collinearity adjustment from the pyramid seed, reported with
+        the pyramid solution beside it; ``pyramid``: the paper's method alone;
+        ``collinearity``: the adjustment alone (the pyramid only gives its start).
+    max_iter : int, optional
+        The most iterations of each iterative stage.
+    crs : int, str or pyproj.CRS, optional
+        The control's CRS (EPSG code, WKT, PROJ string, ``.prj`` path; X, Y, Z easting or
+        longitude first).  Without one the coordinates are Cartesian as they are and pyproj is
+        not touched.
+    frame : {"local", "grid"}, optional
+        With a CRS: solve in a topocentric East-North-Up frame at the control's centroid
+        (``local``, the default) or in the map coordinates themselves (``grid``); the result is
+        carried back to the CRS (:mod:`.crs_solve`; README, section Control in a coordinate
+        reference system).
+    robust : bool, optional
+        RANSAC on P3P poses first; its outliers are named and left out, then the adjustment
+        runs on the inliers.
+    ransac_threshold : float or str, optional
+        The largest image residual |v| of an inlier, in the points' image unit or as a string
+        with one (``"2px"``, ``"0.01mm"``); default 3.72 σ a priori (the 99.9 % point of a
+        2-D residual).
+    ransac_confidence : float, optional
+        The probability of drawing one outlier-free triple, which sets the number of draws.
+    ransac_iterations : int, optional
+        The most triples drawn.
+    seed : int, optional
+        Seed of the RANSAC draws (reproducible runs).
+    snoop : {"flag", "iterate", "off"}, optional
+        Baarda's w-test of every image coordinate after the adjustment: ``flag`` (default)
+        names the point with the largest normalised residual above the critical value;
+        ``iterate`` removes it and solves again until none is left (at least 4 points kept).
+    image_sigma : float, optional
+        A-priori image σ in mm where the points give none (default 1 px, or 0.01 mm without
+        a pixel size).  Given σ (sx, sy, sX, sY, sZ) weight the adjustment and make σ0 a
+        variance factor, tested against χ².
+    prior : Prior, optional
+        Elements fixed or observed a priori with a σ (a GNSS centre, a known height); only
+        without a CRS.
+
+    Returns
+    -------
+    Resection
+        The frozen result: ``position``, ``rotation``, ``angles(convention, unit)``, their σ,
+        ``sigma0``, ``residuals``, the pyramid seed and the warnings (:class:`Note`).  Check
+        points never enter the solution; their residuals are reported.
+
+    Raises
+    ------
+    ResectError
+        Bad input (the message names the point or field), or no trustworthy solution (not
+        converged, a point behind the camera, σ0 above 2 % of f).
+
+    Examples
+    --------
+    >>> from pathlib import Path
+    >>> import resect
+    >>> from resect.core import Camera, read_csv, solve
+    >>> textbook = Path(resect.__file__).parent / "resources" / "examples" / "textbook"
+    >>> result = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"))
+    >>> [round(float(v), 2) for v in result.position]
+    [39795.45, 27476.46, 7572.69]
+    >>> [round(float(a), 6) for a in result.angles("pok", "rad")]
+    [-0.003987, 0.002114, -0.067578]
+    >>> round(float(result.sigma0), 4)
+    0.0073
     """
     options = {"max_iter": max_iter, "robust": robust, "ransac_threshold": ransac_threshold,
                "ransac_confidence": ransac_confidence, "ransac_iterations": ransac_iterations,
