@@ -8,7 +8,6 @@ file formats are the core's (GCP CSV, .points, report JSON, metadata).
 from __future__ import annotations
 
 import json
-import math
 import os
 
 from qgis.core import (
@@ -19,7 +18,6 @@ from qgis.core import (
     QgsPointXY,
     QgsProject,
 )
-from qgis.gui import QgsMapToolPan
 from qgis.PyQt.QtCore import QItemSelectionModel, Qt, pyqtSignal
 from qgis.PyQt.QtGui import QIcon, QKeySequence
 from qgis.PyQt.QtWidgets import (
@@ -48,7 +46,7 @@ from ..core.errors import ResectError
 from ..core.odm import write_gcp_list
 from ..core.points_file import read_points, write_points
 from . import persistence
-from .commands import AddPairCommand, DeletePairsCommand, ReplacePairCommand, ResetPairsCommand
+from .commands import ResetPairsCommand
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING
 from .control_layer import ControlSource, crs_wkt, is_point_layer
 from .exchange import pairs_from_control_points, pairs_from_points
@@ -56,11 +54,12 @@ from .exif import read_exif_camera
 from .i18n import tr
 from .image_canvas import ImageCanvas
 from .inputs_widget import InputsWidget
-from .map_tools import ControlPointTool, ImagePointTool
+from .map_tools import PickingTools
 from .markers import MarkerSync
 from .outcome_view import bar_residual_px, view_of
 from .pair_model import COL, PairTableModel, RoleDelegate
-from .pairs import CONTROL, Pair, pairs_from_dicts, to_control_points
+from .pairs import CONTROL, pairs_from_dicts, to_control_points
+from .picking import PickController
 from .resources import ICON
 from .result_widget import ResultWidget
 from .scale_bar import ResidualScaleBar
@@ -90,14 +89,13 @@ class ResectDock(QDockWidget):
         self._restoring = 0
         self._connections = []
         self._control = None
-        self._pending_image = None  # (col, row)
-        self._pending_fid = None
-        self._previous_map_tool = None
 
         self.undo_stack = QUndoStack(self)
         self.model = PairTableModel(self.undo_stack, self)
         self.model.id_resolver = self._resolve_id
         self.solver = LiveSolver(self._build_job, self)
+        self.picking = PickController(self.model, self.undo_stack, self.control_source,
+                                      lambda: self.pick_action.isChecked(), self)
         self._build_ui()
         self._connect()
         self._set_tools(False)
@@ -231,10 +229,10 @@ class ResectDock(QDockWidget):
 
         self.marker_sync = MarkerSync(self.image_canvas, self.map_canvas, self.model, self.selected_keys,
                                       self._ground_to_canvas)
-        self.image_tool = ImagePointTool(self.image_canvas, self.marker_sync)
-        self.pan_tool = QgsMapToolPan(self.image_canvas)
-        self.control_tool = ControlPointTool(self.map_canvas, self._find_control, self._feature_to_canvas)
-        self.control_tool.setAction(self.pick_action)
+        self.tools = PickingTools(self.image_canvas, self.map_canvas, self.marker_sync, self._find_control,
+                                  self._feature_to_canvas, self.pick_action)
+        self.image_tool = self.tools.image_tool
+        self.control_tool = self.tools.control_tool
 
     def _connect(self):
         def link(signal, slot):
@@ -257,14 +255,21 @@ class ResectDock(QDockWidget):
         self.inputs.load_camera_requested.connect(self.ask_load_camera)
         self.inputs.save_camera_requested.connect(self.ask_save_camera)
         self.inputs.control_changed.connect(self._control_changed)
-        self.image_tool.point_clicked.connect(self.image_point_clicked)
+        picking = self.picking
+        self.image_tool.point_clicked.connect(picking.image_point_clicked)
         self.image_tool.marker_clicked.connect(self.select_pair)
-        self.image_tool.marker_moved.connect(self.move_pair)
-        self.image_tool.cancelled.connect(self.cancel_pending)
-        self.control_tool.feature_picked.connect(self.control_feature_picked)
-        self.control_tool.missed.connect(self._control_missed)
-        self.control_tool.cancelled.connect(self.cancel_pending)
-        self.link_button.clicked.connect(self._link_from_combo)
+        self.image_tool.marker_moved.connect(picking.move_pair)
+        self.image_tool.cancelled.connect(picking.cancel)
+        self.control_tool.feature_picked.connect(picking.control_feature_picked)
+        self.control_tool.missed.connect(picking.control_missed)
+        self.control_tool.cancelled.connect(picking.cancel)
+        self.link_button.clicked.connect(lambda: picking.link(self.id_combo.currentData()))
+        picking.status.connect(self.pick_status.setText)
+        picking.message.connect(self.push_message)
+        picking.select.connect(self.select_pair)
+        picking.pending_image.connect(self.marker_sync.show_pending_image)
+        picking.pending_control.connect(self.marker_sync.show_pending_control)
+        picking.pending_cleared.connect(self.marker_sync.clear_pending)
         self.image_canvas.extentsChanged.connect(self._update_scale_bar)
         self.solver.solved.connect(self._solved)
         self.solver.failed.connect(self._solve_failed)
@@ -284,25 +289,9 @@ class ResectDock(QDockWidget):
 
     # ------------------------------------------------------------------ tools
     def _set_tools(self, on):
-        if on:
-            self.image_canvas.setMapTool(self.image_tool)
-            current = self.map_canvas.mapTool()
-            if current is not self.control_tool:
-                self._previous_map_tool = current
-                self.map_canvas.setMapTool(self.control_tool)
-        else:
-            self.image_canvas.setMapTool(self.pan_tool)
-            if self.map_canvas.mapTool() is self.control_tool:
-                previous = self._previous_map_tool
-                self._previous_map_tool = None
-                if previous is not None:
-                    try:
-                        self.map_canvas.setMapTool(previous)
-                    except RuntimeError:  # the previous tool was deleted meanwhile
-                        self.map_canvas.unsetMapTool(self.control_tool)
-                else:
-                    self.map_canvas.unsetMapTool(self.control_tool)
-            self.cancel_pending()
+        self.tools.set_active(on)
+        if not on:
+            self.picking.cancel()
         if self.pick_action.isChecked() != bool(on):
             self.pick_action.setChecked(bool(on))
 
@@ -426,12 +415,8 @@ class ResectDock(QDockWidget):
 
     def _refresh_id_combo(self):
         self.id_combo.clear()
-        if self._control is None:
-            return
-        used = {p.pid for p in self.model.pairs()}
-        for cf in self._control.features():
-            if cf.pid not in used:
-                self.id_combo.addItem(cf.pid, cf.fid)
+        for cf in self.picking.unpaired_features():
+            self.id_combo.addItem(cf.pid, cf.fid)
 
     def _find_control(self, point, tolerance):
         if self._control is None:
@@ -456,95 +441,21 @@ class ResectDock(QDockWidget):
             self.id_combo.clear()
 
     # ------------------------------------------------------------------ picking
-    def image_point_clicked(self, col, row):
-        if self._pending_fid is not None:
-            fid = self._pending_fid
-            self.cancel_pending()
-            self.add_pair_from_feature(fid, col, row)
-            return
-        self.cancel_pending()
-        self._pending_image = (float(col), float(row))
-        self.marker_sync.show_pending_image(col, row)
-        self.pick_status.setText(tr("Image point at col {0:.2f}, row {1:.2f}: now click its control point "
-                                    "on the map, or choose its id and press Link. Right-click cancels.")
-                                 .format(col, row))
-
-    def control_feature_picked(self, fid):
-        existing = [p for p in self.model.pairs() if p.fid == fid]
-        if self._pending_image is not None:
-            if existing:
-                self.push_message(tr("Point {0} is already paired: drag its marker to move it").format(
-                    existing[0].pid), MSG_WARNING)
-                return
-            col, row = self._pending_image
-            self.cancel_pending()
-            self.add_pair_from_feature(fid, col, row)
-            return
-        if existing:
-            self.select_pair(existing[0].key)
-            return
-        feature = self._control.feature(fid) if self._control is not None else None
-        if feature is None:
-            return
-        self.cancel_pending()
-        self._pending_fid = fid
-        self.marker_sync.show_pending_control(feature)
-        self.pick_status.setText(tr("Control point {0}: now click it on the image.").format(feature.pid))
-
-    def _control_missed(self):
-        self.pick_status.setText(tr("No control point near the click (the tool snaps to the control layer's "
-                                    "points)."))
-
-    def _link_from_combo(self):
-        fid = self.id_combo.currentData()
-        if fid is None:
-            return
-        if self._pending_image is None:
-            self.push_message(tr("Click the point on the image first"), MSG_INFO)
-            return
-        self.control_feature_picked(int(fid))
+    @property
+    def _pending_image(self):
+        return self.picking.pending_point
 
     def cancel_pending(self):
-        self._pending_image, self._pending_fid = None, None
-        self.marker_sync.clear_pending()
-        if self.pick_action.isChecked():
-            self.pick_status.setText(tr("Click a point on the image, then its control point on the map."))
+        self.picking.cancel()
 
     def add_pair_from_feature(self, fid, col, row, role=CONTROL):
-        if self._control is None:
-            self.push_message(tr("Choose the control point layer first"), MSG_WARNING)
-            return None
-        feature = self._control.feature(fid)
-        if feature is None:
-            return None
-        if self.model.pair_by_id(feature.pid) is not None:
-            self.push_message(tr("Point {0} is already paired").format(feature.pid), MSG_WARNING)
-            return None
-        if not math.isfinite(feature.Z):
-            self.push_message(tr("Control point {0} has no Z: choose the Z field, or type Z in the table")
-                              .format(feature.pid), MSG_WARNING)
-        pair = Pair(key=self.model.new_key(), pid=feature.pid, col=float(col), row=float(row), X=feature.X,
-                    Y=feature.Y, Z=feature.Z, role=role, fid=feature.fid)
-        self.undo_stack.push(AddPairCommand(self.model, pair))
-        self.select_pair(pair.key)
-        self.pick_status.setText(tr("Pair {0} added. Click the next point on the image.").format(pair.pid))
-        return pair
-
-    def move_pair(self, key, col, row):
-        old = self.model.pair(key)
-        if old is None:
-            return
-        self.undo_stack.push(ReplacePairCommand(self.model, old, old.moved(col, row),
-                                                tr("Move pair {0}").format(old.pid)))
+        return self.picking.add_pair_from_feature(fid, col, row, role)
 
     def delete_selected(self):
-        keys = self.selected_keys()
-        if keys:
-            self.undo_stack.push(DeletePairsCommand(self.model, keys))
+        self.picking.delete(self.selected_keys())
 
     def clear_pairs(self):
-        if self.model.rowCount():
-            self.undo_stack.push(ResetPairsCommand(self.model, [], tr("Clear all pairs")))
+        self.picking.clear_pairs()
 
     def selected_keys(self):
         rows = sorted({i.row() for i in self.table.selectionModel().selectedRows()})
@@ -875,12 +786,7 @@ class ResectDock(QDockWidget):
         """Remove every trace: tools, canvas items, connections, timers (the plugin's unload)."""
         self.solver.shutdown()
         self.pick_action.blockSignals(True)
-        self.control_tool.setAction(None)
-        if self.map_canvas.mapTool() is self.control_tool:
-            self.map_canvas.unsetMapTool(self.control_tool)
-        self.control_tool.clean()
-        self.image_canvas.unsetMapTool(self.image_tool)
-        self.image_canvas.unsetMapTool(self.pan_tool)
+        self.tools.shutdown()
         self.cancel_pending()
         self.marker_sync.clear()
         for signal, slot in self._connections:
@@ -890,9 +796,7 @@ class ResectDock(QDockWidget):
                 pass
         self._connections = []
         self.image_canvas.clear_image()
-        self.control_tool.deleteLater()
-        self.image_tool.deleteLater()
-        self.pan_tool.deleteLater()
+        self.tools.delete_later()
 
 
 def _metadata_writer():

@@ -1,5 +1,7 @@
 """The two picking tools: a point on the image canvas, its control point on the QGIS map.
 
+:class:`PickingTools` switches them on and off together.
+
 Points handed over by the canvas are copied (``QgsPointXY(p)``) before they are kept: the
 event's own object goes stale once the event is handled.
 """
@@ -7,7 +9,7 @@ event's own object goes stale once the event is handled.
 from __future__ import annotations
 
 from qgis.core import QgsPointXY
-from qgis.gui import QgsMapTool, QgsVertexMarker
+from qgis.gui import QgsMapTool, QgsMapToolPan, QgsVertexMarker
 from qgis.PyQt.QtCore import Qt, pyqtSignal
 from qgis.PyQt.QtGui import QColor, QCursor
 
@@ -147,3 +149,52 @@ class ControlPointTool(QgsMapTool):
 
     def clean(self):
         self._clear_hover()
+
+
+class PickingTools:
+    """The picking tools switched on and off together: the image tool on the image canvas, the
+    control point tool on the QGIS map; off, the image canvas pans and the map gets back the
+    tool it had before (a closed window leaves QGIS's map tool as it was)."""
+
+    def __init__(self, image_canvas, map_canvas, markers, finder, to_canvas, action=None):
+        self.image_canvas = image_canvas
+        self.map_canvas = map_canvas
+        self.image_tool = ImagePointTool(image_canvas, markers)
+        self.pan_tool = QgsMapToolPan(image_canvas)
+        self.control_tool = ControlPointTool(map_canvas, finder, to_canvas)
+        self.control_tool.setAction(action)
+        self._previous_map_tool = None
+
+    def set_active(self, on):
+        if on:
+            self.image_canvas.setMapTool(self.image_tool)
+            current = self.map_canvas.mapTool()
+            if current is not self.control_tool:
+                self._previous_map_tool = current
+                self.map_canvas.setMapTool(self.control_tool)
+            return
+        self.image_canvas.setMapTool(self.pan_tool)
+        if self.map_canvas.mapTool() is self.control_tool:
+            previous = self._previous_map_tool
+            self._previous_map_tool = None
+            if previous is not None:
+                try:
+                    self.map_canvas.setMapTool(previous)
+                except RuntimeError:  # the previous tool was deleted meanwhile
+                    self.map_canvas.unsetMapTool(self.control_tool)
+            else:
+                self.map_canvas.unsetMapTool(self.control_tool)
+
+    def shutdown(self):
+        """Take the tools off both canvases and delete them (the plugin's unload)."""
+        self.control_tool.setAction(None)
+        if self.map_canvas.mapTool() is self.control_tool:
+            self.map_canvas.unsetMapTool(self.control_tool)
+        self.control_tool.clean()
+        self.image_canvas.unsetMapTool(self.image_tool)
+        self.image_canvas.unsetMapTool(self.pan_tool)
+
+    def delete_later(self):
+        self.control_tool.deleteLater()
+        self.image_tool.deleteLater()
+        self.pan_tool.deleteLater()
