@@ -57,6 +57,7 @@ from .inputs_widget import InputsWidget
 from .map_tools import PickingTools
 from .markers import MarkerSync
 from .outcome_view import bar_residual_px, view_of
+from .outputs import ReportOutputs
 from .pair_model import COL, PairTableModel, RoleDelegate
 from .pairs import CONTROL, pairs_from_dicts, to_control_points
 from .picking import PickController
@@ -97,6 +98,7 @@ class ResectDock(QDockWidget):
         self.picking = PickController(self.model, self.undo_stack, self.control_source,
                                       lambda: self.pick_action.isChecked(), self)
         self._build_ui()
+        self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
         self._connect()
         self._set_tools(False)
         self.restore_from_project()
@@ -274,9 +276,9 @@ class ResectDock(QDockWidget):
         self.solver.solved.connect(self._solved)
         self.solver.failed.connect(self._solve_failed)
         self.solver.waiting.connect(self._solve_waiting)
-        self.result.copy_requested.connect(self.copy_report)
-        self.result.save_json_requested.connect(self.ask_save_report)
-        self.result.write_metadata_requested.connect(self.write_metadata)
+        self.result.copy_requested.connect(self.outputs.copy_report)
+        self.result.save_json_requested.connect(self.outputs.ask_save_report)
+        self.result.write_metadata_requested.connect(self.outputs.write_metadata)
 
     # ------------------------------------------------------------------ messages
     def push_message(self, text, level=MSG_INFO, title=TITLE, duration=6):
@@ -554,48 +556,13 @@ class ResectDock(QDockWidget):
 
     # ------------------------------------------------------------------ report, metadata
     def copy_report(self):
-        self.result.copy_to_clipboard()
-        if self.result.current_text():
-            self.push_message(tr("Report copied to the clipboard"), MSG_SUCCESS, duration=3)
-
-    def ask_save_report(self):
-        base = os.path.splitext(self.image_path())[0] + ".resect.json" if self.image_path() else ""
-        path, _ = QFileDialog.getSaveFileName(self, tr("Save the report JSON"), base, tr("JSON (*.json)"))
-        if path:
-            self.save_report(path)
+        self.outputs.copy_report()
 
     def save_report(self, path):
-        report = self.result.current_report()
-        if report is None:
-            self.push_message(tr("Nothing solved yet"), MSG_WARNING)
-            return False
-        write_text_atomic(path, json.dumps(report, indent=2, ensure_ascii=False) + "\n")
-        self.push_message(tr("Report written to {0}").format(path), MSG_SUCCESS)
-        return True
+        return self.outputs.save_report(path)
 
     def write_metadata(self):
-        """The core's metadata writer; tells where it wrote what.  Never touches pixels."""
-        report = self.result.current_report()
-        path = self.image_path()
-        if report is None or not path:
-            self.push_message(tr("Solve first: there is no orientation to write"), MSG_WARNING)
-            return None
-        try:
-            write_metadata = _metadata_writer()
-        except ImportError as exc:
-            self.push_message(tr("The metadata writer is not available: {0}").format(exc), MSG_CRITICAL)
-            return None
-        try:
-            written = write_metadata(path, report)
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return None
-        except OSError as exc:
-            self.push_message(tr("Cannot write the metadata of {0}: {1}").format(path, exc), MSG_CRITICAL)
-            return None
-        self.push_message(tr("Metadata written: {0}").format(describe_written(written, path)), MSG_SUCCESS,
-                          duration=10)
-        return written
+        return self.outputs.write_metadata()
 
     # ------------------------------------------------------------------ import / export
     def ask_import_points(self):
@@ -799,15 +766,6 @@ class ResectDock(QDockWidget):
         self.tools.delete_later()
 
 
-def _metadata_writer():
-    """``resect.core.metadata.write_metadata`` (imported when first needed: GDAL, pyexiv2)."""
-    try:
-        from ..core.metadata import write_metadata
-    except ImportError:
-        from ..core.metadata.writer import write_metadata
-    return write_metadata
-
-
 def _find_layer(layer_id, source):
     project = QgsProject.instance()
     layer = project.mapLayer(layer_id) if layer_id else None
@@ -816,26 +774,3 @@ def _find_layer(layer_id, source):
             if candidate.source() == source:
                 return candidate
     return layer
-
-
-def describe_written(written, image_path):
-    """A readable line from the core writer's summary ({"written": [{"part", "path", "where"}], ...})."""
-    if written is None:
-        return image_path
-    if isinstance(written, (str, os.PathLike)):
-        return os.fspath(written)
-    if isinstance(written, dict) and "written" in written:
-        parts = [f"{w.get('part', '')}: {w.get('where') or w.get('path')}"
-                 for w in written.get("written", [])]
-        text = "; ".join(parts) or tr("nothing")
-        skipped = [f"{s.get('part')} ({s.get('why')})" for s in written.get("skipped", [])]
-        if skipped:
-            text += " — " + tr("skipped: {0}").format("; ".join(skipped))
-        if written.get("notes"):
-            text += " — " + "; ".join(str(n) for n in written["notes"])
-        return text
-    if isinstance(written, dict):
-        return "; ".join(f"{k}: {v}" for k, v in written.items())
-    if isinstance(written, (list, tuple)):
-        return "; ".join(str(v) for v in written)
-    return str(written)
