@@ -120,12 +120,46 @@ def test_no_import_circle():
     assert cycle is None, "import circle: " + " -> ".join(cycle)
 
 
+def _within(name, package):
+    return name == package or name.startswith(package + ".")
+
+
 def test_plugin_does_not_import_the_command_line():
     cli = f"{PACKAGE}.core.cli"
     offenders = sorted(f"{m} imports {t}" for m, targets in import_graph().items()
-                       if m.startswith(f"{PACKAGE}.plugin") for t in targets
-                       if t == cli or t.startswith(cli + "."))
+                       if _within(m, f"{PACKAGE}.plugin") for t in targets if _within(t, cli))
     assert not offenders, offenders
+
+
+def test_imports_go_one_way():
+    """plugin → core, the command line → the core API: the core imports neither of them."""
+    cli, plugin = f"{PACKAGE}.core.cli", f"{PACKAGE}.plugin"
+    offenders = sorted(f"{m} imports {t}" for m, targets in import_graph().items()
+                       if _within(m, f"{PACKAGE}.core") and not _within(m, cli)
+                       for t in targets if _within(t, cli) or _within(t, plugin))
+    assert not offenders, offenders
+
+
+def _closure(graph, module):
+    seen, todo = set(), [module]
+    while todo:
+        for t in graph[todo.pop()]:
+            if t not in seen:
+                seen.add(t)
+                todo.append(t)
+    return seen
+
+
+def test_leaf_modules():
+    """The error type, the shared thresholds and the version import nothing of the package; the
+    result types reach none of the modules that build or read results."""
+    graph = import_graph()
+    core = f"{PACKAGE}.core"
+    for leaf in ("errors", "thresholds", "version"):
+        assert graph[f"{core}.{leaf}"] == set(), (leaf, graph[f"{core}.{leaf}"])
+    users = {m for m, targets in graph.items() if f"{core}.results" in targets}
+    assert f"{core}.solver" in users
+    assert not _closure(graph, f"{core}.results") & users
 
 
 # ----------------------------------------------------------------------------- shipped text
