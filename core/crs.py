@@ -1,4 +1,4 @@
-"""Coordinate reference systems of the ground control: parsing and description (pyproj).
+"""Coordinate reference systems of the ground control: parsing, description, operations (pyproj).
 
 :func:`parse_crs` accepts what users have at hand: an EPSG code (``4547``, ``"4547"``,
 ``"EPSG:4547"``, any ``AUTHORITY:CODE`` PROJ knows, ``urn:ogc:def:crs:…``), WKT (1 or 2, ESRI
@@ -6,6 +6,11 @@ dialect included), a PROJ string (``+proj=utm +zone=32 +datum=WGS84``), PROJJSON
 of a ``.prj``/``.wkt`` file holding WKT.  A bare name is accepted only when it is a CRS's
 exact name: PROJ's own lookup matches names loosely ("foo" gives Amersfoort), and a typo must
 not become a coordinate system.  Every failure is a :class:`ResectError` naming the input.
+
+The operations the ground frame (:mod:`.ground_frame`) needs are chosen here too: a CRS's
+ellipsoid and kind, the transformation to its own geographic 3-D CRS (a conversion, plus a
+geoid model for gravity-related heights; never a "ballpark" one) and the one to WGS 84 for
+the reported position.
 """
 
 from __future__ import annotations
@@ -151,6 +156,8 @@ def ellipsoid_of(crs: CRS) -> Ellipsoid:
 
 
 def horizontal_kind(crs: CRS) -> str:
+    """``projected`` or ``geographic``: the kind of ``crs``'s horizontal part (a compound
+    CRS's first component); any other kind is refused."""
     horizontal = crs.sub_crs_list[0] if crs.is_compound else crs
     if horizontal.is_projected:
         return "projected"
@@ -161,6 +168,8 @@ def horizontal_kind(crs: CRS) -> str:
 
 
 def require_metres(crs: CRS, axes, what: str):
+    """Refuse ``axes`` (and a compound CRS's vertical axis) in a unit other than the metre;
+    ``what`` begins the message (``frame 'grid'``)."""
     bad = [a for a in axes if a.unit_name and a.unit_conversion_factor != 1.0]
     if crs.is_compound:
         bad += [a for a in crs.sub_crs_list[1].axis_info if a.unit_conversion_factor != 1.0]
@@ -234,6 +243,7 @@ def wgs84_transformer(src: CRS, probe_point):
 
 
 def to_3d(crs: CRS) -> CRS:
+    """``crs`` with an ellipsoidal height axis where PROJ can add one, else ``crs`` itself."""
     try:
         return crs.to_3d()
     except Exception:  # noqa: BLE001 - pyproj raises various errors for CRSs it cannot extend

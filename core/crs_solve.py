@@ -19,10 +19,53 @@ from .rotation import angle_jacobian, angle_names, angles_from_matrix, yaw_pitch
 
 
 def solve_in_frame(solve_cartesian, points, camera, crs, frame: str = "local", **options):
-    """Run ``solve_cartesian(points, camera, **options)`` in the frame of ``crs`` and map back.
+    """Solve with control given in a CRS: in the CRS's ground frame, reported in the CRS.
 
-    The ground goes into the solving frame, the core solves there with all its machinery,
-    and :func:`express` carries the result to the input CRS.
+    The ground goes into the solving frame of a :class:`~.ground_frame.GroundFrame`, the
+    Cartesian solve runs there with all its machinery, and :func:`express` carries the result
+    back to the input CRS.  Ground σ of a geocentric CRS (along ECEF X, Y, Z) are carried to
+    the local axes; those of map and geographic CRSs lie along east, north, up already.
+
+    Parameters
+    ----------
+    solve_cartesian : callable
+        ``solve_cartesian(points, camera, **options)`` → :class:`~.results.Resection`, the
+        solve in Cartesian coordinates (:func:`~.solver.solve` without a CRS is one).
+    points : ControlPoints
+        The control with its ground coordinates in ``crs``, easting/longitude first.
+    camera : Camera
+        The interior orientation.
+    crs : int, str, os.PathLike or pyproj.CRS
+        The control's CRS, anything :func:`~.crs.parse_crs` reads.
+    frame : {"local", "grid"}, optional
+        The solving frame (:mod:`.ground_frame`); default ``local``.
+    **options
+        Passed on to ``solve_cartesian``.
+
+    Returns
+    -------
+    Resection
+        Position, rotation and covariance in the CRS (:func:`express`), the report's CRS
+        sections in ``extras``, the frame's notes in ``warnings``.
+
+    Raises
+    ------
+    ResectError
+        From :meth:`GroundFrame.build <.ground_frame.GroundFrame.build>` (a CRS or frame that
+        cannot be used, a point PROJ cannot transform) and from ``solve_cartesian``.
+
+    Examples
+    --------
+    An exact vertical image over UTM zone 32, built in East-North-Up at a point of the zone:
+
+    >>> from resect.core import Camera, ControlPoints, solve
+    >>> from resect.core.synthetic import make_scene
+    >>> R, C, xy, enu, _ = make_scene(np.random.default_rng(1))
+    >>> at = GroundFrame.build("EPSG:32632", [[686000.0, 5352000.0, 400.0]])
+    >>> points = ControlPoints([str(k) for k in range(len(xy))], xy, at.from_local(enu))
+    >>> result = solve_in_frame(solve, points, Camera(100.0), "EPSG:32632")
+    >>> bool(np.allclose(result.position, at.from_local(C[None])[0], rtol=0, atol=1e-6))
+    True
     """
     gf = GroundFrame.build(crs, points.ground, frame, ids=points.ids)
     inner = replace(points, ground=gf.to_solve(points.ground, ids=points.ids))
@@ -35,15 +78,29 @@ def solve_in_frame(solve_cartesian, points, camera, crs, frame: str = "local", *
 
 
 def express(gf: GroundFrame, result, points):
-    """A :class:`~.results.Resection` solved in this frame, carried to the input CRS.
+    """A :class:`~.results.Resection` solved in ``gf``'s frame, carried to the input CRS.
 
-    ``points``: the control as given (in the CRS), for the grid approximation.
     ``position`` in the CRS (easting/longitude first), ``rotation`` relative to the CRS's
     grid at the centre, ``covariance`` through the Jacobian of the map (position block)
     and the grid rotation (θ block); the pyramid seed and the alternatives likewise.
     ``extras`` gains the report's ``crs``, ``frame``, ``position_wgs84``, ``enu_origin``,
-    ``attitude``, ``position_std_enu`` (m along E, N, U at the centre), ``crs_frame`` and,
-    for ``grid``, ``grid_approximation``; ``warnings`` the frame's notes.
+    ``attitude`` (:func:`attitude`), ``position_std_enu`` (m along E, N, U at the centre),
+    ``crs_frame`` and, for ``grid``, ``grid_approximation``; ``warnings`` the frame's notes
+    (and a ``grid_approximation`` note when solving in the grid shifts the pose by more than
+    its σ).
+
+    Parameters
+    ----------
+    gf : GroundFrame
+        The frame the result was solved in.
+    result : Resection
+        The solve's result, in ``gf``'s solving frame.
+    points : ControlPoints
+        The control as given (in the CRS), for the grid approximation.
+
+    Returns
+    -------
+    Resection
     """
     C, R, cov = np.asarray(result.position, dtype=float), np.asarray(result.rotation), result.covariance
     C_crs, R_grid, cov_crs = _express_pose(gf, C, R, cov)
@@ -90,8 +147,25 @@ def attitude(gf: GroundFrame, C_solve, R_solve, cov_theta_solve=None) -> dict:
     """The report's ``attitude`` section: R and angles relative to ENU at C and to the grid.
 
     Angles in degrees: ``angles`` ω-φ-κ (opk), ``angles_pok`` φ-ω-κ, ``yaw_pitch_roll``
-    (ENU only, see :func:`yaw_pitch_roll`), each with its σ when a covariance of the
-    small rotation θ (solving frame) is given.
+    (ENU only, see :func:`~.rotation.yaw_pitch_roll`), each with its σ when a covariance of
+    the small rotation θ (solving frame) is given.
+
+    Parameters
+    ----------
+    gf : GroundFrame
+        The frame of the pose.
+    C_solve : array_like, shape (3,)
+        The projection centre in the solving frame.
+    R_solve : array_like, shape (3, 3)
+        The rotation, image vectors → solving-frame directions.
+    cov_theta_solve : array_like, shape (3, 3), optional
+        The covariance (rad²) of the small rotation θ, R' = exp([θ]×)·R, in the solving frame.
+
+    Returns
+    -------
+    dict
+        ``{"enu": {...}, "grid": {...}}``: each with its frame's description, the rotation
+        matrix and the angle blocks; ``grid`` also the meridian convergence and scale factor.
     """
     lon, lat, h = gf.geodetic_at(C_solve)
     M_enu = gf.rotation_solve_to_enu_at(C_solve)

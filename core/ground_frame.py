@@ -103,6 +103,7 @@ class GroundFrame:
     Build it with :meth:`build`; ``to_solve``/``from_solve`` map CRS coordinates (n, 3) to the
     solving frame and back; ``to_local``/``from_local`` to the topocentric ENU frame at
     ``origin_ecef`` whatever the frame; ``notes`` are (code, message) pairs for the report.
+    :func:`~.crs_solve.express` carries a result solved in the frame back to the CRS.
     """
 
     crs: CRS
@@ -123,7 +124,46 @@ class GroundFrame:
     # ------------------------------------------------------------------ construction
     @classmethod
     def build(cls, crs, ground, frame: str = "local", ids: Optional[Sequence[str]] = None) -> GroundFrame:
-        """The frame for ground points (n, 3) given in ``crs`` (easting/longitude first)."""
+        """The ground frame for control points given in ``crs``.
+
+        Parameters
+        ----------
+        crs : int, str, os.PathLike or pyproj.CRS
+            The control's CRS: anything :func:`~.crs.parse_crs` reads (EPSG code, WKT, PROJ
+            string, PROJJSON, a ``.prj`` file).
+        ground : array_like, shape (n, 3)
+            The control's coordinates in ``crs``, easting/longitude first; Z as the module
+            docstring says.  Their geocentric centroid is the origin of the local frame.
+        frame : {"local", "grid"}, optional
+            The frame the solve runs in (module docstring); default ``local``.
+        ids : sequence of str, optional
+            The points' names, for messages; default "1", "2", ….
+
+        Returns
+        -------
+        GroundFrame
+
+        Raises
+        ------
+        ResectError
+            An unknown frame; no points; a CRS that is not geographic, projected, compound or
+            geocentric, or has no datum; heights PROJ cannot convert here (a missing geoid
+            grid, no known transformation); a point PROJ cannot transform; ``grid`` with a CRS
+            that is not a map grid in metres with right-handed axes.
+
+        Examples
+        --------
+        Two points 1.4 km apart in UTM zone 32, carried to East-North-Up at their centroid
+        (grid north is turned 1.9° from true north there, the grid's scale is 0.9996):
+
+        >>> import numpy as np
+        >>> ground = [[686000.0, 5352000.0, 400.0], [687000.0, 5353000.0, 420.0]]
+        >>> gf = GroundFrame.build("EPSG:32632", ground)
+        >>> gf.kind, gf.frame, [code for code, _ in gf.notes]
+        ('projected', 'local', ['crs_heights_ellipsoidal'])
+        >>> np.round(gf.to_solve(ground), 1).tolist()
+        [[-516.1, -483.4, -10.0], [516.1, 483.4, 10.0]]
+        """
         if frame not in FRAMES:
             raise ResectError(f"frame: unknown value {frame!r} (use one of {', '.join(FRAMES)})",
                               field="frame")

@@ -315,7 +315,7 @@ _SWAP = np.array([[0.0, 1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, -1.0]])
 
 
 def yaw_pitch_roll(R_enu):
-    """(yaw, pitch, roll) in radians from R (image vectors → local East-North-Up), batched.
+    """Yaw, pitch and roll of an image from its rotation relative to East-North-Up.
 
     Convention (aerospace Z-Y-X, body relative to North-East-Down): body x = the image's top,
     y = its right side, z = the line of sight; R_ned_body = Rz(yaw)·Ry(pitch)·Rx(roll).
@@ -326,6 +326,24 @@ def yaw_pitch_roll(R_enu):
     All three are 0 for a nadir image with its top towards north; pitch = ±90° (a horizontal
     line of sight) is the gimbal lock of this convention.  This is the iFDO image-camera-*
     convention and Pix4D's nadir-zero yaw/pitch/roll.
+
+    Parameters
+    ----------
+    R_enu : array_like, shape (..., 3, 3)
+        Rotations mapping image vectors (x − x0, y − y0, −f) to East, North, Up directions at
+        the projection centre (the report's ``attitude.enu.rotation_matrix``).
+
+    Returns
+    -------
+    ndarray, shape (..., 3)
+        (yaw, pitch, roll) in radians: yaw and roll in [−π, π], pitch in [−π/2, π/2].
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> top_east = np.array([[0.0, 1.0, 0.0], [-1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])  # nadir, top to the east
+    >>> (np.degrees(yaw_pitch_roll(top_east)) + 0.0).tolist()
+    [90.0, 0.0, 0.0]
     """
     B = _SWAP @ np.asarray(R_enu, dtype=float) @ _SWAP
     yaw = np.arctan2(B[..., 1, 0], B[..., 0, 0])
@@ -335,7 +353,28 @@ def yaw_pitch_roll(R_enu):
 
 
 def matrix_from_yaw_pitch_roll(ypr) -> np.ndarray:
-    """The inverse of :func:`yaw_pitch_roll`: (yaw, pitch, roll) radians → R_enu."""
+    """The rotation relative to East-North-Up from yaw, pitch and roll: :func:`yaw_pitch_roll` inverted.
+
+    R_enu = S·Rz(yaw)·Ry(pitch)·Rx(roll)·S, where S (its own inverse) swaps ENU and NED as well
+    as the camera and body axes.
+
+    Parameters
+    ----------
+    ypr : array_like, shape (..., 3)
+        (yaw, pitch, roll) in radians, :func:`yaw_pitch_roll`'s convention.
+
+    Returns
+    -------
+    ndarray, shape (..., 3, 3)
+        R_enu: image vectors (x − x0, y − y0, −f) → East, North, Up directions.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> R = matrix_from_yaw_pitch_roll(np.radians([0.0, 30.0, 0.0]))  # the image top comes up 30°
+    >>> (R @ [0.0, 0.0, -1.0]).round(12).tolist()  # so the line of sight tilts north
+    [0.0, 0.5, -0.866025403784]
+    """
     a = np.asarray(ypr, dtype=float)
     B = rot_z(a[..., 0]) @ rot_y(a[..., 1]) @ rot_x(a[..., 2])
     return _SWAP @ B @ _SWAP
