@@ -102,6 +102,17 @@ class ControlSource:
             return None
         return QgsCoordinateTransform(src, crs, QgsProject.instance())
 
+    def from_crs(self, crs_wkt: str, xy):
+        """Points (n, 2) given in the CRS ``crs_wkt`` in the layer's CRS (as given when either CRS
+        is invalid or both are the same): QGIS's transformation, with the project's datum choices."""
+        src = QgsCoordinateReferenceSystem.fromWkt(crs_wkt)
+        dst = self.layer.crs()
+        if not src.isValid() or not dst.isValid() or src == dst:
+            return xy
+        xf = QgsCoordinateTransform(src, dst, QgsProject.instance())
+        points = [xf.transform(QgsPointXY(float(x), float(y))) for x, y in xy]
+        return [(p.x(), p.y()) for p in points]
+
     def to_canvas(self, X, Y, canvas_crs) -> QgsPointXY:
         xf = self.transform_to(canvas_crs)
         pt = QgsPointXY(X, Y)

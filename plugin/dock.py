@@ -12,8 +12,6 @@ import os
 
 from qgis.core import (
     QgsApplication,
-    QgsCoordinateReferenceSystem,
-    QgsCoordinateTransform,
     QgsMessageLog,
     QgsPointXY,
     QgsProject,
@@ -40,16 +38,12 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
-from ..core import control as core_control
 from ..core.atomic import write_text_atomic
 from ..core.errors import ResectError
-from ..core.odm import write_gcp_list
-from ..core.points_file import read_points, write_points
 from . import persistence
-from .commands import ResetPairsCommand
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING
-from .control_layer import ControlSource, crs_wkt, is_point_layer
-from .exchange import pairs_from_control_points, pairs_from_points
+from .control_layer import ControlSource, is_point_layer
+from .exchange_actions import ExchangeActions
 from .exif import read_exif_camera
 from .i18n import tr
 from .image_canvas import ImageCanvas
@@ -97,6 +91,9 @@ class ResectDock(QDockWidget):
         self.solver = LiveSolver(self._build_job, self)
         self.picking = PickController(self.model, self.undo_stack, self.control_source,
                                       lambda: self.pick_action.isChecked(), self)
+        self.exchange = ExchangeActions(self.model, self.picking, self.control_source,
+                                        lambda: self.inputs.camera(self.image_canvas.image_size()),
+                                        self.image_path, self.push_message, self)
         self._build_ui()
         self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
         self._connect()
@@ -152,16 +149,16 @@ class ResectDock(QDockWidget):
                                     shortcut=QKeySequence(QKeySequence.StandardKey.Delete))
         self.toolbar.addSeparator()
         self.import_points_action = action("/mActionFileOpen.svg", tr("Import a Georeferencer .points file…"),
-                                           self.ask_import_points, "ResectImportPoints")
+                                           self.exchange.ask_import_points, "ResectImportPoints")
         self.export_points_action = action("/mActionFileSave.svg", tr("Export a Georeferencer .points file…"),
-                                           self.ask_export_points, "ResectExportPoints")
+                                           self.exchange.ask_export_points, "ResectExportPoints")
         self.import_csv_action = action("/mActionAddDelimitedTextLayer.svg", tr("Import a GCP CSV…"),
-                                        self.ask_import_csv, "ResectImportCsv")
+                                        self.exchange.ask_import_csv, "ResectImportCsv")
         self.export_csv_action = action("/mActionSharingExport.svg", tr("Export a GCP CSV…"),
-                                        self.ask_export_csv, "ResectExportCsv")
+                                        self.exchange.ask_export_csv, "ResectExportCsv")
         self.export_odm_action = action("/mActionSharingExport.svg",
                                         tr("Export an OpenDroneMap gcp_list.txt…"),
-                                        self.ask_export_odm, "ResectExportOdm")
+                                        self.exchange.ask_export_odm, "ResectExportOdm")
         self.clear_action = action("/mActionDeleteTable.svg", tr("Clear all pairs"), self.clear_pairs,
                                    "ResectClearPairs")
 
@@ -565,124 +562,20 @@ class ResectDock(QDockWidget):
         return self.outputs.write_metadata()
 
     # ------------------------------------------------------------------ import / export
-    def ask_import_points(self):
-        path, _ = QFileDialog.getOpenFileName(self, tr("Import a .points file"), self._default_dir(),
-                                              tr("Georeferencer GCPs (*.points);;All files (*)"))
-        if path:
-            self.import_points(path)
-
     def import_points(self, path):
-        """Pairs from a Georeferencer .points file, matched by position to the control layer."""
-        try:
-            pf = read_points(path)
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return False
-        map_xy = pf.map_xy.copy()
-        features = self._control.features() if self._control is not None else []
-        if self._control is not None and pf.crs_wkt:
-            src = QgsCoordinateReferenceSystem.fromWkt(pf.crs_wkt)
-            dst = self._control.crs
-            if src.isValid() and dst.isValid() and src != dst:
-                xf = QgsCoordinateTransform(src, dst, QgsProject.instance())
-                for k in range(len(map_xy)):
-                    p = xf.transform(QgsPointXY(*map_xy[k]))
-                    map_xy[k] = (p.x(), p.y())
-        pairs, unmatched = pairs_from_points(map_xy, pf.pixel, pf.enabled, features, self.model.new_key())
-        text = tr("Import {0}").format(os.path.basename(path))
-        self.undo_stack.push(ResetPairsCommand(self.model, pairs, text))
-        msg = tr("{0} pairs imported from {1}").format(len(pairs), os.path.basename(path))
-        if unmatched:
-            msg += " " + tr("({0} without a matching control point: not used until you give them an id "
-                            "or a Z)").format(unmatched)
-        self.push_message(msg, MSG_WARNING if unmatched else MSG_SUCCESS)
-        return True
-
-    def ask_export_points(self):
-        base = self.image_path() + ".points" if self.image_path() else ""
-        path, _ = QFileDialog.getSaveFileName(self, tr("Export a .points file"), base,
-                                              tr("Georeferencer GCPs (*.points)"))
-        if path:
-            self.export_points(path)
+        return self.exchange.import_points(path)
 
     def export_points(self, path):
-        pairs = self.model.pairs()
-        residuals = []
-        for p in pairs:
-            r = self.model.residual(p.key)
-            residuals.append((r[0], r[1]) if r else (0.0, 0.0))
-        wkt = crs_wkt(self._control.crs) if self._control is not None else ""
-        write_points(path, [(p.X, p.Y) for p in pairs], [(p.col, p.row) for p in pairs],
-                     [p.role == CONTROL for p in pairs], residuals, crs_wkt=wkt)
-        self.push_message(tr("{0} pairs written to {1}").format(len(pairs), path), MSG_SUCCESS)
-        return True
-
-    def ask_import_csv(self):
-        path, _ = QFileDialog.getOpenFileName(self, tr("Import a GCP CSV"), self._default_dir(),
-                                              tr("CSV (*.csv *.txt);;All files (*)"))
-        if path:
-            self.import_csv(path)
+        return self.exchange.export_points(path)
 
     def import_csv(self, path):
-        """Pairs from the core's GCP CSV (pixels, or photo mm converted with the camera)."""
-        try:
-            pts = core_control.read_csv(path)
-            image = pts.image
-            if pts.unit == "mm":
-                image = self.inputs.camera(self.image_canvas.image_size()).photo_to_pixel(pts.image)
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return False
-        by_id = {f.pid: f for f in self._control.features()} if self._control is not None else {}
-        pairs = pairs_from_control_points(pts, image, by_id, self.model.new_key())
-        text = tr("Import {0}").format(os.path.basename(path))
-        self.undo_stack.push(ResetPairsCommand(self.model, pairs, text))
-        self.push_message(tr("{0} pairs imported from {1}").format(len(pairs), os.path.basename(path)),
-                          MSG_SUCCESS)
-        return True
-
-    def ask_export_csv(self):
-        path, _ = QFileDialog.getSaveFileName(self, tr("Export a GCP CSV"), "", tr("CSV (*.csv)"))
-        if path:
-            self.export_csv(path)
+        return self.exchange.import_csv(path)
 
     def export_csv(self, path):
-        try:
-            points = to_control_points(self.model.pairs())
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return False
-        core_control.write_csv(points, path)
-        self.push_message(tr("{0} pairs written to {1}").format(len(points), path), MSG_SUCCESS)
-        return True
-
-    def ask_export_odm(self):
-        base = os.path.join(self._default_dir(), "gcp_list.txt")
-        path, _ = QFileDialog.getSaveFileName(self, tr("Export a gcp_list.txt"), base,
-                                              tr("OpenDroneMap GCPs (*.txt)"))
-        if path:
-            self.export_odm(path)
+        return self.exchange.export_csv(path)
 
     def export_odm(self, path):
-        """The picks as OpenDroneMap's gcp_list.txt (the core writes it; check points as CHK-)."""
-        try:
-            if self._control is None or not self._control.crs.isValid():
-                raise ResectError("gcp_list.txt: the control layer has no CRS, which ODM needs first")
-            if not self.image_path():
-                raise ResectError("gcp_list.txt: open the image first (its file name goes in every line)")
-            points = to_control_points(self.model.pairs())
-            crs = self._control.crs
-            # ODM reads an EPSG code best; the WKT only for a CRS without one
-            header = crs.authid() if crs.authid().upper().startswith("EPSG:") else crs_wkt(crs)
-            write_gcp_list(path, {os.path.basename(self.image_path()): points}, header)
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return False
-        self.push_message(tr("{0} pairs written to {1}").format(len(points), path), MSG_SUCCESS)
-        return True
-
-    def _default_dir(self):
-        return os.path.dirname(self.image_path()) if self.image_path() else ""
+        return self.exchange.export_odm(path)
 
     # ------------------------------------------------------------------ the project
     def state(self) -> dict:
