@@ -1,6 +1,6 @@
 """What a solve returns: the :class:`Resection` and its report :class:`Note` s (a leaf module).
 
-Kept apart from the solver so that the diagnostics, the frames and the batch engine can build
+Kept apart from the solver so that the diagnostics, the CRS solve and the batch engine can build
 notes and read results without importing the solver.
 """
 
@@ -58,7 +58,7 @@ class Resection:
     adjustment: Optional[Adjustment] = None
     warnings: Tuple[Note, ...] = ()
     alternatives: Tuple[Tuple[np.ndarray, np.ndarray], ...] = ()  # other (R, C) solutions, n = 3
-    extras: dict = field(default_factory=dict)  # further report sections (frames, snooping, …)
+    extras: dict = field(default_factory=dict)  # further report sections (CRS, attitude, snooping, …)
 
     @property
     def n_points(self) -> int:

@@ -3,8 +3,8 @@
 The textbook photo (resources/examples/textbook/photo.png, 2300 × 2300 px) is copied to tmp;
 its report comes from ``solve`` + ``report.to_dict`` (the JSON contract), once in the control's
 own Cartesian frame and once moved into UTM zone 32N and solved in a local ENU frame, where
-the Pix4D angles written into XMP are compared with the frames module's own yaw/pitch/roll
-(two independent implementations of one convention).
+the Pix4D angles written into XMP are compared with the report's own yaw/pitch/roll
+(rotation.yaw_pitch_roll; two independent implementations of one convention).
 """
 
 import hashlib
@@ -88,7 +88,7 @@ def test_textbook_cartesian_round_trip(photo, tmp_path):
     assert CAMERA_NS not in parse(ds.GetMetadata("xml:XMP")[0])
 
 
-def test_textbook_in_utm_pix4d_angles_match_the_frames_module(photo, tmp_path):
+def test_textbook_in_utm_pix4d_angles_match_the_reports_yaw_pitch_roll(photo, tmp_path):
     report = _solve(crs=32632)
     assert report["frame"] == "local" and report["crs"]["epsg"] == 32632
     write_metadata(photo, report)
