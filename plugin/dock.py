@@ -53,7 +53,7 @@ from .markers import MarkerSync
 from .outcome_view import bar_residual_px, view_of
 from .outputs import ReportOutputs
 from .pair_model import COL, PairTableModel, RoleDelegate
-from .pairs import CONTROL, pairs_from_dicts, to_control_points
+from .pairs import CONTROL, to_control_points
 from .picking import PickController
 from .resources import ICON
 from .result_widget import ResultWidget
@@ -81,7 +81,7 @@ class ResectDock(QDockWidget):
         self.setObjectName("ResectDock")
         self.iface = iface
         self.map_canvas = iface.mapCanvas()
-        self._restoring = 0
+        self.project = persistence.ProjectSync(self)
         self._connections = []
         self._control = None
 
@@ -239,8 +239,8 @@ class ResectDock(QDockWidget):
             self._connections.append((signal, slot))
 
         project = QgsProject.instance()
-        link(project.readProject, self._project_read)
-        link(project.cleared, self._project_cleared)
+        link(project.readProject, self.project.restore)
+        link(project.cleared, self.project.cleared)
         link(project.layersWillBeRemoved, self._layers_removed)
         link(self.map_canvas.destinationCrsChanged, self._sync_markers)
         self.visibilityChanged.connect(self._visibility_changed)
@@ -253,7 +253,7 @@ class ResectDock(QDockWidget):
         self.inputs.open_image_requested.connect(self.ask_open_image)
         self.inputs.load_camera_requested.connect(self.ask_load_camera)
         self.inputs.save_camera_requested.connect(self.ask_save_camera)
-        self.inputs.control_changed.connect(self._control_changed)
+        self.inputs.control_changed.connect(self.refresh_control)
         picking = self.picking
         self.image_tool.point_clicked.connect(picking.image_point_clicked)
         self.image_tool.marker_clicked.connect(self.select_pair)
@@ -400,10 +400,10 @@ class ResectDock(QDockWidget):
     # ------------------------------------------------------------------ control layer
     def set_control_layer(self, layer, id_field=None, z_field=None):
         self.inputs.set_control(layer, id_field, z_field)
-        self._control_changed()
+        self.refresh_control()
         self._changed()
 
-    def _control_changed(self):
+    def refresh_control(self):
         layer, id_field, z_field = self.inputs.control()
         self._control = ControlSource(layer, id_field, z_field) if is_point_layer(layer) else None
         self._refresh_id_combo()
@@ -578,68 +578,24 @@ class ResectDock(QDockWidget):
         return self.exchange.export_odm(path)
 
     # ------------------------------------------------------------------ the project
-    def state(self) -> dict:
-        layer, id_field, z_field = self.inputs.control()
-        image_layer = self.inputs.image_layer.currentLayer()
-        return {
-            "image": self.image_path(),
-            "image_layer": image_layer.id() if image_layer is not None else None,
-            "control": {"layer": layer.id() if layer is not None else None,
-                        "source": layer.source() if layer is not None else None,
-                        "id_field": id_field, "z_field": z_field},
-            "camera": self.inputs.camera_dict(self.image_canvas.image_size()),
-            "camera_source": self.inputs.camera_source.text(),
-            "options": self.inputs.options(),
-            "pairs": [p.to_dict() for p in self.model.pairs()],
-        }
-
     def save_to_project(self):
-        if self._restoring:
-            return
-        persistence.write_state(self.state())
+        self.project.save()
 
     def restore_from_project(self):
-        state = persistence.read_state()
-        if state is None:
-            return False
-        self._restoring += 1
-        try:
-            self.cancel_pending()
-            control = state.get("control") or {}
-            layer = _find_layer(control.get("layer"), control.get("source"))
-            self.inputs.set_control(layer, control.get("id_field"), control.get("z_field"))
-            self._control_changed()
-            self.inputs.set_options(state.get("options") or {})
-            image_layer = QgsProject.instance().mapLayer(state.get("image_layer") or "")
-            with self.inputs.quiet():
-                self.inputs.image_layer.setLayer(image_layer)
-            self.set_image(state.get("image") or "", camera=state.get("camera") or {},
-                           camera_source=state.get("camera_source"))
-            self.model.set_pairs(pairs_from_dicts(state.get("pairs")))
-            self.undo_stack.clear()
-        finally:
-            self._restoring -= 1
-        self.solver.solve_now()
-        return True
+        return self.project.restore()
 
-    def _project_read(self, *args):
-        self.restore_from_project()
-
-    def _project_cleared(self):
-        self._restoring += 1
-        try:
-            self.cancel_pending()
-            self.inputs.set_control(None)
-            self._control = None
-            self.model.set_pairs([])
-            self.undo_stack.clear()
-            self.image_canvas.clear_image()
-            self.inputs.show_image("", None)
-            self.result.clear(tr("Pick at least 3 pairs: a point on the image, then its control point on the "
-                                 "map."))
-            self._sync_markers()
-        finally:
-            self._restoring -= 1
+    def reset(self):
+        """The empty window (no image, no control, no pairs) of a closed project."""
+        self.cancel_pending()
+        self.inputs.set_control(None)
+        self._control = None
+        self.model.set_pairs([])
+        self.undo_stack.clear()
+        self.image_canvas.clear_image()
+        self.inputs.show_image("", None)
+        self.result.clear(tr("Pick at least 3 pairs: a point on the image, then its control point on the "
+                             "map."))
+        self._sync_markers()
 
     # ------------------------------------------------------------------ unload
     def shutdown(self):
@@ -658,12 +614,3 @@ class ResectDock(QDockWidget):
         self.image_canvas.clear_image()
         self.tools.delete_later()
 
-
-def _find_layer(layer_id, source):
-    project = QgsProject.instance()
-    layer = project.mapLayer(layer_id) if layer_id else None
-    if layer is None and source:
-        for candidate in project.mapLayers().values():
-            if candidate.source() == source:
-                return candidate
-    return layer

@@ -3,12 +3,15 @@
 The project holds one JSON entry (scope ``resect``, key ``state``) written on every change
 through ``QgsProject.writeEntry`` (which marks the project dirty, so QGIS asks to save); the
 image path is stored relative to the project file when the project says so (its path
-resolver).  Cameras are remembered per image file in the user's QgsSettings, keyed by a hash
-of the absolute path, so the next project that opens the same image gets the same camera.
+resolver).  :class:`ProjectSync` builds that entry from the window and puts the window back
+from it when a project is read.  Cameras are remembered per image file in the user's
+QgsSettings, keyed by a hash of the absolute path, so the next project that opens the same
+image gets the same camera.
 """
 
 from __future__ import annotations
 
+import contextlib
 import hashlib
 import json
 import math
@@ -16,6 +19,8 @@ import os
 from typing import Optional
 
 from qgis.core import QgsProject, QgsSettings
+
+from .pairs import pairs_from_dicts
 
 SCOPE = "resect"
 KEY = "state"
@@ -65,6 +70,88 @@ def read_state(project: Optional[QgsProject] = None) -> Optional[dict]:
 def clear_state(project: Optional[QgsProject] = None) -> None:
     project = project or QgsProject.instance()
     project.removeEntry(SCOPE, KEY)
+
+
+def find_layer(layer_id, source, project: Optional[QgsProject] = None):
+    """The project's layer with this id, else the first one reading ``source``, else None."""
+    project = project or QgsProject.instance()
+    layer = project.mapLayer(layer_id) if layer_id else None
+    if layer is None and source:
+        for candidate in project.mapLayers().values():
+            if candidate.source() == source:
+                return candidate
+    return layer
+
+
+class ProjectSync:
+    """The window's state in the project entry: :meth:`save` on every change, :meth:`restore`
+    when a project is read, :meth:`cleared` when it is closed.
+
+    ``window`` is the dock: its ``inputs``, ``model``, ``undo_stack``, ``solver``,
+    ``image_path()``, ``image_canvas``, ``set_image()``, ``refresh_control()``,
+    ``cancel_pending()`` and ``reset()``.  While the window is being set from the project
+    nothing is written back.
+    """
+
+    def __init__(self, window):
+        self._window = window
+        self._restoring = 0
+
+    @contextlib.contextmanager
+    def restoring(self):
+        self._restoring += 1
+        try:
+            yield
+        finally:
+            self._restoring -= 1
+
+    def state(self) -> dict:
+        w = self._window
+        layer, id_field, z_field = w.inputs.control()
+        image_layer = w.inputs.image_layer.currentLayer()
+        return {
+            "image": w.image_path(),
+            "image_layer": image_layer.id() if image_layer is not None else None,
+            "control": {"layer": layer.id() if layer is not None else None,
+                        "source": layer.source() if layer is not None else None,
+                        "id_field": id_field, "z_field": z_field},
+            "camera": w.inputs.camera_dict(w.image_canvas.image_size()),
+            "camera_source": w.inputs.camera_source.text(),
+            "options": w.inputs.options(),
+            "pairs": [p.to_dict() for p in w.model.pairs()],
+        }
+
+    def save(self):
+        if not self._restoring:
+            write_state(self.state())
+
+    def restore(self, *args) -> bool:
+        """The window as the project's entry says (then solved); False when it has none."""
+        state = read_state()
+        if state is None:
+            return False
+        w = self._window
+        with self.restoring():
+            w.cancel_pending()
+            control = state.get("control") or {}
+            layer = find_layer(control.get("layer"), control.get("source"))
+            w.inputs.set_control(layer, control.get("id_field"), control.get("z_field"))
+            w.refresh_control()
+            w.inputs.set_options(state.get("options") or {})
+            image_layer = QgsProject.instance().mapLayer(state.get("image_layer") or "")
+            with w.inputs.quiet():
+                w.inputs.image_layer.setLayer(image_layer)
+            w.set_image(state.get("image") or "", camera=state.get("camera") or {},
+                        camera_source=state.get("camera_source"))
+            w.model.set_pairs(pairs_from_dicts(state.get("pairs")))
+            w.undo_stack.clear()
+        w.solver.solve_now()
+        return True
+
+    def cleared(self):
+        """The project was closed: an empty window, and nothing written."""
+        with self.restoring():
+            self._window.reset()
 
 
 # ---------------------------------------------------------------- cameras per image
