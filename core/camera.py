@@ -295,6 +295,67 @@ class Camera:
                               path=str(path)) from None
         return cls.from_dict(data, source=str(path))
 
+    @classmethod
+    def from_options(cls, camera=None, *, focal_length=None, principal_point=None, pixel_size=None,
+                     image_size=None) -> Camera:
+        """A camera from a camera JSON and/or single values, the values overriding the file's.
+
+        The command line's camera options (``--camera``, ``--focal-length``,
+        ``--principal-point``, ``--pixel-size``, ``--image-size``) and the Processing
+        algorithm's camera parameters both come here; the messages name the command-line
+        options.
+
+        Parameters
+        ----------
+        camera : str or os.PathLike, optional
+            A camera JSON (README, section Input files).
+        focal_length : float, optional
+            f in mm; needed when there is no camera JSON.
+        principal_point : sequence of two floats, optional
+            (x0, y0) in photo mm, relative to the image centre, y up.
+        pixel_size : sequence of one or two floats, optional
+            px [py] in mm; one value means square pixels.
+        image_size : sequence of two ints, optional
+            (width, height) in pixels.
+
+        Returns
+        -------
+        Camera
+            No distortion unless the camera JSON gives it.
+
+        Raises
+        ------
+        ResectError
+            Neither a camera JSON nor a focal length, more than two pixel sizes, an unreadable
+            JSON or a value :meth:`from_dict` rejects (the message names the file, or
+            "camera options").
+
+        Examples
+        --------
+        >>> cam = Camera.from_options(focal_length=153.24, pixel_size=[0.006], image_size=(1000, 800))
+        >>> cam.pixel_size, cam.width, cam.height
+        ((0.006, 0.006), 1000, 800)
+        >>> Camera.from_options(pixel_size=[0.006])
+        Traceback (most recent call last):
+        ...
+        resect.core.errors.ResectError: camera: give --camera CAMERA.json or --focal-length
+        """
+        data = cls.from_json(camera).to_dict() if camera else {}
+        if focal_length is not None:
+            data["focal_length"] = focal_length
+        if principal_point is not None:
+            data["principal_point"] = list(principal_point)
+        if pixel_size is not None:
+            if not 1 <= len(pixel_size) <= 2:
+                raise ResectError("--pixel-size: give one or two values (mm)", field="pixel_size")
+            data["pixel_size"] = [pixel_size[0], pixel_size[-1]]
+        if image_size is not None:
+            data["width"], data["height"] = image_size
+        if "focal_length" not in data:
+            raise ResectError("camera: give --camera CAMERA.json or --focal-length", field="focal_length")
+        data.setdefault("distortion", asdict(Distortion()))
+        return cls.from_dict(data, source=str(camera) if camera else "camera options")
+
 
 def _number(value, source, name) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):

@@ -10,7 +10,6 @@ from __future__ import annotations
 import json
 from dataclasses import dataclass
 from pathlib import Path
-from types import SimpleNamespace
 from typing import Optional
 
 from qgis.core import (
@@ -329,8 +328,6 @@ class ResectionAlgorithm(ResectAlgorithm):
         return self.parameterAsDouble(parameters, name, context)
 
     def _camera(self, parameters, context) -> Camera:
-        from ...core.cli import camera_from_args
-
         path = self.parameterAsFile(parameters, self.CAMERA, context) or None
         v = {name: self._number(parameters, name, context) for name in CAMERA_NUMBERS + DISTORTION}
         if path is None and v["FOCAL_LENGTH"] is None:
@@ -343,13 +340,12 @@ class ResectionAlgorithm(ResectAlgorithm):
                 raise ResectError(f"camera: give both {a} and {b}, or neither", field=a)
         if v["PIXEL_SIZE_Y"] is not None and v["PIXEL_SIZE_X"] is None:
             raise ResectError("camera: PIXEL_SIZE_Y needs PIXEL_SIZE_X", field="pixel_size")
-        args = SimpleNamespace(
-            camera=path, focal_length=v["FOCAL_LENGTH"],
+        camera = Camera.from_options(
+            path, focal_length=v["FOCAL_LENGTH"],
             principal_point=None if v["PRINCIPAL_X"] is None else (v["PRINCIPAL_X"], v["PRINCIPAL_Y"]),
             pixel_size=None if v["PIXEL_SIZE_X"] is None else
             [v["PIXEL_SIZE_X"], v["PIXEL_SIZE_Y"] if v["PIXEL_SIZE_Y"] is not None else v["PIXEL_SIZE_X"]],
             image_size=None if v["IMAGE_WIDTH"] is None else (v["IMAGE_WIDTH"], v["IMAGE_HEIGHT"]))
-        camera = camera_from_args(args)
         if any(v[k] is not None for k in DISTORTION):
             data = camera.to_dict()
             data["distortion"] = {**data["distortion"],
