@@ -153,3 +153,77 @@ def test_text_report_in_a_geographic_crs(tmp_path):
     assert d["frame"] == "local" and d["position_wgs84"]["lat"] == pytest.approx(d["position"][1])
     plain = json.loads(run("solve", GCPS, "--camera", CAMERA, "--format", "json").stdout)
     assert plain["position_wgs84"] is None and plain["attitude"] is None and plain["enu_origin"] is None
+
+
+COMMANDS = (["solve"], ["solve-batch"], ["import", "photomodeler"], ["import", "dbat"], ["odm", "split"],
+            ["odm", "write"], ["odm", "solve"], ["write-metadata"], ["read-metadata"], ["export"])
+
+
+def help_text(capsys, *command):
+    with pytest.raises(SystemExit) as exit_:
+        main([*command, "--help"])
+    assert exit_.value.code == 0
+    return capsys.readouterr().out
+
+
+def test_solve_help_states_the_input_formats(capsys):
+    text = help_text(capsys, "solve")
+    for words in ("GCP CSV", "id,x,y,X,Y,Z", "id,col,row,X,Y,Z", "sX, sY, sZ", "use (1/0",
+                  '"focal_length": ', "principal_point_origin", "distortion", "README"):
+        assert words in text, words
+
+
+@pytest.mark.parametrize("command", COMMANDS, ids=" ".join)
+def test_help_names_no_internal_document(capsys, command):
+    text = help_text(capsys, *command)
+    assert "usage: resect " in text
+    assert "DESIGN" not in text and "issue" not in text.lower()
+
+
+def test_camera_from_options(tmp_path):
+    from resect.core import Camera, ResectError
+
+    cam = Camera.from_options(CAMERA, focal_length=150.0, pixel_size=[0.01], image_size=(1000, 800))
+    assert (cam.focal_length, cam.pixel_size, cam.width, cam.height) == (150.0, (0.01, 0.01), 1000, 800)
+    assert cam.name == "textbook aerial camera" and cam.distortion.is_zero
+    cam = Camera.from_options(focal_length=100.0, principal_point=(0.1, -0.2), pixel_size=(0.004, 0.005))
+    assert cam.principal_point == (0.1, -0.2) and cam.pixel_size == (0.004, 0.005)
+    with pytest.raises(ResectError, match=r"^--pixel-size: give one or two values \(mm\)$") as err:
+        Camera.from_options(focal_length=100.0, pixel_size=[0.1, 0.1, 0.1])
+    assert err.value.field == "pixel_size"
+    with pytest.raises(ResectError, match=r"^camera: give --camera CAMERA.json or --focal-length$") as err:
+        Camera.from_options(pixel_size=[0.1])
+    assert err.value.field == "focal_length"
+    bad = write(tmp_path, "cam.json", '{"focal_length": 100, "lens": "50 mm"}')
+    with pytest.raises(ResectError, match="cam.json: unknown camera field 'lens'"):
+        Camera.from_options(bad, focal_length=120.0)
+
+
+def test_solve_does_not_load_gdal(tmp_path):
+    out = str(tmp_path / "r.txt")
+    script = ("import sys; from resect.core.cli import main; "
+              f"assert main(['solve', {GCPS!r}, '--camera', {CAMERA!r}, '-o', {out!r}]) == 0; "
+              "print(sorted(m for m in sys.modules if m.split('.')[0] == 'osgeo'))")
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip() == "[]"
+    assert (tmp_path / "r.txt").read_text(encoding="utf-8").startswith("Resect ")
+
+
+def test_command_modules_import_no_other_command_module():
+    """options is a leaf; each command module imports options only; app imports them all."""
+    import ast
+
+    package = ROOT / "core" / "cli"
+    modules = {p.stem for p in package.glob("*.py")} - {"__init__", "__main__"}
+    imports = {}
+    for name in modules:
+        tree = ast.parse((package / f"{name}.py").read_text(encoding="utf-8"))
+        found = set()
+        for node in ast.walk(tree):  # function-level imports count too
+            if isinstance(node, ast.ImportFrom) and node.level == 1:
+                found |= {node.module} if node.module else {a.name for a in node.names}
+        imports[name] = found & modules
+    assert imports.pop("options") == set()
+    assert imports.pop("app") == modules - {"app", "options"}
+    assert imports and all(found <= {"options"} for found in imports.values()), imports

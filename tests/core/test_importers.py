@@ -7,8 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import import_commands, importers
+from resect.core import importers
 from resect.core.camera import Camera, Distortion
+from resect.core.cli import exchange_commands
 from resect.core.collinearity import project
 from resect.core.control import read_csv
 from resect.core.errors import ResectError
@@ -32,7 +33,7 @@ def _rms_px(camera, points, R, C):
 def _run(argv):
     parser = argparse.ArgumentParser(prog="resect")
     sub = parser.add_subparsers(dest="command")
-    import_commands.register(sub)
+    exchange_commands.register(sub)
     args = parser.parse_args(argv)
     return args.handler(args)
 

@@ -6,8 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from resect.core import import_commands, importers, odm, solve
+from resect.core import importers, odm, solve
 from resect.core.camera import Camera
+from resect.core.cli import exchange_commands
 from resect.core.control import ControlPoints, read_csv, write_csv
 from resect.core.errors import ResectError
 
@@ -21,7 +22,7 @@ LOCAL_TM = "+proj=tmerc +lat_0=0 +lon_0=0 +k=1 +x_0=0 +y_0=0 +ellps=GRS80 +units
 def _run(argv):
     parser = argparse.ArgumentParser(prog="resect")
     sub = parser.add_subparsers(dest="command")
-    import_commands.register(sub)
+    exchange_commands.register(sub)
     args = parser.parse_args(argv)
     return args.handler(args)
 

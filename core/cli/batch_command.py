@@ -1,7 +1,8 @@
 """``resect solve-batch``: many images' control in one CSV, solved by :func:`.batch.solve_batch`.
 
-Input: DESIGN.md's GCP CSV plus an ``image`` column (also ``photo``, ``img``); the rows of an
-image form one block (contiguous).  Point ids need only be unique within an image.
+Input: the GCP CSV of ``resect solve`` (README, section Input files) plus an ``image`` column
+(also ``photo``, ``img``, ``image_id``); the rows of an image form one block (contiguous).
+Point ids need only be unique within an image.
 
 Cameras: ``--camera`` (and the single-value options) for every image, and/or ``--cameras``:
 a folder holding ``<image>.json`` (or ``<image stem>.json``) per image, or one JSON file
@@ -11,8 +12,8 @@ optional ``"*"`` entry for all other images.
 Output (``-o``, written atomically; ``.json`` or ``--format json`` for JSON): one row per
 image in input order — ``image, status, message, n_points, n_used, X, Y, Z``, the three angles
 of ``--angles`` in ``--angle-unit``, their σ and the position's, ``sigma0`` (mm),
-``iterations``.  JSON: a list of per-image report-like objects (DESIGN.md's keys where they
-apply, plus ``image``, ``status`` and ``message``).  The file is read and solved in chunks
+``iterations``.  JSON: a list of per-image report-like objects (the report JSON's keys where
+they apply, plus ``image``, ``status`` and ``message``).  The file is read and solved in chunks
 of ``--chunk-size`` images, so memory holds one chunk of input at a time.
 Exit 0 when the results are written (failed images are reported in them, and counted on
 stderr); 2 on bad input.
@@ -30,21 +31,27 @@ from pathlib import Path
 
 import numpy as np
 
-from .atomic import write_text_atomic
-from .batch import DEFAULT_CHUNK, solve_batch
-from .camera import Camera
-from .control import parse_csv
-from .errors import ResectError
-from .report import clean_json, covariance_in_unit
-from .rotation import angle_names
-from .version import __version__
+from ..atomic import write_text_atomic
+from ..batch import DEFAULT_CHUNK, solve_batch
+from ..camera import Camera
+from ..control import parse_csv
+from ..errors import ResectError
+from ..report import clean_json, covariance_in_unit
+from ..rotation import angle_names
+from ..version import __version__
+from .options import add_angle_options, add_camera_options, camera_from_options
 
 IMAGE_COLUMNS = ("image", "photo", "img", "image_id")
 
 
 def register(subparsers) -> None:
-    from .cli import add_angle_options, add_camera_options
+    """Add ``solve-batch`` to the ``resect`` parser.
 
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The top parser's subcommands.
+    """
     p = subparsers.add_parser("solve-batch", help="solve many images' exterior orientations from one CSV")
     p.add_argument("gcps", metavar="GCPS.csv",
                    help="GCP CSV with an image column, one block of rows per image")
@@ -65,8 +72,29 @@ def register(subparsers) -> None:
 
 # ------------------------------------------------------------------------------ input
 def read_blocks(path, chunk_size):
-    """Yield lists of (image name, ControlPoints), at most ``chunk_size`` per list, and the
-    number of bytes read so far."""
+    """Read a many-image GCP CSV in chunks of whole images.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The GCP CSV with an image column (``image``, ``photo``, ``img`` or ``image_id``); each
+        image's rows form one contiguous block.
+    chunk_size : int
+        The most images per chunk.
+
+    Yields
+    ------
+    chunk : list of (str, ControlPoints)
+        Image names and their control points, in file order.
+    consumed : int
+        Bytes of the file read so far (for a progress bar).
+
+    Raises
+    ------
+    ResectError
+        An unreadable or empty file, no image column, an empty image name, an image's rows
+        split into two blocks, or a bad row (the message keeps the file's line number).
+    """
     try:
         fh = open(path, encoding="utf-8-sig", newline="")
     except OSError as exc:
@@ -143,7 +171,23 @@ def _parse_block(path, header, header_no, rows, linenos, image):
 
 # ---------------------------------------------------------------------------- cameras
 class CameraMap:
-    """image name → Camera, from ``--cameras`` (folder or JSON mapping) and the default camera."""
+    """image name → Camera, from ``--cameras`` (folder or JSON mapping) and the default camera.
+
+    Parameters
+    ----------
+    spec : str or None
+        ``--cameras``: a folder of ``<image>.json`` / ``<image stem>.json`` files, or a JSON
+        file mapping image names to camera objects or camera-file paths (relative to it), with
+        an optional ``"*"`` entry for the other images.
+    default : Camera or None
+        The camera of images the folder or mapping does not name.
+
+    Raises
+    ------
+    ResectError
+        ``spec`` is neither a folder nor a readable JSON object, or a camera in it is bad.
+        Calling the map with an image that has no camera raises too.
+    """
 
     def __init__(self, spec, default):
         self.default = default
@@ -250,11 +294,9 @@ def _json_items(images, points, cams, res, conv, unit):
 
 # ---------------------------------------------------------------------------- command
 def _command(args) -> int:
-    from .cli import camera_from_args
-
     fmt = args.format or ("json" if str(args.output).lower().endswith(".json") else "csv")
     has_default = bool(args.camera or args.focal_length is not None)
-    default = camera_from_args(args) if has_default else None
+    default = camera_from_options(args) if has_default else None
     if default is None and args.cameras is None:
         raise ResectError("camera: give --camera CAMERA.json, --focal-length or --cameras",
                           field="focal_length")

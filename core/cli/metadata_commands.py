@@ -1,8 +1,9 @@
 """``resect write-metadata``, ``resect read-metadata`` and ``resect export``.
 
-Thin adapters over :func:`write_metadata`, :func:`read_metadata` and :func:`export`; every
-handler returns an exit code, and bad input reaches the user as one line (exit 2) through the
-main command line's ResectError handling.
+Thin adapters over :func:`.metadata.write_metadata`, :func:`.metadata.read_metadata` and
+:func:`.metadata.export`; every handler returns an exit code, and bad input reaches the user
+as one line (exit 2) through :func:`.app.main`'s ResectError handling.  GDAL is imported
+by those functions when they run, so building the parser does not load it.
 """
 
 from __future__ import annotations
@@ -10,9 +11,7 @@ from __future__ import annotations
 import json
 import sys
 
-from .exports import FORMATS, export
-from .reader import read_metadata, to_text
-from .writer import PARTS, write_metadata
+from ..metadata import FORMATS, PARTS, export, read_metadata, to_text, write_metadata
 
 
 def _write(args) -> int:
@@ -52,7 +51,13 @@ def _export(args) -> int:
 
 
 def register(subparsers) -> None:
-    """Add write-metadata, read-metadata and export to the ``resect`` command line."""
+    """Add ``write-metadata``, ``read-metadata`` and ``export`` to the ``resect`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The top parser's subcommands.
+    """
     p = subparsers.add_parser(
         "write-metadata", help="write a report's exterior orientation into the image's metadata (lossless)",
         description="GDAL domain EXTERIOR_ORIENTATION (GeoTIFF: in the file; others: IMAGE.aux.xml), "

@@ -22,14 +22,23 @@ import json
 import os
 import sys
 
-from . import importers, odm
-from .atomic import write_text_atomic
-from .control import CHECK, CONTROL, ControlPoints, read_csv, write_csv
-from .errors import ResectError
+from .. import importers, odm
+from ..atomic import write_text_atomic
+from ..camera import Camera
+from ..control import CHECK, CONTROL, ControlPoints, read_csv, write_csv
+from ..errors import ResectError
+from ..report import format_text, to_dict
+from ..solver import solve
 
 
 def register(subparsers) -> None:
-    """Add the ``import`` and ``odm`` commands to the ``resect`` parser's subparsers."""
+    """Add the ``import`` and ``odm`` commands to the ``resect`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The top parser's subcommands.
+    """
     p = subparsers.add_parser("import", help="convert another package's files into GCP CSVs and a "
                               "camera JSON")
     sub = p.add_subparsers(dest="import_format", metavar="FORMAT", parser_class=type(p))
@@ -187,8 +196,6 @@ def _odm_split(args) -> int:
 
 
 def _odm_write(args) -> int:
-    from .camera import Camera
-
     camera = Camera.from_json(args.camera) if args.camera else None
     images = {}
     for pair in args.pairs:
@@ -206,11 +213,7 @@ def _odm_write(args) -> int:
 
 
 def _odm_solve(args) -> int:
-    from pyproj import CRS
-
-    from .camera import Camera
-    from .report import format_text, to_dict
-    from .solver import solve
+    from pyproj import CRS  # only here: the other commands do not need PROJ's start-up
 
     gl = odm.read_gcp_list(args.gcp_list)
     crs = CRS.from_user_input(gl.crs)
