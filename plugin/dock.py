@@ -7,7 +7,6 @@ file formats are the core's (GCP CSV, .points, report JSON, metadata).
 
 from __future__ import annotations
 
-import json
 import os
 
 from qgis.core import (
@@ -38,13 +37,12 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
-from ..core.atomic import write_text_atomic
 from ..core.errors import ResectError
 from . import persistence
-from .compat import MSG_CRITICAL, MSG_INFO, MSG_SUCCESS, MSG_WARNING
+from .camera_actions import CameraActions
+from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
 from .control_layer import ControlSource, is_point_layer
 from .exchange_actions import ExchangeActions
-from .exif import read_exif_camera
 from .i18n import tr
 from .image_canvas import ImageCanvas
 from .inputs_widget import InputsWidget
@@ -96,6 +94,8 @@ class ResectDock(QDockWidget):
                                         self.image_path, self.push_message, self)
         self._build_ui()
         self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
+        self.camera_actions = CameraActions(self.inputs, self.image_path, self.image_canvas.image_size,
+                                            self.push_message, self._changed, self)
         self._connect()
         self._set_tools(False)
         self.restore_from_project()
@@ -248,11 +248,11 @@ class ResectDock(QDockWidget):
         self.model.edit_rejected.connect(lambda msg: self.push_message(msg, MSG_WARNING))
         self.table.selectionModel().selectionChanged.connect(self._selection_changed)
         self.inputs.changed.connect(self._inputs_changed)
-        self.inputs.camera_edited.connect(self._remember_camera)
+        self.inputs.camera_edited.connect(self.camera_actions.remember)
         self.inputs.image_layer_chosen.connect(self._image_layer_chosen)
         self.inputs.open_image_requested.connect(self.ask_open_image)
-        self.inputs.load_camera_requested.connect(self.ask_load_camera)
-        self.inputs.save_camera_requested.connect(self.ask_save_camera)
+        self.inputs.load_camera_requested.connect(self.camera_actions.ask_load)
+        self.inputs.save_camera_requested.connect(self.camera_actions.ask_save)
         self.inputs.control_changed.connect(self.refresh_control)
         picking = self.picking
         self.image_tool.point_clicked.connect(picking.image_point_clicked)
@@ -335,67 +335,13 @@ class ResectDock(QDockWidget):
             if camera is not None:
                 self.inputs.set_camera(camera, camera_source or tr("Camera: from the project"))
             else:
-                self._prefill_camera(path)
+                self.camera_actions.prefill(path)
         self._sync_markers()
         self._update_scale_bar()
         self._changed()
 
-    def _prefill_camera(self, path):
-        remembered = persistence.remembered_camera(path)
-        if remembered:
-            self.inputs.set_camera(remembered, tr("Camera: remembered for this image"))
-            return
-        exif = read_exif_camera(path) or {}
-        sources = exif.get("sources") or []
-        if "focal_length" in exif or "pixel_size" in exif:
-            current = self.inputs.camera_dict(None)
-            current.update({k: exif[k] for k in ("focal_length", "pixel_size") if k in exif})
-            self.inputs.set_camera(current, tr("Camera: from the image's EXIF ({0})").format(
-                ", ".join(sources)))
-            self._remember_camera()
-        else:
-            self.inputs.camera_source.setText(tr("No camera EXIF in this image: enter the camera or load a "
-                                                 "camera JSON"))
-
-    def _remember_camera(self):
-        path = self.image_path()
-        if path:
-            persistence.remember_camera(path, self.inputs.camera_dict(self.image_canvas.image_size()))
-
-    def ask_load_camera(self):
-        path, _ = QFileDialog.getOpenFileName(self, tr("Load a camera JSON"), "", tr("Camera JSON (*.json)"))
-        if path:
-            self.load_camera(path)
-
     def load_camera(self, path):
-        from ..core.camera import Camera
-
-        try:
-            camera = Camera.from_json(path)
-        except ResectError as exc:
-            self.push_message(str(exc), MSG_CRITICAL)
-            return False
-        size = self.image_canvas.image_size()
-        if size and camera.width and (camera.width, camera.height) != tuple(size):
-            self.push_message(tr("The camera is for {0} × {1} px, the image is {2} × {3} px: the image's "
-                                 "size is used").format(camera.width, camera.height, size[0], size[1]),
-                              MSG_WARNING)
-        self.inputs.set_camera(camera.to_dict(), tr("Camera: {0}").format(os.path.basename(path)))
-        self._remember_camera()
-        self._changed()
-        return True
-
-    def ask_save_camera(self):
-        path, _ = QFileDialog.getSaveFileName(self, tr("Save the camera JSON"), "",
-                                              tr("Camera JSON (*.json)"))
-        if path:
-            try:
-                data = self.inputs.camera(self.image_canvas.image_size()).to_dict()
-            except ResectError as exc:
-                self.push_message(str(exc), MSG_CRITICAL)
-                return
-            write_text_atomic(path, json.dumps(data, indent=2) + "\n")
-            self.push_message(tr("Camera written to {0}").format(path), MSG_SUCCESS)
+        return self.camera_actions.load(path)
 
     # ------------------------------------------------------------------ control layer
     def set_control_layer(self, layer, id_field=None, z_field=None):
