@@ -1,33 +1,53 @@
-"""EXIF GPS tags of the projection centre (written with pyexiv2, read from pyexiv2 or GDAL).
+"""EXIF GPS tags of the projection centre: written with pyexiv2 or by the project's own code.
 
 Written (GPS IFD, EXIF 2.32): GPSVersionID 2.3.0.0; GPSLatitude/GPSLongitude (degrees,
-minutes, seconds to 1e-7″ ≈ 3 µm) with their Refs; GPSAltitude (mm resolution) with
-GPSAltitudeRef 0 (above) or 1 (below the reference surface); GPSMapDatum "WGS-84";
-GPSImgDirection with GPSImgDirectionRef "T" (true north): the Pix4D yaw, i.e. the azimuth of the
-top of a nadir image or of the optical axis of an oblique one; GPSHPositioningError (metres,
-√((σX² + σY²)/2), the per-axis horizontal σ).
+minutes, seconds to 1e-7″ ≈ 3 µm) with their Refs; GPSAltitude (mm) with GPSAltitudeRef 0
+(above) or 1 (below sea level); GPSMapDatum "WGS-84"; GPSImgDirection with GPSImgDirectionRef
+"T" (true north); GPSHPositioningError (metres, √((σX² + σY²)/2), the per-axis horizontal σ,
+as the closest fraction with a 32-bit numerator: not rounded to the millimetre).
 
-The altitude follows the report's CRS: with a vertical CRS (a compound CRS, e.g. EPSG:25832+5783)
-it is the report's Z, an orthometric height in that vertical datum — what EXIF's "sea level"
-reference means; otherwise it is the WGS 84 ellipsoidal height of ``position_wgs84`` (EXIF 2.x has
-no ellipsoid flag, DJI and most drones also store ellipsoidal heights there).  The summary of
-a write says which one was used.
+GPSAltitude is what EXIF defines: the height above sea level, i.e. the orthometric height
+above the EGM96 geoid (:mod:`.geoid`), H = h − N from the WGS 84 ellipsoidal height of
+``position_wgs84``.  Without the geoid grid GPSAltitude and its Ref are left as they were (an
+ellipsoidal height is never written into a sea-level field) and the summary says so.
+
+GPSImgDirection is the azimuth (clockwise from true north) of the optical axis — the direction
+the camera looks, what phones and EXIF readers show.  For a view within 1° of the vertical
+that azimuth is undefined; the tag is then left out (removed) and the summary says so.
+(The azimuth of the top of the image is Pix4D's yaw, written as ``Camera:Yaw``.)
+
+Without pyexiv2 (a stock QGIS) the same values go into the GPS IFD through :mod:`.tiff`,
+which never moves an existing byte (MakerNotes with absolute offsets stay valid); the
+libraries that would do it (piexif, exif) rebuild the whole EXIF block and handle JPEG only.
 """
 
 from __future__ import annotations
 
+import io
 import math
+import os
 import re
 from typing import Dict, Optional, Tuple
 
+import numpy as np
+
+from . import geoid as geoid_mod
+from . import jpeg, tiff
 from .orientation import ExteriorOrientation
 
 GPS = "Exif.GPSInfo."
-OWNED = tuple(GPS + k for k in (
-    "GPSVersionID", "GPSLatitudeRef", "GPSLatitude", "GPSLongitudeRef", "GPSLongitude", "GPSAltitudeRef",
-    "GPSAltitude", "GPSMapDatum", "GPSImgDirectionRef", "GPSImgDirection", "GPSHPositioningError"))
+# exiv2 key → (GPS IFD tag, TIFF type)
+GPS_TAGS = {"GPSVersionID": (0, tiff.BYTE),
+            "GPSLatitudeRef": (1, tiff.ASCII), "GPSLatitude": (2, tiff.RATIONAL),
+            "GPSLongitudeRef": (3, tiff.ASCII), "GPSLongitude": (4, tiff.RATIONAL),
+            "GPSAltitudeRef": (5, tiff.BYTE), "GPSAltitude": (6, tiff.RATIONAL),
+            "GPSImgDirectionRef": (16, tiff.ASCII), "GPSImgDirection": (17, tiff.RATIONAL),
+            "GPSMapDatum": (18, tiff.ASCII), "GPSHPositioningError": (31, tiff.RATIONAL)}
+OWNED = tuple(GPS + k for k in GPS_TAGS)
+GPS_NAMES = {tag: name for name, (tag, _) in GPS_TAGS.items()}
 _SEC_DEN = 10**7  # seconds to 1e-7″ (3 µm); 60e7 still fits the 32-bit numerator
 _UNITS_PER_DEG = 3600 * _SEC_DEN
+VERTICAL_LIMIT_DEG = 1.0
 
 
 def dms(value: float) -> str:
@@ -42,35 +62,29 @@ def rational(value: float, den: int) -> str:
     return f"{int(round(abs(value) * den))}/{den}"
 
 
-def altitude(eo: ExteriorOrientation) -> Optional[Tuple[float, str]]:
-    """(metres, what it is) for GPSAltitude, per the CRS (module docstring)."""
-    vertical = _vertical_crs(eo)
-    if vertical is not None:
-        name, factor = vertical
-        return eo.position[2] * factor, f"orthometric height ({name}), the report's Z"
-    if eo.wgs84 is not None:
-        return eo.wgs84[2], "ellipsoidal height (WGS 84), from position_wgs84"
-    return None
+def fine_rational(value: float) -> str:
+    """|value| as n/d with the largest power-of-ten d (≤ 10⁹) whose n still fits 32 bits."""
+    den = 10**9
+    while den > 1 and abs(value) * den >= 2**32 - 1:
+        den //= 10
+    return rational(value, den)
 
 
-def _vertical_crs(eo):
-    if eo.crs_wkt is None:
+def optical_azimuth(R_enu) -> Optional[float]:
+    """Azimuth (degrees, clockwise from north) of the viewing direction −z; None near the vertical."""
+    view = -np.asarray(R_enu, dtype=float)[:, 2]
+    horizontal = math.hypot(view[0], view[1])
+    if horizontal < math.sin(math.radians(VERTICAL_LIMIT_DEG)):
         return None
-    try:
-        from pyproj import CRS
-        crs = CRS.from_wkt(eo.crs_wkt)
-    except Exception:  # noqa: BLE001 - unreadable CRS: treat the height as ellipsoidal
-        return None
-    subs = crs.sub_crs_list if crs.is_compound else [crs]
-    for sub in subs:
-        if sub.is_vertical:
-            axes = sub.axis_info
-            return sub.name, (axes[0].unit_conversion_factor if axes else 1.0)
-    return None
+    return math.degrees(math.atan2(view[0], view[1])) % 360.0
 
 
-def gps_tags(eo: ExteriorOrientation) -> Tuple[Dict[str, Optional[str]], list]:
-    """({pyexiv2 key: value or None to delete}, notes).  Empty without WGS 84 coordinates."""
+def gps_tags(eo: ExteriorOrientation, height=None) -> Tuple[Dict[str, Optional[str]], list]:
+    """({exiv2 key: text, or None to delete}, notes); keys left out are left as they are.
+
+    ``height``: :func:`geoid.egm96`'s (H, N, model) of the centre, None without the grid.
+    Empty without WGS 84 coordinates.
+    """
     notes = []
     if not eo.has_crs or eo.wgs84 is None:
         return {}, ["EXIF GPS not written: the report has no CRS / WGS 84 position"]
@@ -81,20 +95,110 @@ def gps_tags(eo: ExteriorOrientation) -> Tuple[Dict[str, Optional[str]], list]:
     tags[GPS + "GPSLatitude"] = dms(lat)
     tags[GPS + "GPSLongitudeRef"] = "E" if lon >= 0 else "W"
     tags[GPS + "GPSLongitude"] = dms(lon)
-    alt = altitude(eo)
-    if alt is not None:
-        tags[GPS + "GPSAltitudeRef"] = "0" if alt[0] >= 0 else "1"
-        tags[GPS + "GPSAltitude"] = rational(alt[0], 1000)
-        notes.append(f"EXIF GPSAltitude: {alt[1]}")
+    if height is not None:
+        H, N, model = height
+        tags[GPS + "GPSAltitudeRef"] = "0" if H >= 0 else "1"
+        tags[GPS + "GPSAltitude"] = rational(H, 1000)
+        notes.append(f"EXIF GPSAltitude: orthometric height above the {model}, H = h - N with N = {N:.3f} m")
+    else:
+        del tags[GPS + "GPSAltitudeRef"], tags[GPS + "GPSAltitude"]
+        notes.append(geoid_mod.missing_note())
     tags[GPS + "GPSMapDatum"] = "WGS-84"
-    ypr = eo.pix4d()
-    if ypr is not None:
-        tags[GPS + "GPSImgDirectionRef"] = "T"
-        tags[GPS + "GPSImgDirection"] = rational(ypr[0] % 360.0, 10000)
+    if eo.R_enu is not None:
+        az = optical_azimuth(eo.R_enu)
+        if az is not None:
+            tags[GPS + "GPSImgDirectionRef"] = "T"
+            tags[GPS + "GPSImgDirection"] = rational(az, 10000)
+        else:
+            notes.append(f"EXIF GPSImgDirection not written: the view is within {VERTICAL_LIMIT_DEG:g}° "
+                         "of the vertical, where the azimuth of the optical axis is undefined")
     sig = eo.sigma_metres()
     if sig is not None:
-        tags[GPS + "GPSHPositioningError"] = rational(sig[0], 1000)
+        tags[GPS + "GPSHPositioningError"] = fine_rational(sig[0])
     return tags, notes
+
+
+def binary(tags: Dict[str, Optional[str]], endian: str):
+    """pyexiv2-style {key: text | None} → ({GPS tag: (type, count, raw)}, [GPS tags to remove])."""
+    out, remove = {}, []
+    for key, text in tags.items():
+        tag, typ = GPS_TAGS[key[len(GPS):]]
+        if text is None:
+            remove.append(tag)
+        elif typ == tiff.ASCII:
+            out[tag] = tiff.value(typ, text, endian)
+        elif typ == tiff.RATIONAL:
+            pairs = [tuple(int(x) for x in t.split("/")) for t in text.split()]
+            out[tag] = tiff.value(typ, pairs, endian)
+        else:
+            out[tag] = tiff.value(typ, bytes(int(x) for x in text.split()), endian)
+    return out, remove
+
+
+# -- the tags of a file, without GDAL or exiv2 ---------------------------------------------------
+def file_tags(path) -> Optional[dict]:
+    """{"endian", "ifd0", "exif", "gps"} {tag: tiff.Entry} of a JPEG's EXIF block or a TIFF file.
+
+    None when the file has no EXIF structure (or is neither); ResectError when it is damaged.
+    """
+    path = os.fspath(path)
+    with open(path, "rb") as fh:
+        head = fh.read(4)
+        if head[:2] == b"\xff\xd8":
+            fh.seek(0)
+            block = jpeg.exif_block(fh.read(), source=path)
+            if block is None:
+                return None
+            return _tags(tiff.Tiff(io.BytesIO(block), f"{path} (EXIF)"))
+        if head[:2] in (b"II", b"MM"):
+            return _tags(tiff.Tiff(fh, path))
+    return None
+
+
+def _tags(t: tiff.Tiff) -> dict:
+    ifd0 = t.tags()
+    return {"endian": t.e, "ifd0": ifd0, "exif": t.sub_ifd(ifd0, tiff.EXIF_IFD) or {},
+            "gps": t.sub_ifd(ifd0, tiff.GPS_IFD) or {}}
+
+
+def gps_text(tags: Optional[dict]) -> Dict[str, str]:
+    """The GPS IFD of :func:`file_tags` as {exiv2 key: text} (what pyexiv2's read_exif gives)."""
+    if not tags:
+        return {}
+    e = tags["endian"]
+    return {GPS + GPS_NAMES.get(tag, f"0x{tag:04x}"): v.text(e) for tag, v in tags["gps"].items()}
+
+
+def make(tags: Optional[dict]) -> str:
+    """EXIF Make (IFD0), stripped; '' when absent."""
+    if not tags or tiff.MAKE not in tags["ifd0"]:
+        return ""
+    return tags["ifd0"][tiff.MAKE].text(tags["endian"]).strip()
+
+
+def capture_time(tags: Optional[dict]) -> Optional[Tuple[str, str]]:
+    """(RFC 3339 time, where it came from) from DateTimeOriginal (+ SubSecTimeOriginal, OffsetTimeOriginal).
+
+    EXIF stores local time; with OffsetTimeOriginal it is exact, without it the time is given as
+    UTC and the second element says so.
+    """
+    if not tags:
+        return None
+    ex, e = tags["exif"], tags["endian"]
+    if 36867 not in ex:
+        return None
+    m = re.fullmatch(r"(\d{4}):(\d\d):(\d\d)[ T](\d\d):(\d\d):(\d\d)", ex[36867].text(e).strip())
+    if not m:
+        return None
+    y, mo, d, h, mi, s = m.groups()
+    when = f"{y}-{mo}-{d}T{h}:{mi}:{s}"
+    sub = ex[37521].text(e).strip() if 37521 in ex else ""
+    if sub.isdigit():
+        when += "." + sub
+    offset = ex[36881].text(e).strip() if 36881 in ex else ""
+    if re.fullmatch(r"[+-]\d\d:\d\d", offset):
+        return when + offset, "EXIF DateTimeOriginal with OffsetTimeOriginal"
+    return when + "Z", "EXIF DateTimeOriginal (the image gives no time zone: taken as UTC)"
 
 
 # -- reading -------------------------------------------------------------------------------------

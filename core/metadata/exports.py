@@ -25,7 +25,7 @@
 ``stac`` — a STAC 1.0 Item per image with the Perspective Imagery extension (v1.0.0):
   ``pers:perspective_center`` (X, Y, Z in the input CRS), ``pers:crs`` (EPSG code, else the
   WKT2), ``pers:rotation_matrix`` (row-major, the extension's definition: it rotates the
-  spatial CRS to the image coordinate system, i.e. Rᵀ of DESIGN.md's R),
+  spatial CRS to the image coordinate system, i.e. Rᵀ of the report's R),
   ``pers:interior_orientation`` (focal_length, principal_point_offset, pixel_spacing,
   sensor_array_dimensions, radial_distortion [k0 = 0, k1, k2, k3] — Resect's Brown correction
   of measured photo mm — and camera_id).  Several reports: a FeatureCollection (ItemCollection).

@@ -27,6 +27,9 @@ LATITUDE, LONGITUDE,       the centre in WGS 84, ellipsoidal height in metres
 ELLIPSOIDAL_HEIGHT
 ENU_ORIGIN, ENU_ORIGIN_    origin of the local solving frame (lat lon h; ECEF X Y Z; its datum)
 ECEF, ENU_ORIGIN_DATUM
+ORTHOMETRIC_HEIGHT,        the centre's height above the EGM96 geoid (metres), its undulation N
+GEOID_UNDULATION,          (H = ELLIPSOIDAL_HEIGHT − N) and the model used; absent without the
+GEOID_MODEL                geoid grid
 ROTATION_MATRIX_ENU        R relative to East-North-Up at the projection centre, row-major
 POSITION_STD_ENU           σ of the centre along East, North, Up (metres)
 FOCAL_LENGTH,              interior orientation used: mm; principal point x0 y0 (mm, from the
@@ -65,6 +68,8 @@ XMP_NAMES = OrderedDict((k, v) for k, v in (
     ("SIGMA0", "Sigma0"), ("SIGMA0_UNIT", "Sigma0Unit"),
     ("PARAMETERS", "Parameters"), ("COVARIANCE", "Covariance"), ("CORRELATION", "Correlation"),
     ("LATITUDE", "Latitude"), ("LONGITUDE", "Longitude"), ("ELLIPSOIDAL_HEIGHT", "EllipsoidalHeight"),
+    ("ORTHOMETRIC_HEIGHT", "OrthometricHeight"), ("GEOID_UNDULATION", "GeoidUndulation"),
+    ("GEOID_MODEL", "GeoidModel"),
     ("ENU_ORIGIN", "ENUOrigin"), ("ENU_ORIGIN_ECEF", "ENUOriginECEF"),
     ("ENU_ORIGIN_DATUM", "ENUOriginDatum"), ("ROTATION_MATRIX_ENU", "RotationMatrixENU"),
     ("POSITION_STD_ENU", "PositionStdENU"),
@@ -93,8 +98,11 @@ def utc_now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%S.%fZ")
 
 
-def encode(eo: ExteriorOrientation, timestamp: Optional[str] = None) -> OrderedDict[str, str]:
-    """An :class:`ExteriorOrientation` → ordered {GDAL key: text}."""
+def encode(eo: ExteriorOrientation, timestamp: Optional[str] = None, height=None) -> OrderedDict[str, str]:
+    """An :class:`ExteriorOrientation` → ordered {GDAL key: text}.
+
+    ``height``: :func:`.geoid.egm96`'s (H, N, model) of the centre, when known.
+    """
     out: OrderedDict[str, str] = OrderedDict()
 
     def put(key, value):
@@ -132,6 +140,10 @@ def encode(eo: ExteriorOrientation, timestamp: Optional[str] = None) -> OrderedD
         put("LATITUDE", fmt(eo.wgs84[0]))
         put("LONGITUDE", fmt(eo.wgs84[1]))
         put("ELLIPSOIDAL_HEIGHT", fmt(eo.wgs84[2]))
+        if height is not None:
+            put("ORTHOMETRIC_HEIGHT", fmt(height[0]))
+            put("GEOID_UNDULATION", fmt(height[1]))
+            put("GEOID_MODEL", height[2])
     put("ENU_ORIGIN", None if eo.enu_origin is None else fmt_list(eo.enu_origin))
     put("ENU_ORIGIN_ECEF", None if eo.enu_origin_ecef is None else fmt_list(eo.enu_origin_ecef))
     put("ENU_ORIGIN_DATUM", eo.enu_origin_datum)
@@ -177,7 +189,7 @@ def _rows(values, n):
 
 
 def decode(items: Dict[str, str], source: str = "metadata") -> Optional[dict]:
-    """{GDAL key: text} → the report subset they hold (DESIGN.md's key names), or None if empty.
+    """{GDAL key: text} → the report subset they hold (the report's key names), or None if empty.
 
     The result has the report's own shapes: ``position``, ``rotation_matrix``, ``angles``
     {convention, unit, names…}, ``camera`` {…}, ``crs`` {wkt, epsg, name}, ``attitude.enu``…

@@ -17,8 +17,11 @@ from xml.dom import minidom
 from xml.parsers.expat import ExpatError
 
 from ..errors import ResectError
+from . import xmp
+from .exif import GPS, GPS_TAGS
 from .fields import DOMAIN
 from .image import gdal
+from .tiff import BYTE, RATIONAL
 from .xmp import serialize
 
 
@@ -101,6 +104,78 @@ def pam_disabled():
         yield g
     finally:
         g.SetConfigOption("GDAL_PAM_ENABLED", old)
+
+
+def tiff_metadata(existing: Optional[str], items: Optional[Dict[str, str]], default: Dict[str, Optional[str]],
+                  source: str, domain: str = DOMAIN) -> Optional[str]:
+    """The text of a GeoTIFF's GDAL_METADATA tag with ``domain`` replaced by ``items`` (None: kept).
+
+    ``default``: items of the default domain to set (None: remove) where they exist already —
+    the ``EXIF_GPS*`` copies GDAL keeps there.  Every other item (band metadata, other
+    domains) stays as it is.  None: nothing left, the tag goes.
+    """
+    if existing is not None and existing.strip("\x00 \r\n\t"):
+        if xmp.has_dtd(existing):
+            raise ResectError(f"{source}: its GDAL_METADATA tag has a document type declaration; "
+                              "nothing was changed", path=source)
+        try:
+            doc = minidom.parseString(existing.strip("\x00").encode("utf-8"))
+        except ExpatError as exc:
+            raise ResectError(f"{source}: its GDAL_METADATA tag is not valid XML ({exc}); "
+                              "nothing was changed", path=source) from None
+        root = doc.documentElement
+        if root.tagName != "GDALMetadata":
+            raise ResectError(f"{source}: its GDAL_METADATA tag is not GDAL's (root {root.tagName}); "
+                              "nothing was changed", path=source)
+    else:
+        doc = minidom.Document()
+        root = doc.createElement("GDALMetadata")
+        doc.appendChild(root)
+        root.appendChild(doc.createTextNode("\n"))
+    for node in list(root.childNodes):
+        if node.nodeType != node.ELEMENT_NODE or node.tagName != "Item" or node.hasAttribute("sample"):
+            continue
+        name, dom = node.getAttribute("name"), node.getAttribute("domain")
+        if (dom == domain and items is not None) or (not dom and name in default and default[name] is None):
+            prev = node.previousSibling
+            if prev is not None and prev.nodeType == prev.TEXT_NODE and not prev.data.strip():
+                root.removeChild(prev)
+            root.removeChild(node)
+        elif not dom and name in default:
+            for c in list(node.childNodes):
+                node.removeChild(c)
+            node.appendChild(doc.createTextNode(default[name]))
+    last = root.lastChild
+    last = last if last is not None and last.nodeType == last.TEXT_NODE else None
+    for key, value in (items or {}).items():
+        item = doc.createElement("Item")
+        item.setAttribute("name", key)
+        item.setAttribute("domain", domain)
+        item.appendChild(doc.createTextNode(value))
+        for node in (doc.createTextNode("\n  "), item):
+            if last is not None:
+                root.insertBefore(node, last)
+            else:
+                root.appendChild(node)
+    if not any(n.nodeType == n.ELEMENT_NODE for n in root.childNodes):
+        return None
+    return serialize(root) + "\n"
+
+
+def gdal_exif_text(key: str, text: Optional[str]) -> Optional[str]:
+    """An exiv2 text of a GPS tag ('45/1 14/1 4/1', '0', 'N') in GDAL's EXIF_* style ('(45) (14) (4)')."""
+    if text is None:
+        return None
+    _, typ = GPS_TAGS[key[len(GPS):]]
+    if typ == RATIONAL:
+        out = []
+        for t in text.split():
+            num, den = (int(x) for x in t.split("/"))
+            out.append(f"({num / den:.15g})")
+        return " ".join(out)
+    if typ == BYTE:
+        return " ".join(f"0x{int(x):02x}" for x in text.split())
+    return text
 
 
 def write_in_tiff(path, items: Optional[Dict[str, str]], xmp_packet: Optional[str]) -> None:

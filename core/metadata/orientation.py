@@ -1,6 +1,6 @@
 """The exterior orientation carried by the metadata: a checked, immutable view of a report.
 
-:func:`from_report` reads DESIGN.md's report JSON (plus the CRS keys of the team contract) and
+:func:`from_report` reads the report JSON of ``resect solve`` (with its CRS keys) and
 refuses missing or wrong fields with a one-line :class:`ResectError` naming the field.
 Everything the metadata writers derive (Pix4D angles, their σ, horizontal accuracies) is
 computed here from the matrices, never taken from precomputed values in the report.
@@ -38,7 +38,7 @@ class ExteriorOrientation:
     """One image's solved orientation, exactly as the report gives it (floats untouched)."""
 
     position: Tuple[float, float, float]
-    rotation: Tuple[Tuple[float, ...], ...]           # DESIGN.md's R, image vectors → ground (grid)
+    rotation: Tuple[Tuple[float, ...], ...]           # the report's R, image vectors → ground (grid)
     convention: str
     unit: str
     angles: Tuple[float, float, float]                # in angle_names(convention) order, ``unit``

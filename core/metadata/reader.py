@@ -75,6 +75,18 @@ def _dji(props: dict) -> Optional[dict]:
     return out
 
 
+def _before_resect(resect_props: dict, prefix: str, now: dict) -> Optional[dict]:
+    """The properties as they were before Resect changed them (None if it changed none)."""
+    original = "Original." + prefix
+    old = {k[len(original):]: v for k, v in resect_props.items() if k.startswith(original)}
+    added = [k[len(prefix):] for k in resect_props.get("AddedTags", "").split() if k.startswith(prefix)]
+    if not old and not added:
+        return None
+    out = {k: v for k, v in now.items() if k not in added}
+    out.update(old)
+    return out
+
+
 def _pix4d(props: dict, written_by_resect: bool, sensefly: bool = False) -> Optional[dict]:
     yaw, pitch, roll = (_float(props.get(k)) for k in ("Yaw", "Pitch", "Roll"))
     if yaw is None or pitch is None:
@@ -95,6 +107,8 @@ def _pix4d(props: dict, written_by_resect: bool, sensefly: bool = False) -> Opti
 
 
 def _exif_tags(image, info) -> dict:
+    """EXIF GPS by exiv2, else by the project's reader (GDAL's GTiff driver does not read the GPS
+    IFD), else GDAL's ``EXIF_*`` items."""
     pyexiv2 = pyexiv2_module()
     if pyexiv2 is not None and info.kind in ("jpeg", "tiff", "png"):
         try:
@@ -105,6 +119,13 @@ def _exif_tags(image, info) -> dict:
                 img.close()
         except Exception:  # noqa: BLE001 - fall back to GDAL's reading
             pass
+    if info.kind in ("jpeg", "tiff"):
+        try:
+            tags = exif_mod.gps_text(exif_mod.file_tags(image))
+        except ResectError:  # a damaged EXIF block: what GDAL makes of it
+            tags = {}
+        if tags:
+            return tags
     g = gdal()
     ds = g.Open(os.fspath(image))
     try:
@@ -172,8 +193,17 @@ def _read_metadata(image) -> dict:
     consistent = all(_same(resect, c) for c in copies.values())
 
     approx = []
-    dji = _dji(ns.get(xmp.DJI_NS, {}))
+    dji_now = ns.get(xmp.DJI_NS, {})
+    dji_before = _before_resect(ns.get(xmp.RESECT_NS, {}), "Xmp.drone-dji.", dji_now)
+    if dji_before is not None:  # Resect updated the DJI tags: the drone's own values come first
+        dji = _dji(dji_before)
+        if dji:
+            dji["source"] = "XMP drone-dji as the drone wrote it (resect:Original.*)"
+            approx.append(dji)
+    dji = _dji(dji_now)
     if dji:
+        if dji_before is not None:
+            dji["source"] += ", updated by Resect"
         approx.append(dji)
     for space, where in ((ns, os.path.basename(image)), (side_ns, os.path.basename(side))):
         for uri in (xmp.CAMERA_NS, xmp.SENSEFLY_NS):

@@ -1,20 +1,26 @@
 """write_metadata: put a report's exterior orientation into an image, losslessly and atomically.
 
-Where each part goes (GDAL 3.6, see DESIGN.md):
+Where each part goes (GDAL 3.6):
 
 ======  ====================================  ===========================================
 part    GeoTIFF                               JPEG / PNG / any other GDAL format
 ======  ====================================  ===========================================
 gdal    in the file (GDAL_METADATA tag)       IMAGE.aux.xml (PAM sidecar); COG: sidecar
-xmp     in the file (GDAL's xml:XMP domain)   JPEG, PNG: in the file with pyexiv2 (exiv2),
-                                              no re-encoding; without pyexiv2 and for
-                                              other formats: the sidecar IMAGE.xmp
-exif    GPS IFD with pyexiv2                  JPEG: GPS IFD with pyexiv2; others: none
+xmp     in the file (XMP tag, one packet)     JPEG: in the file (exiv2 with pyexiv2, else
+                                              the project's APP1 segment writer); PNG: in
+                                              the file with pyexiv2; without pyexiv2 and
+                                              for other formats: the sidecar IMAGE.xmp
+exif    GPS IFD                               JPEG: GPS IFD (pyexiv2, else the project's
+                                              writer, :mod:`.infile`); others: none
 ======  ====================================  ===========================================
+
+A GeoTIFF is edited by :mod:`.infile` alone (one rewrite of IFD0, no stale XMP packet left);
+the GDAL domain, the XMP packet and the GPS IFD go in together.
 
 Without a CRS (frame ``cartesian``) only the GDAL domain and the Resect XMP namespace are
 written: no EXIF GPS and no ``Camera:`` namespace, which need geographic coordinates and a
-local East-North-Up attitude.
+local East-North-Up attitude.  Vendor tags a known reader prefers (DJI's) are updated to the
+solved values, their originals kept (:mod:`.vendor`); the summary lists every changed tag.
 
 Nothing is lost: the image is modified only as a private copy beside it, then checked —
 decoded pixels identical, JPEG/PNG codestream identical, other APP segments (ICC, JFIF, IPTC),
@@ -33,8 +39,9 @@ import struct
 from typing import Iterable, Optional
 
 from ..errors import ResectError
+from . import edits as edits_mod
 from . import exif as exif_mod
-from . import fields, gdal_domain, xmp
+from . import fields, gdal_domain, geoid, infile, tiff, xmp
 from .image import (
     codestream_hash,
     decoded_hash,
@@ -187,9 +194,27 @@ def _fingerprint(path, info, pyexiv2, with_exif):
           "domains": doms}
     if info.kind == "jpeg":
         fp["app"] = _jpeg_app_hash(path)
-    if with_exif and pyexiv2 is not None:
-        fp.update(_exif_stable(pyexiv2, path))
+    if info.kind == "jpeg" and pyexiv2 is not None:
+        if with_exif:  # exiv2 rebuilds the EXIF block: compare what it reads
+            fp.update(_exif_stable(pyexiv2, path))
+    elif info.kind in ("jpeg", "tiff"):
+        fp["exif"] = _exif_stable_pure(path)
     return fp
+
+
+# IFD0 tags a GeoTIFF edit rewrites (the GPS pointer, XMP, GDAL_METADATA)
+_IFD0_VOLATILE = (tiff.GPS_IFD, tiff.XMP_TAG, tiff.GDAL_METADATA)
+
+
+def _exif_stable_pure(path) -> dict:
+    """IFD0, the EXIF IFD and the GPS tags Resect does not own, as raw bytes (no exiv2 needed)."""
+    tags = exif_mod.file_tags(path)
+    if tags is None:
+        return {}
+    owned = {t for t, _ in exif_mod.GPS_TAGS.values()}
+    return {"ifd0": {t: (e.type, e.raw) for t, e in tags["ifd0"].items() if t not in _IFD0_VOLATILE},
+            "exif": {t: (e.type, e.raw) for t, e in tags["exif"].items()},
+            "gps": {t: (e.type, e.raw) for t, e in tags["gps"].items() if t not in owned}}
 
 
 def _diff(a: dict, b: dict) -> Optional[str]:
@@ -208,10 +233,10 @@ class _Plan:
         k = info.kind
         self.gdal_in_file = "gdal" in parts and info.in_file_gdal
         self.gdal_sidecar = "gdal" in parts and not info.in_file_gdal
-        xmp_in_file = (k == "tiff" and not info.cog) or (k in ("jpeg", "png") and pyexiv2 is not None)
+        xmp_in_file = (k == "tiff" and not info.cog) or k == "jpeg" or (k == "png" and pyexiv2 is not None)
         self.xmp_in_file = "xmp" in parts and xmp_in_file
         self.xmp_sidecar = "xmp" in parts and not xmp_in_file
-        exif_possible = k in ("jpeg", "tiff") and not info.cog and not info.bigtiff and pyexiv2 is not None
+        exif_possible = k in ("jpeg", "tiff") and not info.cog and not info.bigtiff
         self.exif = "exif" in parts and exif_possible and eo.has_crs and eo.wgs84 is not None
         self.exif_why = None
         if "exif" in parts and not self.exif:
@@ -223,10 +248,9 @@ class _Plan:
                 self.exif_why = f"EXIF GPS is written only into JPEG and TIFF ({info.driver} image)"
             elif info.cog:
                 self.exif_why = "a Cloud Optimized GeoTIFF (rewriting its tags would break the layout)"
-            elif info.bigtiff:
-                self.exif_why = "a BigTIFF (exiv2 cannot write BigTIFF)"
             else:
-                self.exif_why = "pyexiv2 is not installed (pip install pyexiv2)"
+                self.exif_why = ("a BigTIFF (exiv2 and exifread, the EXIF readers of most programs, "
+                                 "OpenDroneMap and OpenSfM among them, do not read BigTIFF)")
         self.modify_image = self.gdal_in_file or self.xmp_in_file or self.exif
 
 
@@ -238,7 +262,9 @@ def write_metadata(image, report, backup: bool = False, only: Optional[Iterable[
     changed) on bad input or any failure, a full disk or a vanished folder included.
 
     The summary: ``written`` [{part, path, where, namespaces?}], ``skipped`` [{part, why}],
-    ``notes`` [text], ``backup`` (path or None), ``frame``, ``pyexiv2`` (bool).
+    ``notes`` [text], ``changed`` [{tag, old, new}] (every tag whose value changed, None =
+    absent), ``backup`` (path or None), ``frame``, ``pyexiv2`` (bool), ``geoid`` (the model
+    of the sea-level heights, or None without its grid).
     """
     image = os.fspath(image)
     try:
@@ -264,14 +290,16 @@ def _write_metadata(image, report, backup, only) -> dict:
     _check_writable(image)
     pyexiv2 = pyexiv2_module()
     plan = _Plan(info, parts, pyexiv2, eo)
-    items = fields.encode(eo)
+    height = geoid.egm96(*eo.wgs84) if eo.has_crs and eo.wgs84 is not None else None
+    items = fields.encode(eo, height=height)
     props, remove = xmp.resect_changes(eo, items)
     aux_path = gdal_domain.pam_path(image)
     xmp_path = image + ".xmp"
     before = {p: _state(p) for p in (image, aux_path, xmp_path)}
 
-    summary = {"image": image, "written": [], "skipped": [], "notes": [], "backup": None,
-               "frame": eo.frame, "pyexiv2": pyexiv2 is not None}
+    summary = {"image": image, "written": [], "skipped": [], "notes": [], "changed": [], "backup": None,
+               "frame": eo.frame, "pyexiv2": pyexiv2 is not None,
+               "geoid": None if height is None else height[2]}
     if link is not None:
         summary["notes"].append(f"{link} is a symbolic link: wrote {image} and its sidecars")
     if not eo.has_crs:
@@ -290,24 +318,32 @@ def _write_metadata(image, report, backup, only) -> dict:
         if plan.modify_image:
             work = txn.copy_of(image)
             reference = _fingerprint(image, info, pyexiv2, plan.exif)
-            in_file_packet = gdal_domain.read_xmp_in_file(image) if plan.xmp_in_file else None
-            packet = None
-            if plan.xmp_in_file:
-                file_props, clash = xmp.without_conflicts(in_file_packet, props, source=image)
-                summary["notes"].extend(clash)
-                packet = xmp.merge(in_file_packet, file_props, remove, source=image)
-            exif_notes = []
-            if plan.exif or (plan.xmp_in_file and info.kind in ("jpeg", "png")):
-                exif_notes = _exiv2_edit(pyexiv2, work, eo, plan, packet if info.kind != "tiff" else None)
-            if plan.gdal_in_file or (plan.xmp_in_file and info.kind == "tiff"):
-                gdal_domain.write_in_tiff(work, items if plan.gdal_in_file else None,
-                                          packet if info.kind == "tiff" and plan.xmp_in_file else None)
+            state = infile.in_file_state(image, info.kind)
+            if info.kind == "png":
+                state["packet"] = gdal_domain.read_xmp_in_file(image)
+            ed = edits_mod.compose(state, eo, props, remove, height, plan.xmp_in_file, plan.exif,
+                                   info.kind, image)
+            packet, file_props = ed.packet, ed.props
+            if info.kind == "tiff":
+                md = None
+                if plan.gdal_in_file or ed.gdal_gps:
+                    md = infile.tiff_md(state["gdal_md"], items if plan.gdal_in_file else None, ed.gdal_gps,
+                                        image)
+                kept = infile.edit_tiff(work, md, packet, ed.gps if plan.exif else None)
+                if kept:
+                    summary["notes"].append(f"another XMP packet is inside the data of a tag at byte "
+                                            f"{kept[0]} (left as it is; readers that take the first "
+                                            "packet may read it)")
+            elif info.kind == "jpeg" and pyexiv2 is None:
+                infile.edit_jpeg(work, packet, ed.gps if plan.exif else None)
+            elif plan.exif or packet is not None:
+                _exiv2_edit(pyexiv2, work, ed.gps if plan.exif else None, packet)
             changed = _diff(reference, _fingerprint(work, info, pyexiv2, plan.exif))
             if changed:
                 raise ResectError(f"{image}: writing the metadata would change {changed}; "
                                   "nothing was changed",
                                   path=image)
-            _verify_work(work, info, plan, items, packet, pyexiv2, eo)
+            _verify_work(work, info, plan, items, packet, file_props, pyexiv2, ed.gps)
             txn.stage_file(image, work)
             work = None
             where = os.path.basename(image)
@@ -319,7 +355,8 @@ def _write_metadata(image, report, backup, only) -> dict:
                                            "namespaces": [p for p, _ in file_props.values()]})
             if plan.exif:
                 summary["written"].append({"part": "exif", "path": image, "where": f"{where} (EXIF GPS IFD)"})
-                summary["notes"].extend(exif_notes)
+            summary["notes"].extend(ed.notes)
+            summary["changed"] = [{"tag": c.key, "old": c.old, "new": c.new} for c in ed.changed]
         # 2. the sidecars ----------------------------------------------------------------------
         aux_old = _read_text(aux_path)
         if plan.gdal_sidecar:
@@ -334,7 +371,7 @@ def _write_metadata(image, report, backup, only) -> dict:
             side_props, clash = xmp.without_conflicts(xmp_old, props, source=xmp_path)
             summary["notes"].extend(clash)
             txn.stage_bytes(xmp_path, xmp.merge(xmp_old, side_props, remove, source=xmp_path).encode("utf-8"))
-            why = ("pyexiv2 is not installed" if info.kind in ("jpeg", "png") and pyexiv2 is None else
+            why = ("pyexiv2 is not installed" if info.kind == "png" and pyexiv2 is None else
                    f"GDAL/exiv2 cannot write XMP into this {info.driver} image without rewriting it")
             summary["written"].append({"part": "xmp", "path": xmp_path,
                                        "where": f"{os.path.basename(xmp_path)} (XMP sidecar: {why})",
@@ -401,15 +438,14 @@ def _backup(image) -> Optional[str]:
     return target
 
 
-def _exiv2_edit(pyexiv2, path, eo, plan, packet):
-    notes = []
+def _exiv2_edit(pyexiv2, path, gps, packet):
+    """GPS tags ({key: text | None}) and the raw XMP packet through exiv2 (JPEG, PNG)."""
     img = pyexiv2.Image(os.fspath(path))
     try:
-        if plan.exif:
-            tags, notes = exif_mod.gps_tags(eo)
+        if gps:
             present = img.read_exif()
             # None deletes; only delete what is there (exiv2 complains otherwise)
-            img.modify_exif({k: v for k, v in tags.items() if v is not None or k in present})
+            img.modify_exif({k: v for k, v in gps.items() if v is not None or k in present})
         if packet is not None:
             img.modify_raw_xmp(packet)
     except ResectError:
@@ -419,10 +455,9 @@ def _exiv2_edit(pyexiv2, path, eo, plan, packet):
                           path=str(path)) from None
     finally:
         img.close()
-    return notes
 
 
-def _verify_work(work, info, plan, items, packet, pyexiv2, eo):
+def _verify_work(work, info, plan, items, packet, file_props, pyexiv2, gps):
     """The private copy holds exactly what was meant (before it replaces the original)."""
     if plan.gdal_in_file:
         got = gdal_domain.read_domain(work, pam=False)
@@ -431,32 +466,32 @@ def _verify_work(work, info, plan, items, packet, pyexiv2, eo):
                               "nothing was changed",
                               path=info.path)
     if plan.xmp_in_file:
-        got = xmp.resect_items(xmp.parse(gdal_domain.read_xmp_in_file(work)))
+        written = gdal_domain.read_xmp_in_file(work)
+        got = xmp.resect_items(xmp.parse(written))
         if got != dict(items):
             raise ResectError(f"{info.path}: the XMP did not read back identically; nothing was changed",
                               path=info.path)
-        written = gdal_domain.read_xmp_in_file(work)
-        wanted = xmp.parse(packet).get(xmp.CAMERA_NS, {})
-        have = xmp.parse(written).get(xmp.CAMERA_NS, {})
-        if any(have.get(k) != v for k, v in wanted.items()):
-            raise ResectError(f"{info.path}: the Camera: XMP did not read back identically; "
-                              "nothing was changed",
-                              path=info.path)
-        # OpenSfM/OpenDroneMap read literal prefixes on the first rdf:Description
-        literal = xmp.opensfm_attributes(written)
-        missing = [f"{xmp.CAMERA_PREFIX}:{k}" for k in wanted if f"{xmp.CAMERA_PREFIX}:{k}" not in literal]
-        missing += [] if f"{xmp.RESECT_PREFIX}:X" in literal else [f"{xmp.RESECT_PREFIX}:X"]
+        # what Resect writes, as attributes of the first rdf:Description of the file's first packet:
+        # OpenSfM/OpenDroneMap read literal prefixes there (element-form properties of others stay)
+        first = infile.first_packet(work)
+        literal = xmp.opensfm_attributes(first)
+        missing = [f"{prefix}:{k}" for prefix, values in file_props.values() for k, v in values.items()
+                   if literal.get(f"{prefix}:{k}") != v]
         if missing:
             raise ResectError(f"{info.path}: {missing[0]} did not land as an attribute of the first "
-                              "rdf:Description; nothing was changed", path=info.path)
+                              "rdf:Description of the file's first XMP packet; nothing was changed",
+                              path=info.path)
     if plan.exif:
-        tags, _ = exif_mod.gps_tags(eo)
-        img = pyexiv2.Image(os.fspath(work))
-        try:
-            have = img.read_exif()
-        finally:
-            img.close()
-        bad = [k for k, v in tags.items() if v is not None and have.get(k) != v]
+        if pyexiv2 is not None and info.kind == "jpeg":
+            img = pyexiv2.Image(os.fspath(work))
+            try:
+                have = img.read_exif()
+            finally:
+                img.close()
+        else:
+            have = exif_mod.gps_text(exif_mod.file_tags(work))
+        bad = [k for k, v in gps.items() if (v is not None and have.get(k) != v)
+               or (v is None and k in have)]
         if bad:
             raise ResectError(f"{info.path}: EXIF {bad[0]} did not read back; nothing was changed",
                               path=info.path)

@@ -1,12 +1,20 @@
 """XMP packets: the Resect namespace, Pix4D's ``Camera:`` namespace, merging and parsing.
 
 OpenSfM and OpenDroneMap find XMP by the bytes ``<x:xmpmeta``, parse it with xmltodict and read
-only the *attributes of the first* ``rdf:Description``, by their literal qualified names
-(``@Camera:Yaw``).  So every property written here is an attribute of the first
-``rdf:Description`` with the literal prefixes ``resect:`` and ``Camera:``.  Merging keeps every
-other namespace and property of an existing packet (drone-dji, tiff:, exif:, …) and removes
-earlier Resect values (and the ``Camera:`` properties Resect owns) wherever they sit, so a
-second write replaces and never duplicates.
+the *attributes of the first* ``rdf:Description`` by their literal qualified names
+(``@Camera:Yaw``; OpenDroneMap also reads the later descriptions, and a few element-form
+properties).  So every property Resect writes is an attribute of the first ``rdf:Description``
+with the literal prefixes ``resect:`` and ``Camera:``.  Merging keeps every other namespace and
+property of an existing packet (drone-dji, tiff:, exif:, MicaSense's element-form
+``Camera:BandName`` sequences, …) exactly as it is, and removes earlier Resect values (and the
+``Camera:`` properties Resect owns) wherever they sit, so a second write replaces and never
+duplicates.  Later ``rdf:Description`` elements about the same resource are folded into the
+first (the same RDF statements; OpenDroneMap applies its DJI pitch offset once per
+description), unless a prefix or a property would clash.  Vendor properties Resect updates
+(:mod:`.vendor`) are changed where they are, attribute or simple element.
+
+A packet with a document type declaration is refused (XMP forbids DTDs), so no entity is ever
+expanded and no external entity is ever fetched.
 
 Pix4D's ``Camera:`` properties written (http://pix4d.com/camera/1.0/, Pix4D's "Specifications
 of xmp.camera tags"): Yaw, Pitch, Roll (degrees, :mod:`.angles`' Pix4D convention, from the
@@ -104,8 +112,8 @@ def without_conflicts(packet, props, source: str = "xmp"):
     namespace is then still written.
     """
     body = extract(packet)
-    if body is None:
-        return props, []
+    if body is None or has_dtd(body):
+        return props, []  # merge() reports it
     try:
         doc = minidom.parseString(body.encode("utf-8"))
     except ExpatError:
@@ -141,7 +149,17 @@ def wrap(body: str, padding: int = 0) -> str:
     return f"{_HEADER}\n{body}{pad}\n{_TRAILER}"
 
 
+def has_dtd(text) -> bool:
+    """A document type declaration (and with it entities) anywhere in the text."""
+    if isinstance(text, str):
+        text = text.encode("utf-8", "replace")
+    return re.search(rb"<!DOCTYPE|<!ENTITY", text, re.I) is not None
+
+
 def _parse_dom(body: str, source: str):
+    if has_dtd(body):
+        raise ResectError(f"{source}: the existing XMP has a document type declaration (XMP allows none); "
+                          "nothing was changed", field="xmp")
     try:
         return minidom.parseString(body.encode("utf-8"))
     except ExpatError as exc:
@@ -149,10 +167,12 @@ def _parse_dom(body: str, source: str):
                           "nothing was changed", field="xmp") from None
 
 
-def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: int = 0) -> str:
+def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: int = 0,
+          update=None) -> str:
     """A new packet: ``packet``'s content minus ``remove`` plus ``props`` on the first rdf:Description.
 
-    ``props`` {namespace: (prefix, {name: value})}; ``remove`` {namespace: set of names | ALL}.
+    ``props`` {namespace: (prefix, {name: value})}; ``remove`` {namespace: set of names | ALL};
+    ``update`` {namespace: {name: value}}: properties that exist already, set where they are.
     """
     body = extract(packet)
     if body is None:
@@ -179,8 +199,13 @@ def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: in
             _remove_properties(element, ns, names)
     descriptions = [n for n in rdf.childNodes if n.nodeType == n.ELEMENT_NODE
                     and n.namespaceURI == RDF_NS and n.localName == "Description"]
+    for element in list(_elements(root)):
+        for ns, values in (update or {}).items():
+            _update_properties(element, ns, values)
     if descriptions:
         first = descriptions[0]
+        for later in descriptions[1:]:
+            _fold(first, later)
     else:
         first = doc.createElementNS(RDF_NS, _qname(rdf, RDF_NS, "rdf") + ":Description")
         first.setAttributeNS(RDF_NS, _qname(rdf, RDF_NS, "rdf") + ":about", "")
@@ -226,6 +251,60 @@ def _remove_properties(element, ns, names):
         if (child.nodeType == child.ELEMENT_NODE and child.namespaceURI == ns
                 and (names is ALL or child.localName in names)):
             element.removeChild(child)
+
+
+def _update_properties(element, ns, values):
+    """Set the properties of ``ns`` named in ``values`` that ``element`` has (attribute or simple element)."""
+    attrs = element.attributes
+    for i in range(attrs.length):
+        a = attrs.item(i)
+        if a.namespaceURI == ns and a.localName in values:
+            a.value = values[a.localName]
+    for child in element.childNodes:
+        if (child.nodeType == child.ELEMENT_NODE and child.namespaceURI == ns and child.localName in values
+                and all(c.nodeType == c.TEXT_NODE for c in child.childNodes)):
+            for c in list(child.childNodes):
+                child.removeChild(c)
+            child.appendChild(child.ownerDocument.createTextNode(values[child.localName]))
+
+
+def _about(node):
+    return node.getAttributeNS(RDF_NS, "about") if node.hasAttributeNS(RDF_NS, "about") else ""
+
+
+def _fold(first, later):
+    """Move ``later``'s namespaces, attributes and elements into ``first`` if nothing clashes."""
+    if _about(first) != _about(later):
+        return
+    attrs = [later.attributes.item(i) for i in range(later.attributes.length)]
+    for a in attrs:
+        if a.name.startswith("xmlns:"):
+            bound = _lookup_prefix(first, a.localName)
+            if bound is not None and bound != a.value:
+                return
+        elif a.namespaceURI == RDF_NS:
+            continue
+        elif first.hasAttributeNS(a.namespaceURI, a.localName):
+            return
+        elif a.prefix and _lookup_prefix(first, a.prefix) not in (None, a.namespaceURI):
+            return
+    # a prefix ``first`` declares must mean the same everywhere in what moves into it
+    own = {a.localName: a.value for a in (first.attributes.item(i) for i in range(first.attributes.length))
+           if a.name.startswith("xmlns:")}
+    for node in _elements(later):
+        named = [node] + [node.attributes.item(i) for i in range(node.attributes.length)]
+        if any(n.prefix in own and n.namespaceURI != own[n.prefix] for n in named if n.prefix != "xmlns"):
+            return
+    for a in attrs:
+        if a.name.startswith("xmlns:"):
+            if _lookup_prefix(first, a.localName) is None:
+                first.setAttributeNS(XMLNS_NS, a.name, a.value)
+        elif a.namespaceURI != RDF_NS and not a.name.startswith("xmlns"):
+            first.setAttributeNS(a.namespaceURI, a.name, a.value)
+    for child in list(later.childNodes):
+        later.removeChild(child)
+        first.appendChild(child)
+    later.parentNode.removeChild(later)
 
 
 def _drop_empty_descriptions(rdf, keep):
@@ -299,7 +378,7 @@ def parse(packet) -> Dict[str, Dict[str, str]]:
     """
     body = extract(packet)
     out: Dict[str, Dict[str, str]] = {}
-    if body is None:
+    if body is None or has_dtd(body):
         return out
     try:
         root = ET.fromstring(body.encode("utf-8"))
@@ -329,7 +408,7 @@ def opensfm_attributes(packet) -> Dict[str, str]:
     A plain, namespace-unaware expat parse (what xmltodict does), keys as written (``Camera:Yaw``).
     """
     body = extract(packet)
-    if body is None:
+    if body is None or has_dtd(body):
         return {}
     found: Dict[str, str] = {}
     seen = []

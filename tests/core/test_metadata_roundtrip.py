@@ -198,6 +198,8 @@ def make_png(path):
 
 
 MAKERS = {"tif": make_tiff, "jpg": make_jpeg, "png": make_png}
+UPDATED_DJI = {"GimbalYawDegree", "GimbalPitchDegree", "GimbalRollDegree", "FlightYawDegree", "GpsLatitude",
+               "GpsLongitude", "AbsoluteAltitude", "RtkStdLon", "RtkStdLat", "RtkStdHgt"}
 
 
 def first_description_attributes(raw: bytes):
@@ -279,11 +281,14 @@ def test_existing_metadata_is_kept_jpeg(tmp_path):
         if k not in ("Exif.Image.ExifTag", "Exif.Image.GPSTag"):  # offsets of the sub-IFDs move
             assert exif1[k] == v, k
     for k, v in xmp0.items():
-        assert xmp1[k] == v, k  # drone-dji stays
+        if xmp1[k] != v:  # drone-dji stays; its attitude, position and σ now hold the solved values
+            assert k.split(".")[-1] in UPDATED_DJI, k
+            assert xmp1[f"Xmp.resect.Original.{k}"] == v, k  # the original kept, after two writes
     assert exif1["Exif.GPSInfo.GPSMapDatum"] == "WGS-84"
     # OpenSfM/ODM read drone-dji and Camera: from the same first rdf:Description
     attrs = first_description_attributes(Path(img).read_bytes())
-    assert attrs["drone-dji:GimbalYawDegree"] == "+31.50"
+    assert float(attrs["drone-dji:GimbalYawDegree"]) == pytest.approx(30.0, abs=1e-9)
+    assert attrs["resect:Original.Xmp.drone-dji.GimbalYawDegree"] == "+31.50"
     assert "Camera:Pitch" in attrs and "resect:RotationMatrix" in attrs
 
 
@@ -347,11 +352,22 @@ def test_xmp_is_read_the_way_opensfm_does(tmp_path):
     assert R.tolist() == rep["rotation_matrix"]
 
 
+def egm96_n(lat, lon):
+    """EGM96 undulation through PROJ, computed here without the code under test."""
+    from pyproj import Transformer
+    t = Transformer.from_pipeline("+proj=pipeline +step +proj=axisswap +order=2,1 +step +proj=unitconvert "
+                                  "+xy_in=deg +xy_out=rad +step +proj=vgridshift +grids=egm96_15.gtx "
+                                  "+multiplier=1 +step +proj=unitconvert +xy_in=rad +xy_out=deg "
+                                  "+step +proj=axisswap +order=2,1")
+    return t.transform(lat, lon, 0.0, errcheck=True)[2]
+
+
 def test_exif_gps(tmp_path):
     img = make_jpeg(tmp_path / "e.jpg")
-    rep = make_report(alpha=250.0)
+    rep = make_report(alpha=250.0, tilt=5.0)
     summary = write_metadata(img, rep)
-    assert any("ellipsoidal" in n for n in summary["notes"])
+    assert any("orthometric height above the EGM96 geoid" in n for n in summary["notes"])
+    assert summary["geoid"].startswith("EGM96")
     im = pyexiv2.Image(str(img))
     e = im.read_exif()
     im.close()
@@ -364,45 +380,108 @@ def test_exif_gps(tmp_path):
     assert dms(e["Exif.GPSInfo.GPSLongitude"]) == pytest.approx(rep["position_wgs84"]["lon"], abs=1e-10)
     assert e["Exif.GPSInfo.GPSLatitudeRef"] == "N" and e["Exif.GPSInfo.GPSLongitudeRef"] == "E"
     num, den = (int(v) for v in e["Exif.GPSInfo.GPSAltitude"].split("/"))
-    assert num / den == pytest.approx(rep["position_wgs84"]["h"], abs=5e-4)  # ellipsoidal: no vertical CRS
+    wgs = rep["position_wgs84"]
+    n = egm96_n(wgs["lat"], wgs["lon"])
+    assert 40 < n < 55  # northern Italy: the geoid is ~48 m above the ellipsoid
+    assert num / den == pytest.approx(wgs["h"] - n, abs=5e-4)  # above sea level, as EXIF defines it
     assert e["Exif.GPSInfo.GPSAltitudeRef"] == "0"
+    # the direction of the optical axis: the image top at 250°, tilted 5° forward → the view at 250°
     num, den = (int(v) for v in e["Exif.GPSInfo.GPSImgDirection"].split("/"))
     assert num / den == pytest.approx(250.0, abs=1e-4) and e["Exif.GPSInfo.GPSImgDirectionRef"] == "T"
-    # the orthometric case: a compound CRS gives the report's Z
+    num, den = (int(v) for v in e["Exif.GPSInfo.GPSHPositioningError"].split("/"))
+    se, sn, _ = rep["position_std_enu"]
+    assert num / den == pytest.approx(np.sqrt((se ** 2 + sn ** 2) / 2), abs=1e-9)  # not rounded to mm
+    # rolled 20° about the image top: the view turns towards the image's right, 90° from its top
+    rep = make_report(alpha=10.0, tilt=0.0)
+    R = np.array(rep["attitude"]["enu"]["rotation_matrix"])
+    R_enu = small_rotation(-R[:, 1] * np.radians(20.0)) @ R
+    rep["attitude"]["enu"]["rotation_matrix"] = R_enu.tolist()
+    assert np.dot(-R_enu[:2, 2], R[:2, 0]) > 0
+    write_metadata(img, rep)
+    im = pyexiv2.Image(str(img))
+    num, den = (int(v) for v in im.read_exif()["Exif.GPSInfo.GPSImgDirection"].split("/"))
+    im.close()
+    assert num / den == pytest.approx(100.0, abs=1e-4)
+    # a nadir view has no direction: the tag goes
+    summary = write_metadata(img, make_report(alpha=10.0, tilt=0.0))
+    assert any("GPSImgDirection not written" in n for n in summary["notes"])
+    im = pyexiv2.Image(str(img))
+    assert "Exif.GPSInfo.GPSImgDirection" not in im.read_exif()
+    im.close()
+    # a compound CRS: EXIF still gets the EGM96 height (the report's Z is in the Resect namespace)
     rep = make_report()
     srs = osr.SpatialReference()
     srs.SetFromUserInput("EPSG:32632+5783")
     rep["crs"] = {"wkt": srs.ExportToWkt(["FORMAT=WKT2_2019"]), "epsg": None, "name": "UTM 32N + DHHN2016"}
-    summary = write_metadata(img, rep)
-    assert any("orthometric" in n for n in summary["notes"])
+    write_metadata(img, rep)
     im = pyexiv2.Image(str(img))
     num, den = (int(v) for v in im.read_exif()["Exif.GPSInfo.GPSAltitude"].split("/"))
     im.close()
-    assert num / den == pytest.approx(rep["position"][2], abs=5e-4)
+    assert num / den == pytest.approx(wgs["h"] - n, abs=5e-4)
 
 
-def test_without_pyexiv2_jpeg_gets_a_sidecar(tmp_path, monkeypatch):
+def test_without_the_geoid_grid_the_altitude_stays(tmp_path, monkeypatch):
+    from resect.core.metadata import geoid
+    img = make_jpeg(tmp_path / "g.jpg")
+    im = pyexiv2.Image(str(img))
+    im.modify_exif({"Exif.GPSInfo.GPSAltitude": "861200/1000", "Exif.GPSInfo.GPSAltitudeRef": "0"})
+    im.close()
+    monkeypatch.setattr(geoid, "undulation", lambda lat, lon: None)
+    summary = write_metadata(img, make_report())
+    assert summary["geoid"] is None and any("no EGM96 geoid grid" in n for n in summary["notes"])
+    im = pyexiv2.Image(str(img))
+    e, x = im.read_exif(), im.read_xmp()
+    im.close()
+    assert e["Exif.GPSInfo.GPSAltitude"] == "861200/1000"  # never an ellipsoidal height there
+    assert x["Xmp.drone-dji.AbsoluteAltitude"] == "+861.20"
+    assert "Exif.GPSInfo.GPSLatitude" in e
+
+
+def test_without_pyexiv2_a_jpeg_gets_xmp_and_gps_in_the_file(tmp_path, monkeypatch):
+    """A stock QGIS (no pyexiv2): XMP and EXIF GPS go into the JPEG itself, nothing re-encoded."""
     img = make_jpeg(tmp_path / "stock.jpg")
-    raw0 = Path(img).read_bytes()
+    scan0, segs0 = jpeg_parts(img)
+    im = pyexiv2.Image(str(img))
+    exif0 = im.read_exif()
+    im.close()
     monkeypatch.setitem(sys.modules, "pyexiv2", None)  # a stock QGIS: import pyexiv2 fails
     rep = make_report()
     summary = write_metadata(img, rep)
-    assert Path(img).read_bytes() == raw0  # the JPEG itself is not touched at all
-    side = Path(str(img) + ".xmp")
-    assert side.exists()
-    xmp_entry = [w for w in summary["written"] if w["part"] == "xmp"][0]
-    assert xmp_entry["path"] == str(side) and "pyexiv2 is not installed" in xmp_entry["where"]
-    assert summary["skipped"] == [{"part": "exif", "why": "pyexiv2 is not installed (pip install pyexiv2)"}]
+    assert not summary["pyexiv2"]
+    assert {w["part"]: w["path"] for w in summary["written"]} == {"gdal": str(img) + ".aux.xml",
+                                                                   "xmp": str(img), "exif": str(img)}
+    assert not Path(str(img) + ".xmp").exists()
+    scan1, segs1 = jpeg_parts(img)
+    assert scan1 == scan0 and segs1[0xE2] == segs0[0xE2] and segs1[0xE0] == segs0[0xE0]
     got = read_metadata(img)
-    assert got["consistent"]
+    assert got["consistent"] and len(got["copies"]) == 2
     assert_exact(got["resect"], rep)
-    attrs = first_description_attributes(side.read_bytes())
+    attrs = first_description_attributes(Path(img).read_bytes())
     assert float(attrs["resect:X"]) == rep["position"][0] and "Camera:Yaw" in attrs
-    # drone-dji is still read from the file (GDAL), also without pyexiv2
-    assert any("drone-dji" in a["source"] for a in got["approximate"])
-    # the same image written later with pyexiv2: the sidecar loses its Resect values (no duplicates)
+    assert attrs["resect:Original.Xmp.drone-dji.GimbalYawDegree"] == "+31.50"
     monkeypatch.delitem(sys.modules, "pyexiv2")
+    im = pyexiv2.Image(str(img))
+    exif1 = im.read_exif()
+    im.close()
+    for k, v in exif0.items():
+        if k != "Exif.Image.GPSTag":
+            assert exif1[k] == v, k
+    assert exif1["Exif.GPSInfo.GPSLatitudeRef"] == "N" and exif1["Exif.GPSInfo.GPSMapDatum"] == "WGS-84"
+    # a second write with pyexiv2 replaces; the originals stay the drone's
     write_metadata(img, rep)
+    attrs = first_description_attributes(Path(img).read_bytes())
+    assert attrs["resect:Original.Xmp.drone-dji.GimbalYawDegree"] == "+31.50"
+    assert len(read_metadata(img)["copies"]) == 2
+
+
+def test_an_old_sidecar_loses_its_resect_values(tmp_path):
+    img = make_png(tmp_path / "old.png")
+    side = Path(str(img) + ".xmp")
+    side.write_text('<x:xmpmeta xmlns:x="adobe:ns:meta/"><rdf:RDF '
+                    'xmlns:rdf="http://www.w3.org/1999/02/22-rdf-syntax-ns#"><rdf:Description rdf:about="" '
+                    'xmlns:resect="http://ns.resect.invalid/exterior-orientation/1.0/" resect:X="1"/>'
+                    '</rdf:RDF></x:xmpmeta>')
+    write_metadata(img, make_report())  # with pyexiv2: in the PNG
     assert not side.exists()
     assert len(read_metadata(img)["copies"]) == 2
 
@@ -457,9 +536,14 @@ def test_drone_metadata_as_approximate_orientation(tmp_path):
     write_metadata(img, rep)
     got = read_metadata(img)
     R_solved = np.array(got["resect"]["attitude"]["enu"]["rotation_matrix"])
-    R_dji = np.array([a for a in got["approximate"] if "drone-dji" in a["source"]][0]["rotation_matrix_enu"])
+    before, after = [a for a in got["approximate"] if "drone-dji" in a["source"]]
+    assert "as the drone wrote it" in before["source"] and "updated by Resect" in after["source"]
+    R_dji = np.array(before["rotation_matrix_enu"])
     diff = np.degrees(np.arccos((np.trace(R_dji.T @ R_solved) - 1) / 2))
     assert diff == pytest.approx(1.5, abs=0.01)  # yaw 31.5 vs 30, pitch 5 vs 5
+    assert before["position_wgs84"] == {"lat": 45.2345, "lon": 9.0123, "h": 861.2}
+    R_now = np.array(after["rotation_matrix_enu"])
+    assert np.degrees(np.arccos(min(1.0, (np.trace(R_now.T @ R_solved) - 1) / 2))) < 1e-6
     gps = [a for a in got["approximate"] if a["source"] == "EXIF GPS"][0]
     assert gps["position_wgs84"]["lat"] == pytest.approx(rep["position_wgs84"]["lat"], abs=1e-9)
     assert gps["img_direction"]["value"] == pytest.approx(30.0, abs=1e-4)
