@@ -162,6 +162,50 @@ class ControlSource:
         return {"wkt": wkt, "epsg": epsg, "name": crs.description()}
 
 
+class ControlChoice:
+    """The control the window uses: a :class:`ControlSource` once the inputs name a point layer.
+
+    Also the picking's link to the QGIS map: the nearest control feature to a click and where a
+    ground point shows on the map (whose CRS may differ from the layer's).
+    """
+
+    def __init__(self, map_canvas):
+        self.map_canvas = map_canvas
+        self.source: Optional[ControlSource] = None
+
+    def set(self, layer, id_field="", z_field=""):
+        self.source = ControlSource(layer, id_field, z_field) if is_point_layer(layer) else None
+
+    def clear(self):
+        self.source = None
+
+    def _canvas_crs(self):
+        return self.map_canvas.mapSettings().destinationCrs()
+
+    def find(self, point, tolerance) -> Optional[ControlFeature]:
+        """The control feature nearest to a map point within ``tolerance`` map units, or None."""
+        return None if self.source is None else self.source.nearest(point, self._canvas_crs(), tolerance)
+
+    def ground_to_canvas(self, X, Y) -> QgsPointXY:
+        """A ground point (the layer's CRS) on the map canvas (as given without a control layer)."""
+        if self.source is not None:
+            return self.source.to_canvas(X, Y, self._canvas_crs())
+        return QgsPointXY(X, Y)
+
+    def feature_to_canvas(self, feature) -> QgsPointXY:
+        return self.ground_to_canvas(feature.X, feature.Y)
+
+    def by_id(self, pid) -> Optional[ControlFeature]:
+        return self.source.by_id(pid) if self.source is not None else None
+
+    def layers_removed(self, layer_ids) -> bool:
+        """Forget the control layer when it is among ``layer_ids``; True if it was."""
+        if self.source is not None and self.source.layer.id() in layer_ids:
+            self.source = None
+            return True
+        return False
+
+
 def _reverse():
     from qgis.core import Qgis
 

@@ -12,7 +12,6 @@ import os
 from qgis.core import (
     QgsApplication,
     QgsMessageLog,
-    QgsPointXY,
     QgsProject,
 )
 from qgis.PyQt.QtCore import QItemSelectionModel, Qt, pyqtSignal
@@ -41,7 +40,7 @@ from ..core.errors import ResectError
 from . import persistence
 from .camera_actions import CameraActions
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
-from .control_layer import ControlSource, is_point_layer
+from .control_layer import ControlChoice
 from .exchange_actions import ExchangeActions
 from .i18n import tr
 from .image_canvas import ImageCanvas
@@ -51,12 +50,12 @@ from .markers import MarkerSync
 from .outcome_view import bar_residual_px, view_of
 from .outputs import ReportOutputs
 from .pair_model import COL, PairTableModel, RoleDelegate
-from .pairs import CONTROL, to_control_points
+from .pairs import CONTROL
 from .picking import PickController
 from .resources import ICON
 from .result_widget import ResultWidget
 from .scale_bar import ResidualScaleBar
-from .solver import LOG_TAG, LiveSolver, SolveJob
+from .solver import LOG_TAG, LiveSolver, build_job
 
 TITLE = "Resect"
 
@@ -81,11 +80,11 @@ class ResectDock(QDockWidget):
         self.map_canvas = iface.mapCanvas()
         self.project = persistence.ProjectSync(self)
         self._connections = []
-        self._control = None
+        self.control = ControlChoice(self.map_canvas)
 
         self.undo_stack = QUndoStack(self)
         self.model = PairTableModel(self.undo_stack, self)
-        self.model.id_resolver = self._resolve_id
+        self.model.id_resolver = self.control.by_id
         self.solver = LiveSolver(self._build_job, self)
         self.picking = PickController(self.model, self.undo_stack, self.control_source,
                                       lambda: self.pick_action.isChecked(), self)
@@ -227,9 +226,9 @@ class ResectDock(QDockWidget):
         self.setWidget(main)
 
         self.marker_sync = MarkerSync(self.image_canvas, self.map_canvas, self.model, self.selected_keys,
-                                      self._ground_to_canvas)
-        self.tools = PickingTools(self.image_canvas, self.map_canvas, self.marker_sync, self._find_control,
-                                  self._feature_to_canvas, self.pick_action)
+                                      self.control.ground_to_canvas)
+        self.tools = PickingTools(self.image_canvas, self.map_canvas, self.marker_sync, self.control.find,
+                                  self.control.feature_to_canvas, self.pick_action)
         self.image_tool = self.tools.image_tool
         self.control_tool = self.tools.control_tool
 
@@ -350,39 +349,20 @@ class ResectDock(QDockWidget):
         self._changed()
 
     def refresh_control(self):
-        layer, id_field, z_field = self.inputs.control()
-        self._control = ControlSource(layer, id_field, z_field) if is_point_layer(layer) else None
+        self.control.set(*self.inputs.control())
         self._refresh_id_combo()
         self._sync_markers()
 
     def control_source(self):
-        return self._control
+        return self.control.source
 
     def _refresh_id_combo(self):
         self.id_combo.clear()
         for cf in self.picking.unpaired_features():
             self.id_combo.addItem(cf.pid, cf.fid)
 
-    def _find_control(self, point, tolerance):
-        if self._control is None:
-            return None
-        return self._control.nearest(point, self.map_canvas.mapSettings().destinationCrs(), tolerance)
-
-    def _feature_to_canvas(self, feature):
-        return self._ground_to_canvas(feature.X, feature.Y)
-
-    def _ground_to_canvas(self, X, Y):
-        crs = self.map_canvas.mapSettings().destinationCrs()
-        if self._control is not None:
-            return self._control.to_canvas(X, Y, crs)
-        return QgsPointXY(X, Y)
-
-    def _resolve_id(self, pid):
-        return self._control.by_id(pid) if self._control is not None else None
-
     def _layers_removed(self, layer_ids):
-        if self._control is not None and self._control.layer.id() in layer_ids:
-            self._control = None
+        if self.control.layers_removed(layer_ids):
             self.id_combo.clear()
 
     # ------------------------------------------------------------------ picking
@@ -457,19 +437,8 @@ class ResectDock(QDockWidget):
         size = self.image_canvas.image_size()
         if size is None:
             raise ResectError(tr("Open the image first"))
-        camera = self.inputs.camera(size)
-        pairs = [p for p in self.model.pairs() if p.complete]
-        points = to_control_points(pairs)
-        opts = self.inputs.options()
-        frame = opts.get("frame")
-        crs = self._control.core_crs() if self._control is not None and frame != "cartesian" else None
-        extra = {}
-        if crs:  # "auto" leaves the frame to the core (local with a CRS)
-            extra["crs"] = crs["wkt"]
-            if frame in ("local", "grid"):
-                extra["frame"] = frame
-        return SolveJob(points=points, camera=camera, method=opts["method"], angles=opts["angles"],
-                        unit=opts["unit"], options=extra, keys=tuple(p.key for p in pairs))
+        return build_job(self.inputs.camera(size), self.model.pairs(), self.inputs.options(),
+                         self.control.source)
 
     def solve_now(self):
         self.solver.solve_now()
@@ -534,7 +503,7 @@ class ResectDock(QDockWidget):
         """The empty window (no image, no control, no pairs) of a closed project."""
         self.cancel_pending()
         self.inputs.set_control(None)
-        self._control = None
+        self.control.clear()
         self.model.set_pairs([])
         self.undo_stack.clear()
         self.image_canvas.clear_image()

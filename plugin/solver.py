@@ -9,7 +9,8 @@ the result is deterministic for the analyst and the tests.  Bigger sets run in a
 (the core is pure numpy and touches no Qt object) and only the result of the newest request
 is shown: each request carries a generation number and stale answers are dropped.
 
-The solver calls only the core (:func:`resect.core.solve`, :mod:`resect.core.report`);
+:func:`build_job` turns the pairs and the inputs into a :class:`SolveJob`; the solver calls
+only the core (:func:`resect.core.solve`, :func:`resect.core.to_dict` and the report's text);
 a :class:`ResectError` becomes the ``failed`` signal's one-line message, and so does any
 other exception (logged with its traceback to the QGIS log, never shown as a dialog).
 """
@@ -24,11 +25,11 @@ from typing import Optional
 from qgis.core import QgsApplication, QgsMessageLog, QgsTask
 from qgis.PyQt.QtCore import QObject, QTimer, pyqtSignal
 
-from ..core import report as core_report
-from ..core import solver as core_solve
-from ..core.errors import ResectError
+from ..core import ResectError, solve, to_dict
+from ..core.report import format_text
 from .compat import MSG_WARNING
 from .i18n import tr
+from .pairs import to_control_points
 
 LOG_TAG = "Resect"
 
@@ -55,14 +56,32 @@ class SolveOutcome:
     seconds: float
 
 
+def build_job(camera, pairs, options: dict, control=None) -> SolveJob:
+    """The job of the complete ``pairs`` (table order) with the inputs' ``options``.
+
+    The control layer's CRS (``control.core_crs()``) goes to the core unless the frame is
+    ``cartesian``; ``auto`` leaves the frame to the core (local with a CRS), ``local`` and
+    ``grid`` ask for it.
+    """
+    pairs = [p for p in pairs if p.complete]
+    frame = options.get("frame")
+    crs = control.core_crs() if control is not None and frame != "cartesian" else None
+    extra = {}
+    if crs:
+        extra["crs"] = crs["wkt"]
+        if frame in ("local", "grid"):
+            extra["frame"] = frame
+    return SolveJob(points=to_control_points(pairs), camera=camera, method=options["method"],
+                    angles=options["angles"], unit=options["unit"], options=extra,
+                    keys=tuple(p.key for p in pairs))
+
+
 def run_job(job: SolveJob) -> SolveOutcome:
     """The pure part (safe in a worker thread): solve and format the report."""
     t0 = time.perf_counter()
-    result = core_solve.solve(job.points, job.camera, job.method, **job.options)
-    report = core_report.to_dict(result, angles=job.angles, unit=job.unit)
-    text = core_report.format_text(report) if hasattr(core_report, "format_text") else \
-        core_report.to_text(result, angles=job.angles, unit=job.unit)
-    return SolveOutcome(job, result, report, text, time.perf_counter() - t0)
+    result = solve(job.points, job.camera, job.method, **job.options)
+    report = to_dict(result, angles=job.angles, unit=job.unit)
+    return SolveOutcome(job, result, report, format_text(report), time.perf_counter() - t0)
 
 
 class LiveSolver(QObject):
