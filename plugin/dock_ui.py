@@ -1,0 +1,164 @@
+"""The window's widgets and actions, laid out (what a Qt Designer form would hold).
+
+:func:`setup_ui` builds them onto the dock and names them (``objectName``); it connects
+nothing: the dock wires the actions and widgets to its parts.  Toolbar icons are QGIS's
+theme icons, the plugin's own icon where a theme lacks one.
+"""
+
+from __future__ import annotations
+
+from qgis.core import QgsApplication
+from qgis.PyQt.QtCore import Qt
+from qgis.PyQt.QtGui import QIcon, QKeySequence
+from qgis.PyQt.QtWidgets import (
+    QAbstractItemView,
+    QAction,
+    QComboBox,
+    QHBoxLayout,
+    QHeaderView,
+    QLabel,
+    QPushButton,
+    QScrollArea,
+    QSplitter,
+    QTableView,
+    QTabWidget,
+    QToolBar,
+    QVBoxLayout,
+    QWidget,
+)
+
+from .i18n import tr
+from .image_canvas import ImageCanvas
+from .inputs_widget import InputsWidget
+from .pair_model import COL, RoleDelegate
+from .resources import ICON
+from .result_widget import ResultWidget
+from .scale_bar import ResidualScaleBar
+
+
+def theme_icon(name):
+    icon = QgsApplication.getThemeIcon(name)
+    if icon.isNull():  # a theme without it: the plugin's own icon rather than a text button
+        icon = QIcon(ICON)
+    return icon
+
+
+def setup_ui(dock, undo_stack, model):
+    """The toolbar, the image canvas with its scale bar and status line, the pair table with
+    the id link, the Inputs / Result / Report tabs; set as attributes of ``dock``."""
+    main = QWidget()
+    main.setObjectName("ResectMain")
+    layout = QVBoxLayout(main)
+    layout.setContentsMargins(2, 2, 2, 2)
+    dock.toolbar = QToolBar()
+    dock.toolbar.setObjectName("ResectToolbar")
+    layout.addWidget(dock.toolbar)
+
+    def action(icon, text, name, checkable=False, shortcut=None):
+        act = QAction(theme_icon(icon), text, dock)
+        act.setObjectName(name)
+        act.setCheckable(checkable)
+        if shortcut is not None:
+            act.setShortcut(shortcut)
+            act.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        dock.toolbar.addAction(act)
+        return act
+
+    dock.open_action = action("/mActionAddRasterLayer.svg", tr("Open image…"), "ResectOpenImageAction")
+    dock.pick_action = action("/mActionCapturePoint.svg", tr("Pick pairs (image, then map)"),
+                              "ResectPickAction", checkable=True)
+    dock.zoom_action = action("/mActionZoomFullExtent.svg", tr("Zoom to the whole image"), "ResectZoomFull")
+    dock.toolbar.addSeparator()
+    dock.undo_action = undo_stack.createUndoAction(dock, tr("Undo"))
+    dock.undo_action.setIcon(theme_icon("/mActionUndo.svg"))
+    dock.undo_action.setObjectName("ResectUndo")
+    dock.undo_action.setShortcut(QKeySequence(QKeySequence.StandardKey.Undo))
+    dock.undo_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+    dock.redo_action = undo_stack.createRedoAction(dock, tr("Redo"))
+    dock.redo_action.setIcon(theme_icon("/mActionRedo.svg"))
+    dock.redo_action.setObjectName("ResectRedo")
+    dock.redo_action.setShortcut(QKeySequence(QKeySequence.StandardKey.Redo))
+    dock.redo_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+    dock.toolbar.addAction(dock.undo_action)
+    dock.toolbar.addAction(dock.redo_action)
+    # Ctrl+Z / Ctrl+Y anywhere in the window (text fields keep their own undo: they take
+    # the shortcut first), never QGIS's own undo of layer edits
+    dock.addAction(dock.undo_action)
+    dock.addAction(dock.redo_action)
+    dock.delete_action = action("/mActionDeleteSelected.svg", tr("Delete the selected pairs"), "ResectDelete",
+                                shortcut=QKeySequence(QKeySequence.StandardKey.Delete))
+    dock.toolbar.addSeparator()
+    dock.import_points_action = action("/mActionFileOpen.svg", tr("Import a Georeferencer .points file…"),
+                                       "ResectImportPoints")
+    dock.export_points_action = action("/mActionFileSave.svg", tr("Export a Georeferencer .points file…"),
+                                       "ResectExportPoints")
+    dock.import_csv_action = action("/mActionAddDelimitedTextLayer.svg", tr("Import a GCP CSV…"),
+                                    "ResectImportCsv")
+    dock.export_csv_action = action("/mActionSharingExport.svg", tr("Export a GCP CSV…"), "ResectExportCsv")
+    dock.export_odm_action = action("/mActionSharingExport.svg", tr("Export an OpenDroneMap gcp_list.txt…"),
+                                    "ResectExportOdm")
+    dock.clear_action = action("/mActionDeleteTable.svg", tr("Clear all pairs"), "ResectClearPairs")
+
+    split = QSplitter(Qt.Orientation.Horizontal)
+    split.setObjectName("ResectSplitter")
+    dock.splitter = split
+    left = QWidget()
+    lv = QVBoxLayout(left)
+    lv.setContentsMargins(0, 0, 0, 0)
+    dock.image_canvas = ImageCanvas()
+    dock.image_canvas.setMinimumSize(300, 300)
+    lv.addWidget(dock.image_canvas, 1)
+    dock.scale_bar = ResidualScaleBar()
+    lv.addWidget(dock.scale_bar)
+    dock.pick_status = QLabel(tr("Open the image and choose the control layer, then pick pairs."))
+    dock.pick_status.setObjectName("ResectPickStatus")
+    dock.pick_status.setWordWrap(True)
+    lv.addWidget(dock.pick_status)
+    split.addWidget(left)
+
+    right = QSplitter(Qt.Orientation.Vertical)
+    pairs_box = QWidget()
+    pv = QVBoxLayout(pairs_box)
+    pv.setContentsMargins(0, 0, 0, 0)
+    link = QHBoxLayout()
+    link.addWidget(QLabel(tr("Control point")))
+    dock.id_combo = QComboBox()
+    dock.id_combo.setObjectName("ResectIdCombo")
+    dock.id_combo.setToolTip(tr("Link the image point just clicked to this control point"))
+    link.addWidget(dock.id_combo, 1)
+    dock.link_button = QPushButton(tr("Link"))
+    dock.link_button.setObjectName("ResectLink")
+    link.addWidget(dock.link_button)
+    pv.addLayout(link)
+    dock.table = QTableView()
+    dock.table.setObjectName("ResectPairTable")
+    dock.table.setModel(model)
+    dock.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+    dock.table.setSelectionMode(QAbstractItemView.SelectionMode.ExtendedSelection)
+    dock.table.setItemDelegateForColumn(COL["use"], RoleDelegate(dock.table))
+    dock.table.verticalHeader().setVisible(False)
+    dock.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
+    dock.table.horizontalHeader().setStretchLastSection(True)
+    dock.table.addAction(dock.delete_action)
+    pv.addWidget(dock.table, 1)
+    right.addWidget(pairs_box)
+
+    dock.tabs = QTabWidget()
+    dock.tabs.setObjectName("ResectTabs")
+    dock.result = ResultWidget()
+    dock.inputs = InputsWidget()
+    scroll = QScrollArea()
+    scroll.setWidgetResizable(True)
+    scroll.setWidget(dock.inputs)
+    dock.tabs.addTab(scroll, tr("Inputs"))
+    dock.tabs.addTab(dock.result, tr("Result"))
+    dock.tabs.addTab(dock.result.report_page, tr("Report"))
+    right.addWidget(dock.tabs)
+    right.setStretchFactor(0, 1)
+    right.setStretchFactor(1, 1)
+    dock.right_splitter = right
+    split.addWidget(right)
+    split.setStretchFactor(0, 3)
+    split.setStretchFactor(1, 2)
+    layout.addWidget(split, 1)
+    dock.setWidget(main)
