@@ -178,29 +178,6 @@ def gdal_exif_text(key: str, text: Optional[str]) -> Optional[str]:
     return text
 
 
-def write_in_tiff(path, items: Optional[Dict[str, str]], xmp_packet: Optional[str]) -> None:
-    """Set the domain (whole, so no stale key stays) and/or xml:XMP in a GeoTIFF, in place.
-
-    Only ever called on Resect's private copy of the image.  GDAL appends the new tag data and
-    rewrites the directory; strips and tiles are not touched.
-    """
-    g = gdal()
-    with pam_disabled():
-        ds = g.Open(os.fspath(path), g.GA_Update)
-        try:
-            if items is not None:
-                ds.SetMetadata(dict(items), DOMAIN)
-            if xmp_packet is not None:
-                ds.SetMetadata([xmp_packet], "xml:XMP")
-            ds.FlushCache()
-        finally:
-            ds = None
-    stray = os.fspath(path) + ".aux.xml"
-    if os.path.exists(stray):  # GDAL could not keep something in the file
-        os.unlink(stray)
-        raise ResectError(f"{path}: GDAL could not store the metadata inside the GeoTIFF", path=str(path))
-
-
 def read_domain(path, pam: bool = True) -> Optional[Dict[str, str]]:
     """The domain as GDAL reports it (``pam=False``: from the file alone)."""
     g = gdal()

@@ -353,40 +353,38 @@ def blank_foreign_packets(fh: BinaryIO, keep: Tuple[int, int], source: str = "TI
 
 
 def find_packets(fh: BinaryIO, chunk: int = 1 << 22) -> List[Tuple[int, int]]:
-    """(start, end) of every ``<x:xmpmeta … </x:xmpmeta>`` (with its xpacket wrapper) in ``fh``."""
+    """(start, end) of every ``<x:xmpmeta … </x:xmpmeta>`` (with its xpacket wrapper) in ``fh``.
+
+    Read in chunks; the wrapper is included when its ``<?xpacket begin`` lies within 256 bytes
+    before the packet and its ``<?xpacket end`` within 8 KiB of padding after it.
+    """
     fh.seek(0)
-    data = bytearray()
-    base = 0
-    out = []
-    while True:
+    data, base, out, eof = bytearray(), 0, [], False
+    lead, trail = 256, 8192
+    while not eof:
         block = fh.read(chunk)
-        if not block:
-            break
+        eof = not block
         data += block
-        # keep looking while a packet may still be open at the end of what is read
         while True:
             s = data.find(b"<x:xmpmeta")
             if s < 0:
-                drop = max(0, len(data) - 64)
-                del data[:drop]
-                base += drop
+                drop = max(0, len(data) - lead)
                 break
             e = data.find(b"</x:xmpmeta", s)
-            if e < 0:
-                del data[:s]
-                base += s
+            close = data.find(b">", e) if e >= 0 else -1
+            if close < 0 or (not eof and len(data) - close < trail):
+                drop = max(0, s - lead)  # the packet (or its padding) goes on in the next chunk
                 break
-            e = data.find(b">", e)
-            if e < 0:
-                break
-            e += 1
-            start = data.rfind(b"<?xpacket begin", max(0, s - 256), s)
+            e = close + 1
+            start = data.rfind(b"<?xpacket begin", max(0, s - lead), s)
             start = s if start < 0 else start
-            tail = data.find(b"<?xpacket end", e, e + 65536)
+            tail = data.find(b"<?xpacket end", e, e + trail)
             if tail >= 0 and not data[e:tail].strip(b" \t\r\n\x00"):
-                close = data.find(b"?>", tail)
-                e = close + 2 if close >= 0 else e
+                end = data.find(b"?>", tail)
+                e = end + 2 if end >= 0 else e
             out.append((base + start, base + e))
             del data[:e]
             base += e
+        del data[:drop]
+        base += drop
     return out

@@ -6,10 +6,10 @@ Where each part goes (GDAL 3.6):
 part    GeoTIFF                               JPEG / PNG / any other GDAL format
 ======  ====================================  ===========================================
 gdal    in the file (GDAL_METADATA tag)       IMAGE.aux.xml (PAM sidecar); COG: sidecar
-xmp     in the file (XMP tag, one packet)     JPEG: in the file (exiv2 with pyexiv2, else
-                                              the project's APP1 segment writer); PNG: in
-                                              the file with pyexiv2; without pyexiv2 and
-                                              for other formats: the sidecar IMAGE.xmp
+xmp     in the file (XMP tag, one packet)     JPEG: in the file (the project's APP1 segment
+                                              writer, byte for byte); PNG: in the file with
+                                              pyexiv2; without pyexiv2 and for other
+                                              formats: the sidecar IMAGE.xmp
 exif    GPS IFD                               JPEG: GPS IFD (pyexiv2, else the project's
                                               writer, :mod:`.infile`); others: none
 ======  ====================================  ===========================================
@@ -334,10 +334,15 @@ def _write_metadata(image, report, backup, only) -> dict:
                     summary["notes"].append(f"another XMP packet is inside the data of a tag at byte "
                                             f"{kept[0]} (left as it is; readers that take the first "
                                             "packet may read it)")
-            elif info.kind == "jpeg" and pyexiv2 is None:
-                infile.edit_jpeg(work, packet, ed.gps if plan.exif else None)
-            elif plan.exif or packet is not None:
-                _exiv2_edit(pyexiv2, work, ed.gps if plan.exif else None, packet)
+            elif info.kind == "jpeg":
+                # the XMP segment always by the project's writer, after exiv2's EXIF write: exiv2
+                # re-serialises a packet (simple element-form properties become attributes, which
+                # OpenDroneMap then no longer finds, e.g. MicaSense's DLS:Yaw)
+                if plan.exif and pyexiv2 is not None:
+                    _exiv2_edit(pyexiv2, work, ed.gps, None)
+                infile.edit_jpeg(work, packet, ed.gps if plan.exif and pyexiv2 is None else None)
+            elif packet is not None:
+                _exiv2_edit(pyexiv2, work, None, packet)
             changed = _diff(reference, _fingerprint(work, info, pyexiv2, plan.exif))
             if changed:
                 raise ResectError(f"{image}: writing the metadata would change {changed}; "

@@ -112,7 +112,7 @@ def without_conflicts(packet, props, source: str = "xmp"):
     namespace is then still written.
     """
     body = extract(packet)
-    if body is None or has_dtd(body):
+    if body is None or has_dtd(packet):
         return props, []  # merge() reports it
     try:
         doc = minidom.parseString(body.encode("utf-8"))
@@ -174,6 +174,9 @@ def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: in
     ``props`` {namespace: (prefix, {name: value})}; ``remove`` {namespace: set of names | ALL};
     ``update`` {namespace: {name: value}}: properties that exist already, set where they are.
     """
+    if packet is not None and has_dtd(packet):
+        raise ResectError(f"{source}: the existing XMP has a document type declaration (XMP allows none); "
+                          "nothing was changed", field="xmp")
     body = extract(packet)
     if body is None:
         text = packet.decode("utf-8", "replace") if isinstance(packet, bytes) else (packet or "")
@@ -378,7 +381,7 @@ def parse(packet) -> Dict[str, Dict[str, str]]:
     """
     body = extract(packet)
     out: Dict[str, Dict[str, str]] = {}
-    if body is None or has_dtd(body):
+    if body is None or has_dtd(packet):
         return out
     try:
         root = ET.fromstring(body.encode("utf-8"))
@@ -408,7 +411,7 @@ def opensfm_attributes(packet) -> Dict[str, str]:
     A plain, namespace-unaware expat parse (what xmltodict does), keys as written (``Camera:Yaw``).
     """
     body = extract(packet)
-    if body is None or has_dtd(body):
+    if body is None or has_dtd(packet):
         return {}
     found: Dict[str, str] = {}
     seen = []
