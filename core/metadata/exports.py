@@ -28,9 +28,18 @@
   spatial CRS to the image coordinate system, i.e. Rᵀ of the report's R),
   ``pers:interior_orientation`` (focal_length, principal_point_offset, pixel_spacing,
   sensor_array_dimensions, radial_distortion [k0 = 0, k1, k2, k3] — Resect's Brown correction
-  of measured photo mm — and camera_id).  Several reports: a FeatureCollection (ItemCollection).
-  ``datetime`` is the report's ``datetime``/``capture_time`` if it has one, else the time of
-  export (also in ``created``), flagged by ``resect:datetime_is_export_time``.
+  of measured photo mm — and camera_id).  ``pers:vertical_crs``: with a 2-D CRS Resect's Z is
+  the ellipsoidal height, so the 3-D geographic CRS of that datum (EPSG:4979 for WGS 84); with
+  a compound CRS its vertical part; a 3-D CRS defines Z itself (none then).  Several reports: a
+  FeatureCollection (ItemCollection).  ``datetime`` is the report's ``datetime``/``capture_time``
+  if it has one, else the image's EXIF DateTimeOriginal (the image found as the report's
+  ``image`` beside the report file, or as the report file's name without ``.json``; its time
+  zone from OffsetTimeOriginal, else taken as UTC — ``resect:datetime_source`` says which),
+  else the time of export (also in ``created``), flagged by ``resect:datetime_is_export_time``.
+
+GeoPose's frame: Basic-YPR fixes the outer frame (East-North-Up at the position) but not a
+camera's body axes; Resect's are x = the viewing direction, y = the left of the image, z = its
+top (:mod:`.angles`), so yaw 0, pitch 0, roll 0 looks east, level, the top of the image up.
 
 Labels (the image names): the report's ``image`` key, else the report file's name without
 ``.json`` (``DJI_0028.JPG.json`` → ``DJI_0028.JPG``), else ``image_N``.
@@ -47,6 +56,7 @@ from typing import Iterable, List, Optional, Tuple
 from ..atomic import write_text_atomic
 from ..errors import ResectError
 from . import angles as ang
+from . import exif as exif_mod
 from .fields import utc_now
 from .orientation import ExteriorOrientation, _axis_metres, from_report, load_report
 
@@ -63,6 +73,8 @@ def _load(reports) -> List[Tuple[ExteriorOrientation, dict, str]]:
         data = load_report(rep, src)
         eo = from_report(rep, source=None if isinstance(rep, dict) else src)
         label = eo.label or f"image_{i + 1}"
+        if not isinstance(rep, dict):
+            data = dict(data, _report_path=src)
         out.append((eo, data, label))
     if not out:
         raise ResectError("export: no reports given", field="reports")
@@ -206,9 +218,15 @@ def _stac_item(eo, data, label, now):
         "resect:method": eo.method,
         "resect:sigma0_mm": eo.sigma0,
     }
+    vertical = _vertical_crs(eo)
+    if vertical is not None:
+        props["pers:vertical_crs"] = vertical
     when = data.get("datetime") or data.get("capture_time")
+    taken = None if isinstance(when, str) and when else _capture_time(data, label)
     if isinstance(when, str) and when:
         props["datetime"] = when
+    elif taken is not None:
+        props["datetime"], props["resect:datetime_source"] = taken
     else:
         props["datetime"] = now
         props["resect:datetime_is_export_time"] = True
@@ -226,6 +244,49 @@ def _stac_item(eo, data, label, now):
     if bbox is not None:
         item["bbox"] = bbox
     return item
+
+
+def _vertical_crs(eo):
+    """pers:vertical_crs of Z (module docstring): an EPSG code, else WKT2; None when pers:crs has it."""
+    import warnings
+
+    from pyproj import CRS
+    try:
+        crs = CRS.from_wkt(eo.crs_wkt)
+    except Exception:  # noqa: BLE001 - a CRS pyproj cannot read: say nothing rather than guess
+        return None
+    if crs.is_compound:
+        vertical = next((c for c in crs.sub_crs_list if c.is_vertical), None)
+    elif len(crs.axis_info) >= 3 or crs.is_geocentric:
+        return None
+    else:  # a 2-D CRS: Resect's Z is the ellipsoidal height on its datum
+        geodetic = crs.geodetic_crs
+        vertical = geodetic.to_3d() if geodetic is not None else None
+    if vertical is None:
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        code = vertical.to_epsg()
+    return code if code is not None else vertical.to_wkt()
+
+
+def _capture_time(data, label):
+    """(RFC 3339 time, source) from the image's EXIF, when the image is found beside the report."""
+    report = data.get("_report_path")
+    names = []
+    if report is not None:
+        folder = os.path.dirname(os.path.abspath(report))
+        names.append(os.path.join(folder, label))
+        if report.lower().endswith(".json"):
+            names.append(report[:-5])
+    names.append(label)
+    for name in names:
+        if os.path.isfile(name):
+            try:
+                return exif_mod.capture_time(exif_mod.file_tags(name))
+            except (ResectError, OSError):
+                return None
+    return None
 
 
 def stac(block) -> str:

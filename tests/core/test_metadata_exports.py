@@ -7,6 +7,7 @@ built in this file), not against the code that wrote them.
 import csv
 import io
 import json
+import struct
 
 import numpy as np
 import pytest
@@ -166,6 +167,7 @@ def test_stac(tmp_path):
     assert np.allclose(M @ (P - rep["position"]) / 7.5, v)
     assert item["geometry"] == {"type": "Point", "coordinates": [9.0000015, 45.1234567891, 1280.25]}
     assert p["datetime"] and p["resect:datetime_is_export_time"] is True
+    assert p["pers:vertical_crs"] == 4979  # UTM 32N is 2-D: Z is the ellipsoidal height on WGS 84
     coll = json.loads(export(BLOCK, "stac", tmp_path / "items.json"))
     assert coll["type"] == "FeatureCollection"
     assert [f["id"] for f in coll["features"]] == [r["image"] for r in BLOCK]
@@ -185,3 +187,38 @@ def test_labels_from_report_file_names(tmp_path):
     r.pop("image")
     pose = json.loads(export([r], "geopose"))
     assert pose["id"] == "image_1"
+
+
+def jpeg_with_capture_time(path, when=b"2024:05:06 07:08:09", offset=None):
+    """SOI, an EXIF APP1 (IFD0 → EXIF IFD: DateTimeOriginal, OffsetTimeOriginal), SOS, EOI."""
+    tags = [(36867, when + b"\x00")] + ([(36881, offset + b"\x00")] if offset else [])
+    exif_at = 8 + 2 + 12 + 4
+    data_at = exif_at + 2 + 12 * len(tags) + 4
+    exif_ifd, values = b"", b""
+    for tag, value in tags:
+        exif_ifd += struct.pack("<HHII", tag, 2, len(value), data_at + len(values))
+        values += value
+    ifd0 = struct.pack("<H", 1) + struct.pack("<HHII", 34665, 4, 1, exif_at) + struct.pack("<I", 0)
+    block = (b"II" + struct.pack("<HI", 42, 8) + ifd0
+             + struct.pack("<H", len(tags)) + exif_ifd + struct.pack("<I", 0) + values)
+    body = b"Exif\x00\x00" + block
+    path.write_bytes(b"\xff\xd8\xff\xe1" + struct.pack(">H", len(body) + 2) + body
+                     + b"\xff\xda\x00\x04\x00\x00\x12\x34\xff\xd9")
+
+
+def test_stac_datetime_from_the_image_and_the_vertical_crs(tmp_path):
+    report = tmp_path / "DJI_0001.JPG.json"
+    report.write_text(json.dumps(BLOCK[0]))
+    jpeg_with_capture_time(tmp_path / "DJI_0001.JPG", offset=b"+02:00")
+    p = json.loads(export([report], "stac"))["properties"]
+    assert p["datetime"] == "2024-05-06T07:08:09+02:00"
+    assert "OffsetTimeOriginal" in p["resect:datetime_source"]
+    assert "resect:datetime_is_export_time" not in p
+    jpeg_with_capture_time(tmp_path / "DJI_0001.JPG")
+    p = json.loads(export([report], "stac"))["properties"]
+    assert p["datetime"] == "2024-05-06T07:08:09Z" and "taken as UTC" in p["resect:datetime_source"]
+    # a compound CRS: its vertical part
+    rep = make_report("x.jpg")
+    wkt = CRS.from_user_input("EPSG:32632+5783").to_wkt()
+    rep["crs"] = {"wkt": wkt, "epsg": None, "name": "UTM + DHHN2016"}
+    assert json.loads(export([rep], "stac"))["properties"]["pers:vertical_crs"] == 5783
