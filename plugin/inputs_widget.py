@@ -25,8 +25,7 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
-from ..core.camera import Camera
-from ..core.errors import ResectError
+from ..core import Camera, ResectError
 from .compat import NUMERIC_FIELD_FILTER, POINT_LAYER_FILTER, RASTER_LAYER_FILTER
 from .i18n import tr
 

@@ -12,7 +12,8 @@ import math
 from dataclasses import asdict, dataclass, replace
 from typing import Optional
 
-from ..core.control import CHECK, CONTROL, ROLES, UNUSED, ControlPoints
+from ..core import ControlPoints
+from ..core.control import CHECK, CONTROL, ROLES, UNUSED
 
 __all__ = ["CHECK", "CONTROL", "Pair", "ROLES", "UNUSED", "pairs_from_dicts", "to_control_points"]
 

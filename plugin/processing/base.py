@@ -15,7 +15,7 @@ from qgis.core import (
 from qgis.PyQt import QtCore
 from qgis.PyQt.QtCore import QCoreApplication
 
-from ...core.errors import ResectError
+from ...core import ResectError
 from .compat import FAST_INSERT
 
 

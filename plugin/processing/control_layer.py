@@ -16,8 +16,8 @@ from typing import Callable, Optional, Sequence, Tuple
 
 import numpy as np
 
-from ...core.control import CONTROL, ControlPoints, parse_use
-from ...core.errors import ResectError
+from ...core import ControlPoints, ResectError
+from ...core.control import CONTROL, parse_use
 
 UNIT_AUTO, UNIT_MM, UNIT_PX = "auto", "mm", "px"
 _IMAGE_NAMES = {UNIT_MM: (("x", "y"), ("photo_x", "photo_y")),

@@ -11,7 +11,7 @@ from qgis.core import (
     QgsProcessingParameterMultipleLayers,
 )
 
-from ...core.errors import ResectError
+from ...core import ResectError
 from ...core.metadata import FORMATS, export
 from .base import ResectAlgorithm, conventions_help, given, tr
 from .compat import SOURCE_FILE

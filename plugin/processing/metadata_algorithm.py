@@ -16,7 +16,7 @@ from qgis.core import (
     QgsProcessingParameterFile,
 )
 
-from ...core.errors import ResectError
+from ...core import ResectError
 from ...core.metadata import PARTS as METADATA_PARTS
 from ...core.metadata import write_metadata
 from .base import ResectAlgorithm, conventions_help, read_json, tr

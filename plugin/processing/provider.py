@@ -8,7 +8,7 @@ from qgis.core import QgsProcessingProvider
 from qgis.PyQt.QtCore import QCoreApplication
 from qgis.PyQt.QtGui import QIcon
 
-from ...core.version import __version__
+from ...core import __version__
 from ..resources import ICON
 from .export_algorithm import ExportOrientationsAlgorithm
 from .metadata_algorithm import WriteMetadataAlgorithm
