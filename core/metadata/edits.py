@@ -66,8 +66,9 @@ def compose(state: dict, eo: ExteriorOrientation, props, remove, height, xmp_in_
     cam_old = ns.get(xmp.CAMERA_NS, {})
     if xmp.CAMERA_NS in ed.props:
         cam_new = ed.props[xmp.CAMERA_NS][1]
-        ed.changed += vendor.changes({_key("Camera", k): cam_old.get(k) for k in xmp.CAMERA_OWNED},
-                                     {_key("Camera", k): cam_new.get(k) for k in xmp.CAMERA_OWNED})
+        owned = list(cam_new) + [k for k in xmp.CAMERA_OWNED if k not in cam_new]
+        ed.changed += vendor.changes({_key("Camera", k): cam_old.get(k) for k in owned},
+                                     {_key("Camera", k): cam_new.get(k) for k in owned})
     dji_old = ns.get(vendor.DJI_NS, {})
     ed.changed += vendor.changes({_key("drone-dji", k): dji_old.get(k) for k in {**update, **add}},
                                  {_key("drone-dji", k): v for k, v in {**update, **add}.items()})

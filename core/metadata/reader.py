@@ -45,7 +45,9 @@ def _matrix_list(R):
     return [[float(v) for v in row] for row in R]
 
 
-def _dji(props: dict) -> Optional[dict]:
+def _dji(props: dict, readers_relation: bool = False) -> Optional[dict]:
+    """The DJI block; ``readers_relation``: the angles as Resect writes them (Pix4D pitch − 90, roll
+    as is: what OpenDroneMap and OpenSfM read), not as DJI's own Z-Y-X gimbal rotation."""
     g = props.get
     yaw, pitch, roll = (_float(g(f"Gimbal{n}Degree")) for n in ("Yaw", "Pitch", "Roll"))
     lat, lon = _float(g("GpsLatitude") or g("Latitude")), _float(g("GpsLongitude") or g("GpsLongtitude")
@@ -60,9 +62,13 @@ def _dji(props: dict) -> Optional[dict]:
                               "else barometric/GNSS fused)")
     if yaw is not None and pitch is not None:
         roll = roll or 0.0
-        R = ang.matrix_from_dji_gimbal(yaw, pitch, roll)
-        out["gimbal"] = {"yaw": yaw, "pitch": pitch, "roll": roll, "unit": "deg",
-                         "convention": "DJI gimbal, NED, z-y'-x'', pitch -90 = nadir"}
+        if readers_relation:
+            R = ang.matrix_from_pix4d(yaw, pitch + 90.0, roll)
+            convention = "as Resect writes it: Pix4D yaw, pitch - 90, roll"
+        else:
+            R = ang.matrix_from_dji_gimbal(yaw, pitch, roll)
+            convention = "DJI gimbal, NED, z-y'-x'', pitch -90 = nadir"
+        out["gimbal"] = {"yaw": yaw, "pitch": pitch, "roll": roll, "unit": "deg", "convention": convention}
         out["rotation_matrix_enu"] = _matrix_list(R)
         y, p, r = ang.pix4d_from_matrix(R)
         out["yaw_pitch_roll"] = {"yaw": y, "pitch": p, "roll": r, "unit": "deg", "convention": "pix4d"}
@@ -200,7 +206,7 @@ def _read_metadata(image) -> dict:
         if dji:
             dji["source"] = "XMP drone-dji as the drone wrote it (resect:Original.*)"
             approx.append(dji)
-    dji = _dji(dji_now)
+    dji = _dji(dji_now, readers_relation=dji_before is not None)
     if dji:
         if dji_before is not None:
             dji["source"] += ", updated by Resect"

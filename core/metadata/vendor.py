@@ -7,11 +7,15 @@ position from ``drone-dji:Latitude``/``Longitude`` and the altitude from
 ``drone-dji:AbsoluteAltitude`` before EXIF GPS.  Left alone, those tags hide the solved result.
 
 So when a write puts the solved orientation into an image, the DJI tags present are set to it
-in DJI's conventions — yaw in (−180°, 180°] clockwise from north, pitch −90° at nadir (Pix4D's
-pitch − 90, the relation OpenDroneMap and OpenSfM apply; for a gimbal with zero roll it is
-DJI's gimbal Euler angle exactly), roll as Pix4D's, latitude/longitude in signed decimal degrees
-(OpenSfM reads the sign character), AbsoluteAltitude above the EGM96 geoid, RtkStdLon/Lat/Hgt
-the solved σ along East, North, Up (metres).  FlightYawDegree, the aircraft's heading, gets the
+in DJI's conventions as the readers apply them — yaw in (−180°, 180°] clockwise from north,
+pitch −90° at nadir (Pix4D's pitch − 90: OpenDroneMap and OpenSfM add 90), roll as Pix4D's;
+latitude/longitude in signed decimal degrees (OpenSfM reads the sign character),
+AbsoluteAltitude above the EGM96 geoid, RtkStdLon/Lat/Hgt the solved σ along East, North, Up
+(metres).  DJI documents its gimbal angles as a Z-Y-X rotation in North-East-Down of the frame
+(view, right, bottom); with zero roll that is exactly the relation above, with a roll r it is
+not (near nadir DJI's Z-Y-X roll is a turn about the vertical), and the readers' relation is
+what makes OpenDroneMap read the solved angles: it is the one written, and the one
+:mod:`.reader` applies to DJI tags Resect updated.  FlightYawDegree, the aircraft's heading, gets the
 camera's yaw: OpenDroneMap takes it for the camera.  The aircraft's FlightPitch/FlightRoll and
 RelativeAltitude (above the take-off point) are not solved and stay.  An image whose Make is DJI
 or Hasselblad and that has no gimbal angles gets GimbalYaw/Pitch/RollDegree, so that

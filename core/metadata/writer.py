@@ -292,7 +292,7 @@ def _write_metadata(image, report, backup, only) -> dict:
     plan = _Plan(info, parts, pyexiv2, eo)
     height = geoid.egm96(*eo.wgs84) if eo.has_crs and eo.wgs84 is not None else None
     items = fields.encode(eo, height=height)
-    props, remove = xmp.resect_changes(eo, items)
+    props, remove = xmp.resect_changes(eo, items, height)
     aux_path = gdal_domain.pam_path(image)
     xmp_path = image + ".xmp"
     before = {p: _state(p) for p in (image, aux_path, xmp_path)}

@@ -22,7 +22,9 @@ attitude in the local ENU frame at the centre); GPSXYAccuracy, GPSZAccuracy (met
 √((σX² + σY²)/2) and σZ); IMUYawAccuracy, IMUPitchAccuracy, IMURollAccuracy (degrees, 1σ,
 propagated from the adjustment's covariance); PerspectiveFocalLength (mm); PrincipalPoint
 ("cx,cy" in mm measured from the top-left corner of the sensor, y down: Pix4D's image
-coordinate system).  PerspectiveDistortion is not written: Pix4D's R1..T2 model the distortion of
+coordinate system); HorizCS "EPSG:4326" and VertCS "EPSG:5773" (Pix4D's references of the
+image position: WGS 84, heights above the EGM96 geoid), written when the EXIF altitude is the
+EGM96 height (:mod:`.geoid`).  PerspectiveDistortion is not written: Pix4D's R1..T2 model the distortion of
 ideal coordinates, Resect's Brown coefficients correct measured ones; they do not convert
 exactly.
 """
@@ -66,8 +68,11 @@ def resect_properties(items: Dict[str, str]) -> OrderedDict[str, str]:
     return OrderedDict((fields.XMP_NAMES[k], v) for k, v in items.items())
 
 
-def camera_properties(eo: ExteriorOrientation) -> OrderedDict[str, str]:
-    """Pix4D's ``Camera:`` properties (empty without a CRS: no local ENU attitude)."""
+def camera_properties(eo: ExteriorOrientation, height=None) -> OrderedDict[str, str]:
+    """Pix4D's ``Camera:`` properties (empty without a CRS: no local ENU attitude).
+
+    ``height``: :func:`.geoid.egm96` of the centre, or None (then no HorizCS/VertCS).
+    """
     out: OrderedDict[str, str] = OrderedDict()
     if not eo.has_crs:
         return out
@@ -90,17 +95,20 @@ def camera_properties(eo: ExteriorOrientation) -> OrderedDict[str, str]:
         cx = cam["width"] * px / 2.0 + x0
         cy = cam["height"] * py / 2.0 - y0
         out["PrincipalPoint"] = f"{fields.fmt(cx)},{fields.fmt(cy)}"
+    if height is not None and eo.wgs84 is not None:
+        out["HorizCS"], out["VertCS"] = "EPSG:4326", "EPSG:5773"
     return out
 
 
-def resect_changes(eo: ExteriorOrientation, items: Dict[str, str]):
+def resect_changes(eo: ExteriorOrientation, items: Dict[str, str], height=None):
     """(properties to set, properties to remove) for :func:`merge`."""
     props = {RESECT_NS: (RESECT_PREFIX, resect_properties(items))}
-    cam = camera_properties(eo)
+    cam = camera_properties(eo, height)
     if cam:
         props[CAMERA_NS] = (CAMERA_PREFIX, cam)
-    # every earlier Resect value goes; Camera: only what Resect owns (other Camera: tags stay)
-    remove = {RESECT_NS: ALL, CAMERA_NS: set(CAMERA_OWNED) if cam else set()}
+    # every earlier Resect value goes; Camera: only what Resect owns (other Camera: tags stay), and
+    # the position references only when Resect sets them
+    remove = {RESECT_NS: ALL, CAMERA_NS: (set(CAMERA_OWNED) | set(cam)) if cam else set()}
     return props, remove
 
 

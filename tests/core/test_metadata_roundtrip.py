@@ -543,7 +543,7 @@ def test_drone_metadata_as_approximate_orientation(tmp_path):
     assert diff == pytest.approx(1.5, abs=0.01)  # yaw 31.5 vs 30, pitch 5 vs 5
     assert before["position_wgs84"] == {"lat": 45.2345, "lon": 9.0123, "h": 861.2}
     R_now = np.array(after["rotation_matrix_enu"])
-    assert np.degrees(np.arccos(min(1.0, (np.trace(R_now.T @ R_solved) - 1) / 2))) < 1e-6
+    assert np.abs(R_now - R_solved).max() < 1e-9  # the DJI tags now hold the solved attitude
     gps = [a for a in got["approximate"] if a["source"] == "EXIF GPS"][0]
     assert gps["position_wgs84"]["lat"] == pytest.approx(rep["position_wgs84"]["lat"], abs=1e-9)
     assert gps["img_direction"]["value"] == pytest.approx(30.0, abs=1e-4)
