@@ -7,7 +7,8 @@ CORE_PY := $(CORE_VENV)/bin/python
 SYSTEM_PYTHON := /usr/bin/python3
 # the default python3 on PATH (not Debian's): the clean pip world for the headless core
 CLEAN_PYTHON ?= $(shell command -v python3)
-APT_PACKAGES := python3-qgis qgis python3-gdal gdal-bin python3-pyproj python3-numpy \
+# proj-data: the EGM96 geoid grid (egm96_15.gtx) for the sea-level heights of image metadata
+APT_PACKAGES := python3-qgis qgis python3-gdal gdal-bin python3-pyproj proj-data python3-numpy \
 	python3-pytestqt python3-pytest python3-venv python3-pip xvfb zip qttools5-dev-tools
 export QT_QPA_PLATFORM ?= offscreen
 

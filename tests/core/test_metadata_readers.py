@@ -349,7 +349,20 @@ def multispectral_jpeg(path):
     return path
 
 
-KINDS = {"generic": generic_jpeg, "dji": dji_jpeg, "dji_make_no_gimbal": dji_make_without_gimbal,
+def dji_two_descriptions(path):
+    """A DJI JPEG whose XMP has two rdf:Description elements (OpenDroneMap adds its 90° once per
+    description that completes yaw, pitch and roll)."""
+    gdal.GetDriverByName("JPEG").CreateCopy(str(path), mem_image(), options=["QUALITY=90"])
+    _exiv2(path, exif={"Exif.Image.Make": "DJI", "Exif.Image.Model": "FC6310R", **OLD_GPS})
+    dji = " ".join(f'drone-dji:{k}="{v}"' for k, v in DJI_XMP.items())
+    more = ('<rdf:Description rdf:about="" xmlns:tiff="http://ns.adobe.com/tiff/1.0/" '
+            'tiff:Make="DJI" tiff:Model="FC6310R"/>')
+    insert_xmp_segment(path, _packet(f'xmlns:drone-dji="{DJI}" {dji}', "", more))
+    return path
+
+
+KINDS = {"generic": generic_jpeg, "dji": dji_jpeg, "dji_two_descriptions": dji_two_descriptions,
+         "dji_make_no_gimbal": dji_make_without_gimbal,
          "hasselblad_make_no_gimbal": lambda p: dji_make_without_gimbal(p, "Hasselblad"),
          "tiff": prior_tiff, "multispectral": multispectral_jpeg}
 
@@ -444,3 +457,15 @@ def test_the_summary_names_the_changed_tags(tmp_path):
     assert any(n.startswith("tags: changed Xmp.drone-dji.") or "Xmp.drone-dji.FlightYawDegree +44.80 ->" in n
                for n in summary["notes"])
     assert xmp_of(img)[DJI]["RelativeAltitude"] == "+120.10"
+
+
+def test_exif_without_xmp_keeps_no_originals_so_it_is_refused(tmp_path):
+    from resect.core.errors import ResectError
+    img = generic_jpeg(tmp_path / "g.jpg")
+    raw = Path(img).read_bytes()
+    with pytest.raises(ResectError, match="without keeping its original"):
+        write_metadata(img, make_report(), only="exif")
+    assert Path(img).read_bytes() == raw
+    write_metadata(img, make_report())  # the originals are kept in the XMP now …
+    write_metadata(img, make_report(), only="exif")  # … so EXIF alone may be rewritten
+    assert odm_read(img)["alt"] == pytest.approx(egm96_height(LAT, LON, HE), abs=0.05)
