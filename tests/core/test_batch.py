@@ -327,18 +327,45 @@ def test_unknown_engine_raises():
         solve_batch(xy, gr, Camera(focal_length=100.0), engine="fortran")
 
 
+NUMBA_LAZY = r"""
+import pkgutil, sys
+import numpy as np
+import resect.core
+import resect.core.batch as batch
+for info in pkgutil.iter_modules(batch.__path__):
+    __import__("resect.core.batch." + info.name)
+from resect.core import Camera, solve_batch
+from resect.core.synthetic import make_scene
+rng = np.random.default_rng(2)
+scenes = [make_scene(rng, "vertical", 6, noise=0.005) for _ in range(4)]
+res = solve_batch(np.array([s[4] for s in scenes]), np.array([s[3] for s in scenes]),
+                  Camera(focal_length=100.0))
+print("OK:" + str(bool(res.ok.all())) + " NUMBA:" + str("numba" in sys.modules))
+"""
+
+
+def test_numba_is_imported_only_by_the_compiled_engine():
+    """Importing the core and every module of the batch package, and a small batch (engine
+    "auto" takes numpy below AUTO_NUMBA_FROM), load no numba: it is optional and slow to import."""
+    import subprocess
+    import sys
+
+    p = subprocess.run([sys.executable, "-c", NUMBA_LAZY], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert "OK:True NUMBA:False" in p.stdout, p.stdout
+
 def _numpy_rows(monkeypatch):
     """Record the rows the numba engine leaves to the numpy exact path."""
-    from resect.core import batch
+    from resect.core.batch import api
 
     seen = []
-    numpy_chunk = batch._solve_chunk
+    numpy_chunk = api._solve_chunk
 
     def spy(*args, **kw):
         seen.extend(args[8].tolist())
         return numpy_chunk(*args, **kw)
 
-    monkeypatch.setattr(batch, "_solve_chunk", spy)
+    monkeypatch.setattr(api, "_solve_chunk", spy)
     return seen
 
 
@@ -369,7 +396,7 @@ def test_compiled_fast_path_takes_every_image_of_eight_points(kind, monkeypatch)
     the fast path's iterations (the two-iteration pyramid seed lost 1.5–6.5 % of them): no image
     is left to the numpy path, and the iterations stay few."""
     pytest.importorskip("numba")
-    from resect.core import batch
+    from resect.core.batch.numpy_engine import _FAST_MAX_ITER
 
     rng = np.random.default_rng(900 + KINDS.index(kind))
     xy, gr = [], []
@@ -382,26 +409,27 @@ def test_compiled_fast_path_takes_every_image_of_eight_points(kind, monkeypatch)
     cam = Camera(focal_length=100.0)
     res = solve_batch(xy, gr, cam, engine="numba")
     assert left == [] and res.ok.all()
-    assert np.all(res.iterations <= batch._FAST_MAX_ITER) and np.median(res.iterations) <= 5
+    assert np.all(res.iterations <= _FAST_MAX_ITER) and np.median(res.iterations) <= 5
     for b in range(0, len(xy), 6):
         single, _ = _single(xy[b], gr[b], np.ones(8, bool), cam)
         _assert_same(res, b, single, np.linalg.norm(single.position - gr[b].mean(0)))
 
 
-def _kernel_helpers():
+def _compile_kernel():
+    """Compile the kernel and its helpers (their module attributes become numba dispatchers)."""
     pytest.importorskip("numba")
-    from resect.core import batch
+    from resect.core.batch import compiled_engine
 
-    batch._engine_kernel("numba")
-    return batch
+    compiled_engine._engine_kernel("numba")
 
 
 def test_compiled_p3p_equals_minimal():
     """The kernel's scalar Lambda Twist (closed-form eigen-problems, Shepperd rotation) gives
     the poses of minimal.p3p_batch: the same valid roots, each within rounding."""
+    from resect.core.batch import kernel_p3p
     from resect.core.minimal import p3p_batch
 
-    batch = _kernel_helpers()
+    _compile_kernel()
     rng = np.random.default_rng(12)
     vs, gs = [], []
     for k in range(90):
@@ -415,7 +443,7 @@ def test_compiled_p3p_equals_minimal():
     for b in range(len(v)):
         y = v[b] / np.linalg.norm(v[b], axis=1, keepdims=True)
         Rk, Ck, vk = np.empty((4, 3, 3)), np.empty((4, 3)), np.empty(4, dtype=bool)
-        batch._k_p3p(y, G[b], Rk, Ck, vk, np.empty((4, 4)), np.empty(4), np.empty((4, 4)), wk)
+        kernel_p3p._k_p3p(y, G[b], Rk, Ck, vk, np.empty((4, 4)), np.empty(4), np.empty((4, 4)), wk)
         ours = [(Rk[k], Ck[k]) for k in range(4) if vk[k]]
         theirs = [(R[b, k], C[b, k]) for k in range(4) if valid[b, k]]
         assert len(ours) == len(theirs), b
@@ -429,9 +457,10 @@ def test_compiled_p3p_equals_minimal():
 def test_compiled_normal_equations_and_rotation_step():
     """The kernel's moment form of the normal equations equals _normal_equations' J products,
     and its Rodrigues series equals rotation.small_rotation on both sides of 0.01 rad."""
+    from resect.core.batch import kernel_adjust, kernel_linalg, numpy_adjust
     from resect.core.rotation import small_rotation
 
-    batch = _kernel_helpers()
+    _compile_kernel()
     xy, gr = _scenes(5, 9, 8)
     rng = np.random.default_rng(4)
     for b in range(len(xy)):
@@ -439,15 +468,15 @@ def test_compiled_normal_equations_and_rotation_step():
         single, _ = _single(xy[b], gr[b], np.ones(8, bool), Camera(focal_length=100.0))
         R = small_rotation(rng.normal(0, 0.01, 3)) @ single.rotation
         C = single.position - gr[b].mean(0) + rng.normal(0, 1.0, 3)
-        sc = batch._Scene(xy[b][None], G[None], np.array([100.0]))
-        N_ref, g_ref, cost_ref, _ = batch._normal_equations(sc, R[..., None], C[:, None])
+        sc = numpy_adjust._Scene(xy[b][None], G[None], np.array([100.0]))
+        N_ref, g_ref, cost_ref, _ = numpy_adjust._normal_equations(sc, R[..., None], C[:, None])
         N, g = np.empty((6, 6)), np.empty(6)
         o, X = np.ascontiguousarray(xy[b].T), np.ascontiguousarray(G.T)
-        cost = batch._k_gn_normal(o, X, 100.0, R, C, 8, N, g, True)
+        cost = kernel_adjust._k_gn_normal(o, X, 100.0, R, C, 8, N, g, True)
         assert np.abs(N - N_ref[..., 0]).max() <= 1e-12 * np.abs(N_ref).max()
         assert np.abs(g - g_ref[:, 0]).max() <= 1e-12 * np.abs(g_ref).max()
         assert abs(cost - cost_ref[0]) <= 1e-12 * cost_ref[0]
     for angle in (0.0, 1e-13, 1e-7, 3e-3, 0.0099, 0.0101, 0.3, 2.0):
         w = angle * np.array([0.36, -0.48, 0.8])
-        E = batch._k_rodrigues(w[0], w[1], w[2], np.empty((3, 3)))
+        E = kernel_linalg._k_rodrigues(w[0], w[1], w[2], np.empty((3, 3)))
         assert np.abs(E - small_rotation(w)).max() <= 2e-16
