@@ -181,8 +181,10 @@ _WHY = {
 }
 
 
-def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRESHOLD):
-    """One ``high_correlation`` note per pair of strongly correlated elements."""
+def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRESHOLD,
+                      residuals_small: bool = True):
+    """One ``high_correlation`` note per pair of strongly correlated elements; ``residuals_small``
+    False (a poor fit) leaves out the remark that the image residuals are small."""
     out = []
     sigma = np.sqrt(np.abs(np.diag(np.asarray(covariance, dtype=float))))
     for a, b, rho in high_correlations(covariance, rotation, threshold):
@@ -191,8 +193,9 @@ def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRES
         text = (f"{a} and {b} are highly correlated (ρ = {values}): {why}, so the control fixes "
                 "only their combination (a narrow angle of view or flat control)")
         if a in POSITION:
-            text += (f"; {a} is uncertain by σ = {sigma[POSITION.index(a)]:.3g} m although the image "
-                     "residuals are small")
+            text += f"; {a} is uncertain by σ = {sigma[POSITION.index(a)]:.3g} m"
+            if residuals_small:
+                text += " although the image residuals are small"
         out.append(Note("high_correlation", text))
     return out
 
@@ -220,6 +223,8 @@ def _p(p: float) -> str:
     return "< 1e-12" if p < 1e-12 else f"= {p:.1g}"
 
 
-def notes(xy, residuals, covariance, rotation, jacobian=None) -> list:
-    """All diagnostics as notes (``xy``/``residuals`` of the used points, photo mm)."""
-    return correlation_notes(covariance, rotation) + pattern_notes(xy, residuals, jacobian)
+def notes(xy, residuals, covariance, rotation, jacobian=None, residuals_small: bool = True) -> list:
+    """All diagnostics as notes (``xy``/``residuals`` of the used points, photo mm);
+    ``residuals_small``: False beside a poor fit (see :func:`correlation_notes`)."""
+    return (correlation_notes(covariance, rotation, residuals_small=residuals_small)
+            + pattern_notes(xy, residuals, jacobian))

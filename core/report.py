@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import math
+import re
 
 import numpy as np
 
@@ -97,10 +98,14 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
     px = result.camera.mm_per_pixel
     residuals = []
     v = result.residuals
+    flags = _snooping_flags(result.extras.get("snooping"))
+    pixel_size = result.camera.pixel_size
     for k, pid in enumerate(result.ids):
         row = {"id": pid, "vx": v[k, 0], "vy": v[k, 1], "v": float(np.hypot(*v[k])), "use": result.roles[k]}
         if px:
             row["v_px"] = float(np.hypot(*v[k])) / px
+            row["vx_px"], row["vy_px"] = v[k, 0] / pixel_size[0], v[k, 1] / pixel_size[1]
+        row["flag"] = flags.get(pid)
         residuals.append(row)
     used = result.used
     out = {
@@ -136,6 +141,16 @@ def to_dict(result, angles: str = "pok", unit: str = "deg") -> dict:
         out["alternatives"] = [{"position": C, "rotation_matrix": R} for R, C in result.alternatives]
     out.update(result.extras)
     return clean_json(out)
+
+
+def _snooping_flags(s):
+    """id → ``suspect``, ``affected`` (above the critical value because of the suspect) or
+    ``removed`` (by ``--snoop iterate``), from the snooping section; {} without one."""
+    if not s:
+        return {}
+    out = {p["id"]: p.get("flag") for p in s.get("points", ())}
+    out.update((pid, "removed") for pid in s.get("removed", ()))
+    return out
 
 
 def _rms(v):
@@ -265,7 +280,8 @@ def to_text(result, angles: str = "pok", unit: str = "deg") -> str:
 
 
 def _f(value, fmt):
-    return "—" if value is None else format(value, fmt)
+    """``value`` formatted, or a dash as wide as the format asks for when it does not exist."""
+    return format("—", re.match(r"[<>^]?\d*", fmt).group(0)) if value is None else format(value, fmt)
 
 
 def format_text(d: dict) -> str:
@@ -295,6 +311,8 @@ def format_text(d: dict) -> str:
     lines.append(f"  angles: {a['convention']} ({formula})")
     s0 = d["sigma0"]
     lines.append(f"  σ0 = {_f(s0, '.5f')} mm" + (f" ({d['sigma0_px']:.3f} px)" if d.get("sigma0_px") else ""))
+    if d["method"] == "pyramid" and d.get("covariance_source"):
+        lines.append(f"  σ and correlations: {d['covariance_source']}")
     w = d.get("position_wgs84")
     if w:
         lines.append(f"  WGS 84: lat {w['lat']:.9f}°, lon {w['lon']:.9f}°, h {w['h']:.4f} m (ellipsoidal)")
@@ -305,10 +323,15 @@ def format_text(d: dict) -> str:
     lines += ["", "Rotation matrix R (image vectors → ground directions)"]
     for row in d["rotation_matrix"]:
         lines.append("  " + "".join(f"{x:>14.9f}" for x in row))
-    lines += ["", "Image residuals v = observed − computed (mm)",
-              f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}  use"]
+    pixels = any(r.get("vx_px") is not None for r in d["residuals"])
+    lines += ["", "Image residuals v = observed − computed (mm" + (", and pixels)" if pixels else ")"),
+              f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}"
+              + (f"{'vx px':>9}{'vy px':>9}{'|v| px':>9}" if pixels else "") + "  use"]
     for r in d["residuals"]:
-        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}  {r['use']}")
+        in_px = (f"{_f(r.get('vx_px'), '>9.3f')}{_f(r.get('vy_px'), '>9.3f')}{_f(r.get('v_px'), '>9.3f')}"
+                 if pixels else "")
+        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}{in_px}  {r['use']}"
+                     + (f"  {r['flag']}" if r.get("flag") else ""))
     corr = d["correlation"]
     pnames = d["parameters"]
     lines += ["", "Correlation matrix", "  " + " " * 8 + "".join(f"{n:>8}" for n in pnames)]
@@ -325,7 +348,7 @@ def format_text(d: dict) -> str:
         for k, h in enumerate(p["history"]["centre"], 1):
             lines.append(f"    {k:>2}  " + "".join(f"{x:>15.6g}" for x in h))
         lines.append("  centre: " + ", ".join(f"{x:.4f}" for x in p["position"]) +
-                     "  σ: " + ", ".join(_f(x, ".4f") for x in p["position_std"]) + " m")
+                     "  σ (eq. 4): " + ", ".join(_f(x, ".4f") for x in p["position_std"]) + " m")
         if d["method"] != "pyramid":
             lines.append("  pyramid − adjustment: " + ", ".join(f"{x:.4f}" for x in p["difference"]) + " m")
     lines += format_checks(d)

@@ -1,18 +1,36 @@
-"""Gross-error detection after an adjustment: Baarda's data snooping, the global test, leave-one-out.
+"""Gross-error detection after an adjustment: data snooping, the global test, leave-one-out.
 
 With the design (Jacobian) A, the weight matrix P of the image observations and the cofactor
 matrix Q_xx = (AᵀPA)⁻¹ of the adjustment, the residuals' cofactors are Q_vv = P⁻¹ − A·Q_xx·Aᵀ
 and the redundancy numbers r_i = (Q_vv·P)_ii (their sum is the redundancy r; an observation with
 r_i near 0 is not controlled by the others: a blunder in it hardly shows in its residual).
 
-Baarda's w-test for a gross error in observation i (correlated observations allowed):
-w_i = (P·v)_i / (σ0·√(P·Q_vv·P)_ii), standard normal without a blunder, σ0 the a-priori
-standard deviation of unit weight.  The critical value for α0 = 0.1 % (two-sided) is 3.29; the
-minimal detectable bias ∇_i = δ0·σ0/√(P·Q_vv·P)_ii with δ0 = 4.13 (α0 = 0.1 %, power 80 %).
-One observation at a time: the largest |w| above the critical value is the suspect; removing it
-and re-adjusting ("iterate") is the classic data-snooping loop.
+Two tests for a gross error, chosen by what is known of the image σ:
 
-The global test compares the variance factor vᵀPv/σ0² with χ²(r).
+* **Baarda's w-test** of every image coordinate when the image σ is given (σ0 a priori, the σ
+  of unit weight): w_i = (P·v)_i / (σ0·√(P·Q_vv·P)_ii), standard normal without a blunder
+  (correlated observations allowed).  The critical value for α0 = 0.1 % (two-sided) is 3.29;
+  the minimal detectable bias ∇_i = δ0·σ0/√(P·Q_vv·P)_ii with δ0 = 4.13 (α0 = 0.1 %, power
+  80 %).
+* **The τ-test** (Pope's, with the a-posteriori σ̂0 = √(vᵀPv/r) in place of σ0) when it is not,
+  made per point: T_i = (P·v)_iᵀ·(P·Q_vv·P)_ii⁻¹·(P·v)_i over the point's two coordinates is the
+  drop of vᵀPv when the point is left free, σ0²·χ²(2) without a blunder, and the rest of vᵀPv
+  is σ0²·χ²(r − 2), independent of it; so τ_i = √(r·T_i/vᵀPv) (0 ≤ τ_i ≤ √r) has
+  τ_i²/r ~ Beta(1, (r − 2)/2), P(τ_i > c) = (1 − c²/r)^((r − 2)/2), and the critical value is
+  c = √(r·(1 − α0^(2/(r − 2)))) (3.72 = √χ²(2; 99.9 %) as r → ∞; no test for r < 3).  Why per
+  point: Pope's τ of one coordinate is at most √(r·share of vᵀPv in that coordinate), so at small
+  r an error split over x and y stays below its critical value however large it is (8 points,
+  r = 10: at most √5 = 2.24 at 45°, against 2.68); one mis-click or a wrong ground coordinate
+  moves both.  The per-coordinate τ_x, τ_y = w·σ0/σ̂0 are reported beside it (which coordinate
+  carries the error).  Under a bias ∇ in one coordinate, T_i/σ² is non-central χ²(2) with
+  λ = ∇²·(PQ_vvP)_ii; δ0 = √λ0 for the power 80 % (a Poisson mixture of beta tails) gives the
+  MDB δ0·σ̂0/√(P·Q_vv·P)_ii, which grows as r falls.
+
+One test at a time: the largest statistic above the critical value is the suspect (the other
+points above it are "affected": one blunder spreads over the residuals); removing it and
+re-adjusting ("iterate") is the classic data-snooping loop.
+
+The global test compares the variance factor vᵀPv/σ0² with χ²(r); it needs a given σ0.
 """
 
 from __future__ import annotations
@@ -27,18 +45,22 @@ import numpy as np
 from .collinearity import _solve_normal_many, adjust, adjust_many, project
 
 SNOOP_MODES = ("flag", "iterate", "off")
-ALPHA0 = 0.001  # two-sided significance of one w-test (Baarda's B-method value)
-POWER = 0.80  # power of the w-test behind the minimal detectable bias
+ALPHA0 = 0.001  # significance of one w-test (two-sided) or one point's τ-test (Baarda's B-method value)
+POWER = 0.80  # power of the test behind the minimal detectable bias
 GLOBAL_ALPHA = 0.05  # two-sided significance of the χ² test of the variance factor
 # fewer than this many used points after a removal: the loop stops (3 points leave no check)
 MIN_POINTS_AFTER_REMOVAL = 4
-# below this redundancy number an observation is uncontrolled: no w-test
+# below this redundancy number an observation is uncontrolled: no test
 MIN_REDUNDANCY_NUMBER = 1e-6
+# the τ-test's δ0 beyond this is reported as infinite (such an error is not localisable)
+MAX_NONCENTRALITY = 100.0
+TESTS = {"w": "Baarda w-test", "tau": "tau-test per point"}
+SYMBOL = {"w": "w", "tau": "τ"}
 
 
 # ------------------------------------------------------------------------ distributions
 # the quantiles are found by bisection (hundreds of cdf evaluations); every solve asks for the
-# same few (α0, power, and χ² bounds per redundancy r), so they are cached
+# same few (α0, power, and the bounds per redundancy r), so they are cached
 @functools.lru_cache(maxsize=256)
 def normal_ppf(p: float) -> float:
     """Quantile of the standard normal distribution (bisection on erfc; |error| < 1e-12)."""
@@ -62,6 +84,66 @@ def critical_value(alpha: float = ALPHA0) -> float:
 def noncentrality(alpha: float = ALPHA0, power: float = POWER) -> float:
     """δ0 of the w-test: 4.13 for α0 = 0.1 % and power 80 %."""
     return critical_value(alpha) + normal_ppf(power)
+
+
+def tau_critical_value(redundancy: int, alpha: float = ALPHA0) -> float:
+    """Critical value of the τ-test per point at redundancy r: √(r·(1 − α^(2/(r − 2)))), from
+    P(τ > c) = (1 − c²/r)^((r − 2)/2); NaN for r < 3 (no test)."""
+    r = int(redundancy)
+    if r < 3:
+        return float("nan")
+    return math.sqrt(r * -math.expm1(2.0 * math.log(alpha) / (r - 2)))
+
+
+def tau_power(lam: float, redundancy: int, alpha: float = ALPHA0) -> float:
+    """P(τ > critical value) for a point whose T/σ² is non-central χ²(2) with parameter λ.
+
+    T/σ² is χ²(2 + 2K) with K ~ Poisson(λ/2), so the power is Σ_K p_K·(1 − I_x(1 + K, m/2)),
+    m = r − 2, x = 1 − α^(2/m) (the test's Beta(1 + K, m/2) tail); the incomplete beta of
+    integer first argument follows from I_x(1, b) = 1 − (1 − x)^b and the recurrence
+    I_x(a + 1, b) = I_x(a, b) − x^a·(1 − x)^b/(a·B(a, b)), all terms at once in logs.
+    """
+    r = int(redundancy)
+    m = r - 2
+    b = 0.5 * m
+    log_x = math.log(-math.expm1(2.0 * math.log(alpha) / m))
+    log_1mx = 2.0 * math.log(alpha) / m
+    mu = 0.5 * lam
+    kmax = int(mu + 12.0 * math.sqrt(mu) + 40)
+    j = np.arange(1, kmax + 1)
+    log_t = np.empty(kmax + 1)
+    log_t[0] = b * log_1mx
+    log_t[1:] = b * log_1mx + np.cumsum(log_x + np.log((j - 1 + b) / j))
+    tails = np.cumsum(np.exp(log_t))  # 1 − I_x(1 + K, b), K = 0, 1, …
+    if mu == 0.0:
+        return float(tails[0])
+    log_p = np.empty(kmax + 1)
+    log_p[0] = -mu
+    log_p[1:] = -mu + np.cumsum(np.log(mu / j))
+    return float(np.exp(log_p) @ np.minimum(tails, 1.0))
+
+
+@functools.lru_cache(maxsize=256)
+def tau_noncentrality(redundancy: int, alpha: float = ALPHA0, power: float = POWER) -> float:
+    """δ0 = √λ0 of the τ-test per point: the bias of one coordinate, in σ/√(PQ_vvP)_ii, that it
+    detects with probability ``power`` (4.43 as r → ∞, 7.33 at r = 10, 56.7 at r = 4); ∞ above
+    :data:`MAX_NONCENTRALITY`, NaN for r < 3."""
+    r = int(redundancy)
+    if r < 3:
+        return float("nan")
+    hi = MAX_NONCENTRALITY**2
+    if tau_power(hi, r, alpha) < power:
+        return math.inf
+    lo = 0.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if tau_power(mid, r, alpha) < power:
+            lo = mid
+        else:
+            hi = mid
+        if hi - lo <= 1e-10 * hi:
+            break
+    return math.sqrt(0.5 * (lo + hi))
 
 
 def _gammainc_lower(a: float, x: float) -> float:
@@ -133,10 +215,15 @@ class GlobalTest:
     def passed(self) -> bool:
         return self.lower <= self.statistic <= self.upper
 
+    @property
+    def verdict(self) -> str:
+        """``passed``, ``high`` (σ̂0 above the a-priori σ0) or ``low`` (below it)."""
+        return "passed" if self.passed else ("high" if self.statistic > self.upper else "low")
+
     def to_dict(self) -> dict:
         return {"variance_factor": self.variance_factor, "sigma_ratio": math.sqrt(self.variance_factor),
                 "chi2": self.statistic, "redundancy": self.redundancy, "interval": [self.lower, self.upper],
-                "alpha": self.alpha, "passed": self.passed}
+                "alpha": self.alpha, "passed": self.passed, "verdict": self.verdict}
 
 
 def global_test(cost: float, redundancy: int, sigma_apriori: float,
@@ -151,42 +238,98 @@ def global_test(cost: float, redundancy: int, sigma_apriori: float,
 
 @dataclass(frozen=True)
 class Snooping:
-    """Baarda's w-tests of the used points' image coordinates (arrays (m, 2): x, y per point)."""
+    """The w-tests (per coordinate) or τ-tests (per point) of the used points' image coordinates
+    (arrays (m, 2): x, y per point)."""
 
     ids: Tuple[str, ...]
-    w: np.ndarray  # normalised residuals; NaN where the redundancy number is ~0
+    w: np.ndarray  # normalised residuals per coordinate (w, or τ_x, τ_y); NaN where r_i ~ 0
     redundancy: np.ndarray  # r_i = (Q_vv P)_ii
     mdb: np.ndarray  # minimal detectable bias, photo mm
     critical: float
     alpha: float
-    sigma_apriori: float  # σ0 a priori, mm (unit weight)
+    sigma: float  # σ the residuals are normalised by, mm: σ0 a priori (w) or σ̂0 (τ)
+    test: str = "w"  # "w" (Baarda, σ given) or "tau" (per point, σ̂0)
+    dof: int = 0  # the adjustment's redundancy r
+    delta0: float = float("nan")  # the test's non-centrality behind the MDB
+    point: Optional[np.ndarray] = None  # (m,) τ per point (the τ-test's statistic)
+
+    @property
+    def symbol(self) -> str:
+        return SYMBOL[self.test]
+
+    @property
+    def sigma_apriori(self) -> Optional[float]:
+        """σ0 a priori (mm) of the w-test; None for the τ-test, which has none."""
+        return self.sigma if self.test == "w" else None
+
+    @property
+    def statistic(self) -> np.ndarray:
+        """(m,) what is tested per point: the larger |w| of its coordinates, or its τ."""
+        if self.point is not None:
+            return self.point
+        with np.errstate(invalid="ignore"):
+            return np.where(np.isnan(self.w).all(axis=1), np.nan, np.nanmax(np.abs(np.nan_to_num(
+                self.w, nan=-np.inf)), axis=1))
 
     @property
     def largest(self) -> Tuple[Optional[int], Optional[int], float]:
-        """(point index, coordinate 0/1, w) of the largest |w|; (None, None, nan) if none testable."""
-        a = np.where(np.isfinite(self.w), np.abs(self.w), -1.0)
+        """(point index, coordinate 0/1, statistic) of the largest test statistic (the larger |w|
+        of the coordinates of that point for the τ-test); (None, None, nan) if none testable."""
+        stat = self.statistic
+        a = np.where(np.isfinite(stat), stat, -1.0)
         if a.size == 0 or a.max() < 0:
             return None, None, float("nan")
-        k = int(np.argmax(a))
-        i, j = divmod(k, 2)
-        return i, j, float(self.w[i, j])
+        i = int(np.argmax(a))
+        wi = np.where(np.isfinite(self.w[i]), np.abs(self.w[i]), -1.0)
+        j = int(np.argmax(wi))
+        return i, j, float(self.point[i] if self.point is not None else self.w[i, j])
 
     @property
     def suspect(self) -> Optional[str]:
-        """The point with the largest |w| above the critical value, or None."""
+        """The point with the largest statistic above the critical value, or None."""
         i, _, w = self.largest
         return None if i is None or not abs(w) > self.critical else self.ids[i]
 
     @property
+    def above(self) -> np.ndarray:
+        """(m,) bool: the point's statistic exceeds the critical value."""
+        with np.errstate(invalid="ignore"):
+            return np.nan_to_num(self.statistic, nan=-1.0) > self.critical
+
+    @property
+    def flags(self) -> Tuple[Optional[str], ...]:
+        """Per point: ``suspect`` (the one flagged), ``affected`` (above the critical value too,
+        as the suspect's error spreads over the residuals) or None."""
+        suspect = self.suspect
+        if suspect is None:
+            return (None,) * len(self.ids)
+        return tuple("suspect" if pid == suspect else ("affected" if a else None)
+                     for pid, a in zip(self.ids, self.above.tolist()))
+
+    @property
+    def affected(self) -> Tuple[str, ...]:
+        return tuple(pid for pid, f in zip(self.ids, self.flags) if f == "affected")
+
+    @property
     def n_rejected(self) -> int:
-        return int(np.sum(np.abs(np.nan_to_num(self.w)) > self.critical))
+        """How many statistics (coordinates for the w-test, points for the τ-test) exceed it."""
+        if self.point is not None:
+            return int(self.above.sum())
+        with np.errstate(invalid="ignore"):
+            return int(np.sum(np.abs(np.nan_to_num(self.w)) > self.critical))
 
     def to_dict(self) -> dict:
-        rows = [{"id": pid, "wx": self.w[k, 0], "wy": self.w[k, 1], "rx": self.redundancy[k, 0],
-                 "ry": self.redundancy[k, 1], "mdb_x": self.mdb[k, 0], "mdb_y": self.mdb[k, 1]}
-                for k, pid in enumerate(self.ids)]
-        return {"test": "Baarda w-test", "alpha": self.alpha, "critical_value": self.critical,
-                "sigma_apriori_mm": self.sigma_apriori, "suspect": self.suspect, "points": rows}
+        point = [None] * len(self.ids) if self.point is None else self.point.tolist()
+        rows = [{"id": pid, "wx": self.w[k, 0], "wy": self.w[k, 1], "tau": point[k],
+                 "rx": self.redundancy[k, 0], "ry": self.redundancy[k, 1], "mdb_x": self.mdb[k, 0],
+                 "mdb_y": self.mdb[k, 1], "flag": flag}
+                for k, (pid, flag) in enumerate(zip(self.ids, self.flags))]
+        return {"test": TESTS[self.test], "statistic": self.test,
+                "tested": "point" if self.test == "tau" else "coordinate", "alpha": self.alpha,
+                "critical_value": self.critical, "redundancy": self.dof, "noncentrality": self.delta0,
+                "sigma_mm": self.sigma, "sigma_source": "a priori" if self.test == "w" else "a posteriori",
+                "sigma_apriori_mm": self.sigma_apriori, "suspect": self.suspect,
+                "affected": list(self.affected), "points": rows}
 
 
 def _block_diagonal(blocks):
@@ -215,6 +358,57 @@ def residual_cofactors(jacobian, weights, cofactor):
     return _block_diagonal(np.linalg.inv(np.asarray(weights, dtype=float))) - A @ cofactor @ A.T
 
 
+def _point_blocks(jacobian, weights, cofactor):
+    """(P·Q_vv·P)_i (n, 2, 2) and the redundancy numbers r_i = diag(Q_vv·P)_i (n, 2).
+
+    P is block-diagonal (2×2 per point), so only the diagonal blocks of Q_vv enter the tests:
+    Q_vv,i = P_i⁻¹ − A_i·Q_xx·A_iᵀ — O(n), no 2n × 2n matrix."""
+    W = np.asarray(weights, dtype=float)
+    n = W.shape[0]
+    A = np.asarray(jacobian, dtype=float).reshape(n, 2, 6)
+    Qvv = _inv2(W) - np.einsum("nki,ij,nlj->nkl", A, np.asarray(cofactor, dtype=float), A)
+    QP = Qvv @ W
+    return W @ QP, np.einsum("nkk->nk", QP)
+
+
+def normalised(jacobian, weights, cofactor, residuals):
+    """(P·v, √(P·Q_vv·P)_ii, r_i) of every image coordinate, each (…, n, 2).
+
+    ``residuals`` (…, n, 2) may carry leading batch axes (many residual vectors of one design).
+    √(PQ_vvP)_ii is NaN where the observation is uncontrolled (r_i ≈ 0).
+    """
+    W = np.asarray(weights, dtype=float)
+    M, red = _point_blocks(jacobian, W, cofactor)
+    PQP = np.einsum("nkk->nk", M)
+    Pv = np.einsum("nkl,...nl->...nk", W, np.asarray(residuals, dtype=float))
+    ok = (red > MIN_REDUNDANCY_NUMBER) & (PQP > 0)
+    return Pv, np.sqrt(np.where(ok, PQP, np.nan)), red
+
+
+def tau_statistics(jacobian, weights, cofactor, residuals, redundancy, cost=None):
+    """The τ-test's statistics for (…, n, 2) residuals → (τ per coordinate (…, n, 2), τ per
+    point (…, n)): τ_x = (P·v)_x/(σ̂0·√(P·Q_vv·P)_xx) (Pope's) and τ_i = √(T_i)/σ̂0 with
+    T_i = (P·v)_iᵀ·(P·Q_vv·P)_i⁻¹·(P·v)_i, σ̂0 = √(vᵀPv/r); a point with an uncontrolled
+    coordinate has no τ (NaN).
+
+    ``cost``: vᵀPv (…) when the adjustment's includes more than the image residuals (a prior's
+    pseudo-observations); by default computed from ``residuals``.
+    """
+    v = np.asarray(residuals, dtype=float)
+    W = np.asarray(weights, dtype=float)
+    M, red = _point_blocks(jacobian, W, cofactor)
+    Pv = np.einsum("nkl,...nl->...nk", W, v)
+    if cost is None:
+        cost = np.einsum("...nk,...nk->...", v, Pv)
+    s0 = np.sqrt(np.asarray(cost, dtype=float) / redundancy)[..., None]
+    PQP = np.einsum("nkk->nk", M)
+    ok = (red > MIN_REDUNDANCY_NUMBER) & (PQP > 0)
+    per_coordinate = Pv / (s0[..., None] * np.sqrt(np.where(ok, PQP, np.nan)))
+    T = np.einsum("...nk,nkl,...nl->...n", Pv, _inv2(M), Pv)
+    per_point = np.sqrt(np.where(ok.all(axis=1), np.maximum(T, 0.0), np.nan)) / s0
+    return per_coordinate, per_point
+
+
 def w_tests(adjustment, ids: Sequence[str], sigma_apriori: float, alpha: float = ALPHA0,
             power: float = POWER) -> Snooping:
     """Baarda's w-test of every image coordinate of the adjustment's points.
@@ -224,37 +418,71 @@ def w_tests(adjustment, ids: Sequence[str], sigma_apriori: float, alpha: float =
     """
     a = adjustment
     n = len(ids)
-    W = np.asarray(a.weights, dtype=float)
-    # P is block-diagonal (2×2 per point), so only the diagonal blocks of Q_vv enter the tests:
-    # Q_vv,i = P_i⁻¹ − A_i·Q_xx·A_iᵀ, r = diag(Q_vv,i·P_i), diag(P_i·Q_vv,i·P_i) — O(n), no 2n × 2n matrix
-    A = np.asarray(a.jacobian, dtype=float).reshape(n, 2, 6)
-    Qvv = _inv2(W) - np.einsum("nki,ij,nlj->nkl", A, np.asarray(a.cofactor, dtype=float), A)
-    QP = Qvv @ W
-    red = np.einsum("nkk->nk", QP).reshape(-1)
-    PQP = np.einsum("nkk->nk", W @ QP).reshape(-1)
-    Pv = np.einsum("nkl,nl->nk", W, np.asarray(a.residuals, dtype=float)).reshape(-1)
-    ok = (red > MIN_REDUNDANCY_NUMBER) & (PQP > 0)
-    denom = np.sqrt(np.where(ok, PQP, np.nan))
+    Pv, denom, red = normalised(a.jacobian, a.weights, a.cofactor, a.residuals)
     w = Pv / (sigma_apriori * denom)
-    mdb = noncentrality(alpha, power) * sigma_apriori / denom
+    delta0 = noncentrality(alpha, power)
+    mdb = delta0 * sigma_apriori / denom
     return Snooping(tuple(ids), w.reshape(n, 2), red.reshape(n, 2), mdb.reshape(n, 2),
-                    critical_value(alpha), alpha, float(sigma_apriori))
+                    critical_value(alpha), alpha, float(sigma_apriori), "w", int(a.redundancy), delta0)
 
 
-def blunder_note_text(s: Snooping, removable: bool = True) -> str:
-    """The warning's sentence; ``removable``: enough points are left to solve without it."""
+def tau_tests(adjustment, ids: Sequence[str], alpha: float = ALPHA0, power: float = POWER) -> Snooping:
+    """The τ-test of every point of the adjustment with the a-posteriori σ̂0 against its own
+    critical value for the redundancy r (no test, NaN, for r < 3); per-coordinate τ beside it
+    (from r = 2 on, where they still show how the residuals are shared).
+    The MDB is δ0(r)·σ̂0/√(P·Q_vv·P)_ii with the τ-test's δ0."""
+    a = adjustment
+    n = len(ids)
+    r = int(a.redundancy)
+    _, denom, red = normalised(a.jacobian, a.weights, a.cofactor, a.residuals)
+    s0 = float(a.sigma0) if r > 0 else float("nan")
+    if r >= 2 and s0 > 0:
+        tau, point = tau_statistics(a.jacobian, a.weights, a.cofactor, a.residuals, r, a.cost)
+        if r == 2:  # freeing a point absorbs all of vᵀPv: τ = √2 everywhere, no test
+            point = np.full(n, np.nan)
+    else:  # r < 2: τ is ±1 or undefined
+        tau, point = np.full((n, 2), np.nan), np.full(n, np.nan)
+    delta0 = tau_noncentrality(r, alpha, power)
+    mdb = delta0 * s0 / denom
+    return Snooping(tuple(ids), tau.reshape(n, 2), red.reshape(n, 2), mdb.reshape(n, 2),
+                    tau_critical_value(r, alpha), alpha, s0, "tau", r, delta0, point.reshape(n))
+
+
+def _sigma_phrase(s: Snooping) -> str:
+    if s.test == "w":
+        return f"Baarda's w-test against the a-priori σ0 = {s.sigma:.4g} mm"
+    return f"the τ-test per point with the a-posteriori σ̂0 = {s.sigma:.4g} mm (no image σ given), r = {s.dof}"
+
+
+def _mm(value: float, mm_per_pixel: Optional[float]) -> str:
+    if not math.isfinite(value):
+        return "beyond reach"
+    return f"{value:.3g} mm" + (f" ({value / mm_per_pixel:.3g} px)" if mm_per_pixel else "")
+
+
+def blunder_note_text(s: Snooping, removable: bool = True, mm_per_pixel: Optional[float] = None) -> str:
+    """The warning's sentence; ``removable``: enough points are left to solve without it;
+    ``mm_per_pixel``: the camera's pixel size, to give the errors in pixels beside mm."""
     i, j, w = s.largest
     axis = "xy"[j]
-    others = s.n_rejected - 1
-    text = (f"suspected gross error: the largest normalised residual is |w| = {abs(w):.2f} on its "
-            f"{axis} coordinate (critical value {s.critical:.2f}, α0 = {100 * s.alpha:g} %, σ0 a priori "
-            f"{s.sigma_apriori:.4g} mm; redundancy number {s.redundancy[i, j]:.2f}, minimal detectable "
-            f"error {s.mdb[i, j]:.3g} mm)")
-    if others > 0:
-        text += f"; {others} other coordinate(s) also exceed the critical value, as one blunder spreads"
-        text += (" over the residuals — re-test after removing this point (--snoop iterate)" if removable
-                 else f" over the residuals; without it fewer than {MIN_POINTS_AFTER_REMOVAL} points "
-                 "would be left, so it is not removed: re-measure it or add points")
+    if s.test == "tau":
+        found = (f"its normalised residual over both coordinates is τ = {w:.2f}, the larger on its "
+                 f"{axis} coordinate (τ{axis} = {s.w[i, j]:.2f})")
+    else:
+        found = f"the largest normalised residual is |w| = {abs(w):.2f} on its {axis} coordinate"
+    text = (f"suspected gross error: {found} ({_sigma_phrase(s)}: critical value {s.critical:.2f} at "
+            f"α0 = {100 * s.alpha:g} %; redundancy number {s.redundancy[i, j]:.2f}, minimal detectable "
+            f"error {_mm(s.mdb[i, j], mm_per_pixel)})")
+    affected = s.affected
+    if affected:
+        text += (f"; {'point' if len(affected) == 1 else 'points'} {', '.join(affected)} "
+                 f"{'is' if len(affected) == 1 else 'are'} above the critical value too, only because "
+                 "one blunder spreads over the residuals (not flagged)")
+        if removable:
+            text += " — re-test after removing this point (--snoop iterate)"
+    if not removable:
+        text += (f"; without it fewer than {MIN_POINTS_AFTER_REMOVAL} points would be left, so it is "
+                 "not removed: re-measure it or add points")
     return text + "; check its id, its image measurement and its ground coordinates"
 
 
@@ -344,22 +572,18 @@ def format_checks(d: dict) -> List[str]:
                   "  outliers: " + (", ".join(r["outliers"]) or "none")]
     s = d.get("snooping")
     if s:
-        lines += ["", f"Data snooping (Baarda's w-test, α0 = {100 * s['alpha']:g} %, critical value "
-                      f"{s['critical_value']:.2f}, σ0 a priori {s['sigma_apriori_mm']:.4g} mm)",
-                  f"  {'id':<10}{'wx':>9}{'wy':>9}{'rx':>7}{'ry':>7}{'MDB x':>10}{'MDB y':>10}  (mm)"]
-        for p in s["points"]:
-            lines.append(f"  {p['id']:<10}" + "".join(_fmt(p[k], w, f) for k, w, f in (
-                ("wx", 9, ".2f"), ("wy", 9, ".2f"), ("rx", 7, ".2f"), ("ry", 7, ".2f"),
-                ("mdb_x", 10, ".4f"), ("mdb_y", 10, ".4f"))))
-        lines.append(f"  suspect: {s['suspect'] or 'none'}"
-                     + (f"; removed: {', '.join(s['removed'])}" if s.get("removed") else ""))
+        lines += _snooping_lines(s)
     v = d.get("variance_factor")
     if v:
         lo, hi = v["interval"]
+        verdict = v.get("verdict") or ("passed" if v["passed"] else "high" if v["chi2"] > hi else "low")
         lines += ["", f"Variance factor (σ̂0/σ0)² = {v['variance_factor']:.3f} (σ0 a priori "
                       f"{v['sigma0_apriori_mm']:.4g} mm, {v['source']}); χ² = {v['chi2']:.3f}, r = "
                       f"{v['redundancy']}, accepted in [{lo:.3f}, {hi:.3f}] at α = {100 * v['alpha']:g} %: "
-                      + ("passed" if v["passed"] else "REJECTED")]
+                      + _VERDICT[verdict]]
+    elif (d.get("weighting") or {}).get("given") is False and d.get("method") != "pyramid":
+        lines += ["", "Variance factor: not tested — no image σ was given (--image-sigma, or sx, sy in "
+                      "the points); the a-posteriori σ̂0 stands in for it"]
     loo = d.get("leave_one_out")
     if loo:
         lines += ["", "Leave-one-out: each point predicted from the others (mm)",
@@ -377,6 +601,59 @@ def format_checks(d: dict) -> List[str]:
                           f"{t['focal_length_given']:.4f}), principal point ({pp[0]:.4f}, {pp[1]:.4f}) mm, "
                           f"aspect {t['aspect']:.5f}, skew {t['skew']:.4g} mm, rms {t['rms_mm']:.4g} mm"]
     return lines
+
+
+_VERDICT = {
+    "passed": "passed",
+    "high": "rejected — σ̂0 is above the a-priori σ0: gross errors, or the given σ are too optimistic",
+    "low": "rejected — σ̂0 is below the a-priori σ0: the given σ are pessimistic (the measurements "
+           "are better than stated); the pose and its σ, scaled by σ̂0, are not affected",
+}
+
+
+def _snooping_lines(s: dict) -> List[str]:
+    """The data-snooping section of the text report (from its JSON form)."""
+    tau = s.get("statistic") == "tau"
+    sym = "τ" if tau else "w"
+    alpha = f"α0 = {100 * s['alpha']:g} %, critical value {_f(s['critical_value'], '.2f')}"
+    if tau:
+        head = (f"Data snooping (τ-test per point with the a-posteriori σ̂0 = {_f(s.get('sigma_mm'), '.4g')} "
+                f"mm, no image σ given; r = {s.get('redundancy')}, {alpha})")
+    else:
+        head = (f"Data snooping (Baarda's w-test against the a-priori σ0 = "
+                f"{_f(s.get('sigma_mm', s.get('sigma_apriori_mm')), '.4g')} mm, {alpha})")
+    cols = (("wx", 9, ".2f"), ("wy", 9, ".2f")) + ((("tau", 9, ".2f"),) if tau else ()) + (
+        ("rx", 7, ".2f"), ("ry", 7, ".2f"), ("mdb_x", 10, ".4f"), ("mdb_y", 10, ".4f"))
+    lines = ["", head, f"  {'id':<10}{sym + 'x':>9}{sym + 'y':>9}" + (f"{'τ':>9}" if tau else "")
+             + f"{'rx':>7}{'ry':>7}{'MDB x':>10}{'MDB y':>10}  (mm)  flag"]
+    for p in s["points"]:
+        lines.append(f"  {p['id']:<10}" + "".join(_fmt(p.get(k), w, f) for k, w, f in cols)
+                     + (f"        {p['flag']}" if p.get("flag") else ""))
+    because = "; above the critical value only because of it: "
+    affected = s.get("affected") or []
+    lines.append(f"  suspect: {s['suspect'] or 'none'}" + (because + ", ".join(affected) if affected else ""))
+    if s.get("removed") and not s.get("rounds"):  # a report written before the rounds were kept
+        lines[-1] += f"; removed: {', '.join(s['removed'])}"
+    for k, r in enumerate(s.get("rounds") or [], 1):
+        stat = f"τ = {r['statistic']:.2f}" if tau else f"|w| = {abs(r['statistic']):.2f}"
+        lines.append(f"  removed in round {k}: {r['suspect']} ({stat}, larger on {r['axis']}"
+                     + (because + ", ".join(r["affected"]) if r.get("affected") else "") + ")")
+    if tau and s.get("critical_value") is None:
+        lines.append(f"  r = {s.get('redundancy')}: no test — a gross error cannot be localised from the "
+                     "residuals alone (the τ-test needs r ≥ 3); give the image σ (--image-sigma, or sx, sy) "
+                     "for Baarda's w-test, or add points")
+    elif tau and (s.get("noncentrality") is None or s["noncentrality"] > 1.5 * noncentrality()):
+        d0 = s.get("noncentrality")
+        d0 = _f(d0, ".3g") if d0 is not None else f"> {MAX_NONCENTRALITY:g}"
+        lines.append(f"  at r = {s.get('redundancy')} the τ-test only detects errors as large as the MDB "
+                     f"column (δ0 = {d0}, against {noncentrality():.2f} with a given σ): give the image σ "
+                     "(--image-sigma, or sx, sy) for Baarda's w-test, or add points")
+    return lines
+
+
+def _f(value, spec):
+    missing = value is None or (isinstance(value, float) and not math.isfinite(value))
+    return "—" if missing else f"{value:{spec}}"
 
 
 def _fmt(value, width, spec):

@@ -88,13 +88,17 @@ def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_it
     seed : int, optional
         Seed of the RANSAC draws (reproducible runs).
     snoop : {"flag", "iterate", "off"}, optional
-        Baarda's w-test of every image coordinate after the adjustment: ``flag`` (default)
-        names the point with the largest normalised residual above the critical value;
-        ``iterate`` removes it and solves again until none is left (at least 4 points kept).
+        Data snooping after the adjustment (:mod:`.snooping`): Baarda's w-test of every image
+        coordinate when the image σ is given, else the τ-test of every point with the
+        a-posteriori σ̂0.  ``flag`` (default) names the one point with the largest statistic
+        above the critical value (the others above it are marked ``affected``); ``iterate``
+        removes it and solves again until none is left (at least 4 points kept).
     image_sigma : float, optional
-        A-priori image σ in mm where the points give none (default 1 px, or 0.01 mm without
-        a pixel size).  Given σ (sx, sy, sX, sY, sZ) weight the adjustment and make σ0 a
-        variance factor, tested against χ².
+        A-priori image σ in mm where the points give none; with it (or the points' sx, sy) the
+        tests use the given σ: the w-test, and σ0 as a variance factor tested against χ².
+        Without any, a default σ (1 px, or 0.01 mm without a pixel size) only scales ground σ,
+        a prior's σ and RANSAC's default threshold.  Given σ (sx, sy, sX, sY, sZ) weight the
+        adjustment.
     prior : Prior, optional
         Elements fixed or observed a priori with a σ (a GNSS centre, a known height); only
         without a CRS.
@@ -169,25 +173,31 @@ def _solve_cartesian(points: ControlPoints, camera: Camera, method: str = "auto"
                                                    ransac_confidence, ransac_iterations, seed)
         extras["ransac"] = found
         notes += rejected
-    removed = []
+    removed, rounds = [], []
     while True:
         result, frame = _solve_once(points, camera, method, max_iter, wt, prior)
         test = None
         if result.adjustment is not None and snoop != "off":
-            test = snooping.w_tests(result.adjustment, frame.ids, wt.sigma0)
+            # a given image σ is tested against (Baarda); without one the a-posteriori σ̂0 (Pope)
+            test = (snooping.w_tests(result.adjustment, frame.ids, wt.sigma0) if wt.given
+                    else snooping.tau_tests(result.adjustment, frame.ids))
         if (snoop == "iterate" and test is not None and test.suspect is not None
                 and result.n_used - 1 >= snooping.MIN_POINTS_AFTER_REMOVAL):
             _, j, w = test.largest
-            notes.append(Note("blunder_removed", f"removed by data snooping (|w| = {abs(w):.2f} on its "
-                              f"{'xy'[j]} coordinate > {test.critical:.2f}) and the pose solved again "
-                              "without it; its residual is the prediction from the others",
+            found = (f"τ = {w:.2f} > {test.critical:.2f}, the larger on its {'xy'[j]} coordinate"
+                     if test.test == "tau" else
+                     f"|w| = {abs(w):.2f} on its {'xy'[j]} coordinate > {test.critical:.2f}")
+            notes.append(Note("blunder_removed", f"removed by data snooping ({found}) and the pose solved "
+                              "again without it; its residual is the prediction from the others",
                               point=test.suspect))
             removed.append(test.suspect)
+            rounds.append({"suspect": test.suspect, "axis": "xy"[j], "statistic": w,
+                           "critical_value": test.critical, "affected": list(test.affected)})
             points = points.with_roles([UNUSED if pid == test.suspect else r
                                         for pid, r in zip(points.ids, points.roles)])
             continue
         break
-    notes += _quality(result, frame, wt, test, snoop, removed, extras)
+    notes += _quality(result, frame, wt, test, snoop, removed, extras, rounds)
     return replace(result, warnings=result.warnings + tuple(notes), extras={**result.extras, **extras})
 
 
@@ -236,8 +246,7 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
         v = obs - xy
         r = 2 * n_used - 6
         sigma0 = float(np.sqrt(np.sum(v * v) / r)) if r > 0 else float("nan")
-        cov = np.full((6, 6), np.nan)
-        cov[:3, :3] = np.diag(seed.position_std**2)
+        cov = _pyramid_covariance(R, C - origin, G, f, sigma0)
         adj, converged, iterations = None, seed.converged, len(seed.centre_history)
         alternatives = ()
         if not seed.converged:
@@ -278,7 +287,9 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
                               f"and {names[2]} are poorly defined (the rotation matrix is exact)"))
     xy_all, _ = collinearity.project(R, C, ground_all, f)
     residuals = obs_all - xy_all
-    notes += diagnostics.notes(obs, residuals[used], cov, R, None if adj is None else adj.jacobian)
+    poor = any(n.code == "poor_fit" for n in notes)
+    notes += diagnostics.notes(obs, residuals[used], cov, R, None if adj is None else adj.jacobian,
+                               residuals_small=not poor)
     if adj is not None:
         notes += geometry.notes(adj, G, obs, ids_used)
     result = Resection(method="pyramid" if method == "pyramid" else "collinearity",
@@ -286,7 +297,9 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
                        covariance=cov, sigma0=sigma0, residuals=residuals, converged=converged,
                        iterations=iterations, camera=camera,
                        pyramid=seed if method != "collinearity" else None, adjustment=adj,
-                       warnings=tuple(notes), alternatives=alternatives)
+                       warnings=tuple(notes), alternatives=alternatives,
+                       extras={"covariance_source": _PYRAMID_PRECISION if method == "pyramid"
+                               else "the collinearity adjustment: σ0²·(AᵀPA)⁻¹"})
     return result, _Frame(tuple(ids_used), obs, G, origin, W, ground_cov, prior_s)
 
 
@@ -305,36 +318,48 @@ def _reject_outliers(points, camera, wt, threshold, confidence, iterations, seed
     xy, _ = collinearity.project(found.rotation, found.position, G, f)
     err = np.hypot(*(obs - xy).T)
     outliers = np.flatnonzero(~found.inliers)
-    notes = [Note("outlier", f"rejected by RANSAC: |v| = {err[k]:.4g} mm under the consensus pose of "
-                  f"{found.n_inliers} points (threshold {t:.4g} mm); left out of the adjustment",
+    px = camera.mm_per_pixel
+
+    def mm(value):  # with the pixel size: the pixels beside the mm
+        return f"{value:.4g} mm" + (f" ({value / px:.3g} px)" if px else "")
+
+    notes = [Note("outlier", f"rejected by RANSAC: |v| = {mm(err[k])} under the consensus pose of "
+                  f"{found.n_inliers} points (threshold {mm(t)}); left out of the adjustment",
                   point=ids_used[k]) for k in outliers]
     out = {ids_used[k] for k in outliers}
     roles = [UNUSED if pid in out else r for pid, r in zip(points.ids, points.roles)]
     return points.with_roles(roles), found.to_dict(ids_used), notes
 
 
-def _quality(result, frame, wt, test, snoop, removed, extras):
-    """Data snooping, the global test, leave-one-out and the DLT → notes (``extras`` filled in)."""
+def _quality(result, frame, wt, test, snoop, removed, extras, rounds=()):
+    """Data snooping, the global test, leave-one-out and the DLT → notes (``extras`` filled in).
+
+    The χ² test of the variance factor runs only against a given image σ: without one there is
+    no a-priori σ0 to test, and the snooping test (Pope's τ) has used σ̂0 instead."""
     adj = result.adjustment
     out = []
     if adj is None:
         return out
     f = result.camera.focal_length
     if test is not None:
-        extras["snooping"] = {**test.to_dict(), "mode": snoop, "removed": removed}
+        extras["snooping"] = {**test.to_dict(), "mode": snoop, "removed": removed, "rounds": list(rounds)}
         if test.suspect is not None:
             removable = len(frame.ids) - 1 >= snooping.MIN_POINTS_AFTER_REMOVAL
-            out.append(Note("blunder", snooping.blunder_note_text(test, removable), point=test.suspect))
-    gt = snooping.global_test(adj.cost, adj.redundancy, wt.sigma0)
+            text = snooping.blunder_note_text(test, removable, result.camera.mm_per_pixel)
+            out.append(Note("blunder", text, point=test.suspect))
+    gt = snooping.global_test(adj.cost, adj.redundancy, wt.sigma0) if wt.given else None
     if gt is not None:
         extras["variance_factor"] = {**gt.to_dict(), "sigma0_apriori_mm": wt.sigma0, "source": wt.source}
-        high = gt.statistic > gt.upper
-        if high or (not gt.passed and wt.source != "default"):
+        if not gt.passed:
+            why = ("gross errors, or the given σ are too optimistic" if gt.verdict == "high" else
+                   "the given σ are pessimistic (the measurements are better than stated); the pose and "
+                   "its σ, scaled by σ̂0, are not affected, but the w-tests against the given σ are "
+                   "conservative")
             out.append(Note("variance_factor", f"σ0 = {result.sigma0:.4g} mm is "
                             f"{np.sqrt(gt.variance_factor):.2f}× the a-priori σ0 ({wt.sigma0:.4g} mm, "
                             f"{wt.source}); the χ² test (α = {100 * gt.alpha:g} %, r = {gt.redundancy}) "
-                            "rejects it: " + ("gross errors, or a-priori σ too optimistic" if high
-                                              else "the a-priori σ are too pessimistic")))
+                            f"rejects it, as {'above' if gt.verdict == 'high' else 'below'} the "
+                            f"interval: {why}"))
     n = len(frame.ids)
     if 4 <= n <= LEAVE_ONE_OUT_UP_TO:
         loo = snooping.leave_one_out(frame.observed, frame.ground, f, adj, frame.ids, frame.weights,
@@ -350,6 +375,30 @@ def _quality(result, frame, wt, test, snoop, removed, extras):
                              "aspect": d.aspect, "skew": d.skew, "rms_mm": d.rms,
                              "position": d.position + frame.origin, "focal_length_given": f}
     return out
+
+
+_PYRAMID_PRECISION = ("the collinearity normal matrix at the pyramid pose, σ0²·(AᵀA)⁻¹ with the σ0 of "
+                      "the pyramid pose's image residuals (the paper's eq. 4 σ of the centre, from "
+                      "the distance equations alone, is in the pyramid section)")
+
+
+def _pyramid_covariance(R, C, G, f, sigma0):
+    """Covariance of the pyramid pose over [C, θ]: the collinearity equations' normal matrix AᵀA
+    at that pose, scaled by the σ0² of its own image residuals (NaN without redundancy).
+
+    The pyramid's eq. 4 gives σ for the centre only, from the misclosure of the distance
+    equations, which says nothing about the attitude and little about the image noise behind
+    the distances; the first-order precision of the image observations at the pose the method
+    found covers all six elements and their correlations.  It is the least-squares estimate's
+    precision there: the pyramid's own estimate (not the least-squares one) scatters at least
+    as much."""
+    if not np.isfinite(sigma0):
+        return np.full((6, 6), np.nan)
+    A = collinearity.jacobian(R, C, G, f).reshape(-1, 6)
+    try:
+        return sigma0**2 * np.linalg.inv(A.T @ A)
+    except np.linalg.LinAlgError:
+        return np.full((6, 6), np.nan)
 
 
 def _adjust_checked(obs, vectors, G, f, seed, origin, max_iter, adjust_kw=None):

@@ -7,8 +7,13 @@ unweighted one when all σ are equal; the variance factor is (σ̂0/σ0)², test
 Ground σ are propagated into the image weights through the collinearity Jacobian by
 :func:`collinearity.adjust` (``ground_cov``, on the same scale: Σ_P/σ0²).
 
-Without any σ the adjustment is unweighted and the tests use a default σ0 a priori:
-:data:`DEFAULT_SIGMA_PX` pixel when the camera has a pixel size, else :data:`DEFAULT_SIGMA_MM`.
+The image σ is *given* by the points' sx, sy or by the ``image_sigma`` option (the command
+line's --image-sigma, the plugin's and Processing's image σ); the camera file has no σ field.
+Only a given σ is tested against: Baarda's w-test and the χ² test of the variance factor.
+Without one the adjustment is unweighted and data snooping uses the a-posteriori σ̂0 (Pope's
+τ-test, :mod:`.snooping`); a default σ0 — :data:`DEFAULT_SIGMA_PX` pixel when the camera has a
+pixel size, else :data:`DEFAULT_SIGMA_MM` — then only scales what must be compared with image
+σ: ground σ, the σ of a-priori elements and RANSAC's default threshold.
 """
 
 from __future__ import annotations
@@ -35,6 +40,11 @@ class Weighting:
     ground_cov: Optional[np.ndarray]  # (n, 3, 3) Σ_P/σ0², or None
 
     @property
+    def given(self) -> bool:
+        """The image σ was given (points or option), not assumed: the tests may use it."""
+        return self.source != "default"
+
+    @property
     def weighted(self) -> bool:
         return self.weights is not None or self.ground_cov is not None
 
@@ -43,7 +53,8 @@ class Weighting:
                 None if self.ground_cov is None else self.ground_cov[mask])
 
     def to_dict(self) -> dict:
-        return {"sigma0_apriori_mm": self.sigma0, "source": self.source, "weighted": self.weighted,
+        return {"sigma0_apriori_mm": self.sigma0, "source": self.source, "given": self.given,
+                "weighted": self.weighted,
                 "ground_sigma_propagated": self.ground_cov is not None}
 
 

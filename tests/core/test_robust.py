@@ -56,6 +56,7 @@ def blundered_scene(rng, kind, n=20, share=0.3, min_effect=20 * PX):
 def test_100_scenes_with_30_percent_blunders():
     rng = np.random.default_rng(2024)
     worst_sigma_ratio = 0.0
+    false_alarms = 0
     for t in range(100):
         kind = KINDS[t % 3]
         R, C, xy, G, bad = blundered_scene(rng, kind)
@@ -74,9 +75,11 @@ def test_100_scenes_with_30_percent_blunders():
         dpos = np.abs(r.position - C) / r.position_std
         dang = np.abs(rotation_vector(r.rotation @ R.T)) / np.sqrt(np.diag(r.covariance)[3:])
         worst_sigma_ratio = max(worst_sigma_ratio, dpos.max(), dang.max())
-        # the inliers pass data snooping: nothing is left to flag
-        assert not [w for w in r.warnings if w.code == "blunder"], t
+        # the inliers pass data snooping but for its false alarms (the τ-test with σ̂0, 0.1 % of the
+        # 14 inliers of each of 100 scenes: about 1.4 expected)
+        false_alarms += sum(w.code == "blunder" for w in r.warnings)
     assert worst_sigma_ratio < 5.0
+    assert false_alarms <= 5
 
 
 def test_seed_makes_runs_reproducible():

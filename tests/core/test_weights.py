@@ -188,3 +188,26 @@ def test_command_line_weights_fix_and_prior(tmp_path):
     assert "snooping" not in json.loads(out.read_text())
     assert main(base + ["--fix", "Zs"]) == 2
     assert main(base + ["--prior", "Zs=1,2,3"]) == 2
+
+
+def test_which_test_runs_depends_on_whether_the_image_sigma_is_given():
+    """A given image σ (the points' sx, sy, or image_sigma) is tested against: Baarda's w-test and
+    the χ² variance test.  Without one (ground σ alone gives none) the τ-test uses σ̂0 and the
+    variance factor is not tested."""
+    rng = np.random.default_rng(9)
+    R, C, xy, G, noisy = make_scene(rng, "oblique", 8, noise=0.003)
+    cases = {
+        "points": points(noisy, G, image_sigma=np.full((8, 2), 0.003)),
+        "option": points(noisy, G),
+        "default": points(noisy, G, ground_sigma=np.full((8, 3), 0.02)),
+    }
+    for source, pts in cases.items():
+        r = solve(pts, CAM, image_sigma=0.003 if source == "option" else None)
+        wt, sn = r.extras["weighting"], r.extras["snooping"]
+        assert wt["source"] == source and wt["given"] is (source != "default")
+        if source == "default":
+            assert sn["statistic"] == "tau" and sn["sigma_mm"] == pytest.approx(r.sigma0)
+            assert "variance_factor" not in r.extras
+        else:
+            assert sn["statistic"] == "w" and sn["sigma_mm"] == 0.003 and sn["sigma_apriori_mm"] == 0.003
+            assert r.extras["variance_factor"]["source"] == source
