@@ -108,10 +108,12 @@ def add_check_options(p: argparse.ArgumentParser) -> None:
                    help=f"most triples drawn (default {DEFAULT_MAX_ITERATIONS})")
     g.add_argument("--seed", type=int, metavar="N", help="random seed: reproducible robust runs")
     g.add_argument("--snoop", choices=SNOOP_MODES, default="flag",
-                   help="Baarda's data snooping after the adjustment: flag (default) names the "
-                        "suspect point, iterate removes it and solves again, off")
+                   help="data snooping after the adjustment (Baarda's w-test with a given image σ, "
+                        "else the τ-test per point with the a-posteriori σ0): flag (default) names "
+                        "the suspect point, iterate removes it and solves again, off")
     g.add_argument("--image-sigma", type=float, metavar="MM",
-                   help="a-priori image σ (mm) for points without sx, sy (default 1 px, or 0.01 mm)")
+                   help="a-priori image σ (mm) for points without sx, sy: the tests then use it "
+                        "(w-test, χ² test of σ0); without it they use the a-posteriori σ0")
     g.add_argument("--fix", action="append", default=[], metavar="NAME=VALUE",
                    help="hold an element fixed: Xs, Ys, Zs (m) or an angle of --angles in --angle-unit")
     g.add_argument("--prior", action="append", default=[], metavar="NAME=VALUE,SIGMA",
