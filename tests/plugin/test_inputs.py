@@ -178,7 +178,6 @@ def test_the_qgis_locale_chooses_the_translation(full_iface, qgis_new_project, f
             flush()
         assert QCoreApplication.translate("Resect", "Write metadata") == "Write metadata"  # removed
         settings.setValue("locale/userLocale", "en_US")
-        assert i18n.install_translator() is None or True  # English needs no translator file
         assert i18n.qm_path("de_DE") is None
     finally:
         settings.setValue("locale/overrideFlag", old[0])

@@ -7,7 +7,6 @@ must restore the pairs, the project must bring them back, the .points file must 
 """
 
 import json
-import math
 
 import numpy as np
 import pytest
@@ -382,7 +381,6 @@ def test_build_job_refuses_missing_pixel_size(dock, example, control_layer):
     dock.inputs.camera_edits["py"].setText("")
     with pytest.raises(ResectError, match="pixel size"):
         dock._build_job()
-    assert math.isfinite(153.24)
 
 
 def test_control_in_a_projected_crs_with_a_z_field_picked_on_a_web_mercator_map(dock, example, qtbot,
