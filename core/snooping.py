@@ -267,9 +267,8 @@ class Snooping:
         """(m,) what is tested per point: the larger |w| of its coordinates, or its τ."""
         if self.point is not None:
             return self.point
-        with np.errstate(invalid="ignore"):
-            return np.where(np.isnan(self.w).all(axis=1), np.nan, np.nanmax(np.abs(np.nan_to_num(
-                self.w, nan=-np.inf)), axis=1))
+        a = np.where(np.isfinite(self.w), np.abs(self.w), -1.0).max(axis=1)
+        return np.where(a < 0, np.nan, a)  # NaN: neither coordinate is controlled
 
     @property
     def largest(self) -> Tuple[Optional[int], Optional[int], float]:

@@ -505,3 +505,16 @@ def test_tau_iterate_removes_the_blunder():
     assert "(τ = " in codes(it, "blunder_removed")[0].message
     assert it.extras["snooping"]["removed"] == ["p9"] and not codes(it, "blunder")
     assert it.extras["snooping"]["redundancy"] == 2 * 13 - 6
+
+
+def test_an_uncontrolled_coordinate_is_not_the_suspect():
+    """NaN (redundancy number ~0: no test) never counts as a large statistic."""
+    from resect.core.snooping import Snooping
+
+    w = np.array([[np.nan, 1.0], [np.nan, np.nan], [-5.0, 2.0], [0.5, -3.5]])
+    s = Snooping(("a", "b", "c", "d"), w, np.ones((4, 2)), np.ones((4, 2)), 3.29, 0.001, 0.01)
+    assert s.largest == (2, 0, -5.0) and s.suspect == "c"
+    assert s.flags == (None, None, "suspect", "affected") and s.n_rejected == 2
+    quiet = Snooping(("a", "b"), np.array([[np.nan, 1.0], [np.nan, np.nan]]), np.ones((2, 2)),
+                     np.ones((2, 2)), 3.29, 0.001, 0.01)
+    assert quiet.suspect is None and quiet.flags == (None, None)
