@@ -94,6 +94,10 @@ def register(subparsers) -> None:
     so.add_argument("gcp_list", metavar="gcp_list.txt")
     so.add_argument("--camera", metavar="CAMERA.json", required=True)
     so.add_argument("--image", action="append", metavar="NAME", help="only these images (repeatable)")
+    so.add_argument("--frame", choices=("local", "grid"), default="local",
+                    help="local (default): solve in East-North-Up at the control's centroid, from the "
+                         "gcp_list's CRS, and carry the pose back to it; grid: in the map grid itself "
+                         "(the classical approximation, projected CRSs only)")
     so.add_argument("--angles", choices=("pok", "opk"), default="pok")
     so.add_argument("--angle-unit", choices=("deg", "rad", "gon"), default="deg")
     so.add_argument("--format", choices=("text", "json"), default="text")
@@ -217,9 +221,10 @@ def _odm_solve(args) -> int:
 
     gl = odm.read_gcp_list(args.gcp_list)
     crs = CRS.from_user_input(gl.crs)
-    if not crs.is_projected:
-        raise ResectError(f"{args.gcp_list}: CRS {gl.crs_header} is not projected; resect odm solve "
-                          "works in a projected map grid (metres)", field="crs", path=args.gcp_list)
+    if args.frame == "grid" and not crs.is_projected:
+        raise ResectError(f"{args.gcp_list}: CRS {gl.crs_header} is not projected; --frame grid "
+                          "works in a projected map grid (metres): use --frame local", field="crs",
+                          path=args.gcp_list)
     camera = Camera.from_json(args.camera)
     names = args.image or list(gl.images)
     crs_info = {"wkt": crs.to_wkt(), "epsg": crs.to_epsg(), "name": crs.name}
@@ -229,13 +234,13 @@ def _odm_solve(args) -> int:
             failures.append((name, f"no image {name!r} in {args.gcp_list}"))
             continue
         try:
-            result = solve(gl.images[name], camera)
+            # the gcp_list's CRS decides the frame, as `resect solve --crs` does: a map grid's
+            # scale and convergence would otherwise show as systematic residuals and blunders
+            result = solve(gl.images[name], camera, crs=gl.crs, frame=args.frame)
         except ResectError as exc:
             failures.append((name, str(exc)))
             continue
-        d = to_dict(result, args.angles, args.angle_unit)
-        d["crs"], d["frame"] = crs_info, "grid"
-        reports[name] = d
+        reports[name] = to_dict(result, args.angles, args.angle_unit)
     if args.format == "json":
         text = json.dumps({"gcp_list": os.path.basename(args.gcp_list), "crs": crs_info,
                            "images": reports,

@@ -183,13 +183,45 @@ def test_cli_write_split_solve_strasbourg(tmp_path, capsys):
     reports = json.loads(out.read_text())
     assert list(reports["images"]) == list(sets) and reports["errors"] == []
     for name, pts in sets.items():
-        direct = solve(pts, project.camera)
+        # the gcp_list's CRS decides the frame, as `resect solve --crs` does
+        direct = solve(pts, project.camera, crs=LOCAL_TM)
         d = reports["images"][name]
-        assert d["frame"] == "grid" and d["crs"]["wkt"]
+        assert d["frame"] == "local" and d["crs"]["wkt"]
         assert np.allclose(d["position"], direct.position, atol=1e-6)
         assert np.allclose(d["rotation_matrix"], direct.rotation, atol=1e-9)
         checks = {r["id"] for r in d["residuals"] if r["use"] == "check"}
         assert checks == {f"CHK-{c}" for c in ("351", "410") if c in pts.ids}
+
+    grid = tmp_path / "grid.json"
+    assert _run(["odm", "solve", str(gcp), "--camera", str(tmp_path / "camera.json"), "--frame", "grid",
+                 "--format", "json", "-o", str(grid)]) == 0
+    for name, pts in sets.items():
+        d, direct = json.loads(grid.read_text())["images"][name], solve(pts, project.camera)
+        assert d["frame"] == "grid"
+        assert np.allclose(d["position"], direct.position, atol=1e-6)
+
+
+def test_cli_odm_solve_utm_block_in_the_local_frame(tmp_path):
+    """A 10 km block in UTM: solved in the local frame from the gcp_list's CRS, so the map
+    projection's scale and convergence raise no systematic-residual, blunder or variance warning."""
+    golden = Path(__file__).resolve().parent / "data" / "golden"
+    mm = read_csv(golden / "utm_gcps.csv")
+    px = 0.005  # mm
+    camera = Camera(focal_length=100.0, pixel_size=(px, px), width=80000, height=80000)
+    pixels = np.c_[mm.image[:, 0] / px + 40000, 40000 - mm.image[:, 1] / px]
+    pts = ControlPoints(mm.ids, pixels, mm.ground, unit="px")
+    gcp = tmp_path / "gcp_list.txt"
+    odm.write_gcp_list(gcp, {"utm.jpg": pts}, "EPSG:32632")
+    (tmp_path / "camera.json").write_text(json.dumps(camera.to_dict()))
+    out = tmp_path / "reports.json"
+    assert _run(["odm", "solve", str(gcp), "--camera", str(tmp_path / "camera.json"), "--format", "json",
+                 "-o", str(out)]) == 0
+    d = json.loads(out.read_text())["images"]["utm.jpg"]
+    assert d["frame"] == "local"
+    codes = {w["code"] for w in d["warnings"]}
+    assert not codes & {"systematic_residuals", "blunder", "variance_factor", "grid_approximation"}, codes
+    direct = solve(pts, camera, crs="EPSG:32632")
+    assert np.allclose(d["position"], direct.position, atol=1e-6)
 
 
 def test_cli_odm_errors(tmp_path, capsys):
@@ -197,7 +229,7 @@ def test_cli_odm_errors(tmp_path, capsys):
     gcp.write_text("EPSG:4326\n7.7 48.5 140 10 20 a.jpg\n")
     (tmp_path / "cam.json").write_text(json.dumps({"focal_length": 100.0}))
     with pytest.raises(ResectError, match="is not projected"):
-        _run(["odm", "solve", str(gcp), "--camera", str(tmp_path / "cam.json")])
+        _run(["odm", "solve", str(gcp), "--camera", str(tmp_path / "cam.json"), "--frame", "grid"])
     with pytest.raises(ResectError, match="give IMAGE=GCPS.csv"):
         _run(["odm", "write", "-o", str(tmp_path / "x.txt"), "--crs", "EPSG:32632", "plain.csv"])
     sets, project = _strasbourg_sets()
