@@ -17,7 +17,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..errors import ResectError
-from ..rotation import angle_jacobian, angles_from_matrix, to_unit
+from ..results import PoseAccessors
 from ..thresholds import CHECK_ALWAYS_UP_TO
 from .cameras import _camera_groups
 from .compiled_engine import _Compiled, _engine_kernel
@@ -31,7 +31,7 @@ _MIN_SHARE = 256
 
 
 @dataclass(frozen=True)
-class BatchResult:
+class BatchResult(PoseAccessors):
     """B solved images.  Rows whose ``status`` is not ``converged`` hold NaN.
 
     ``position`` (B, 3), ``rotation`` (B, 3, 3) in the control's frame; ``covariance`` (B, 6, 6)
@@ -60,24 +60,6 @@ class BatchResult:
     @property
     def messages(self):
         return tuple(_MESSAGES[s] for s in self.status)
-
-    @property
-    def position_std(self) -> np.ndarray:
-        return np.sqrt(np.abs(np.diagonal(self.covariance, axis1=1, axis2=2)[:, :3]))
-
-    def angles(self, convention: str = "pok", unit: str = "rad") -> np.ndarray:
-        return to_unit(angles_from_matrix(self.rotation, convention), unit)
-
-    def elements_covariance(self, convention: str = "pok") -> np.ndarray:
-        """(B, 6, 6) covariance of [Xs, Ys, Zs, angles of ``convention`` in rad]."""
-        R = np.where(self.ok[:, None, None], self.rotation, np.eye(3))
-        T = np.broadcast_to(np.eye(6), (len(self), 6, 6)).copy()
-        T[:, 3:, 3:] = angle_jacobian(R, convention)
-        return T @ self.covariance @ np.swapaxes(T, 1, 2)
-
-    def angles_std(self, convention: str = "pok", unit: str = "rad") -> np.ndarray:
-        cov = self.elements_covariance(convention)
-        return to_unit(np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)[:, 3:])), unit)
 
 
 def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], mask=None, *,
