@@ -480,3 +480,60 @@ def test_compiled_normal_equations_and_rotation_step():
         w = angle * np.array([0.36, -0.48, 0.8])
         E = kernel_linalg._k_rodrigues(w[0], w[1], w[2], np.empty((3, 3)))
         assert np.abs(E - small_rotation(w)).max() <= 2e-16
+
+
+def _gn_problems(B=24, n=8):
+    """B noisy scenes (ground centred) and starts 2 % of the distance and 0.02 rad off."""
+    from resect.core.rotation import small_rotation
+
+    rng = np.random.default_rng(21)
+    scenes = [make_scene(rng, KINDS[k % 3], n, noise=0.005) for k in range(B)]
+    xy, gr = np.array([s[4] for s in scenes]), np.array([s[3] for s in scenes])
+    origin = gr.mean(1)
+    C_true = np.array([s[1] for s in scenes]) - origin
+    dist = np.linalg.norm(C_true, axis=1)
+    R0 = small_rotation(rng.normal(0, 0.02, (B, 3))) @ np.array([s[0] for s in scenes])
+    C0 = C_true + rng.normal(0, 0.02, (B, 3)) * dist[:, None]
+    return xy, gr - origin[:, None], R0, C0, dist
+
+
+def test_numpy_engine_gauss_newton_takes_adjust_many_steps():
+    """The numpy engine's Gauss–Newton (camera-side normal equations, batch axis last) and
+    collinearity.adjust_many (the single solve's ground-side Jacobian) are one method in two
+    formulations: from the same starts the same iterations and flags, the same poses to rounding."""
+    from resect.core.batch import numpy_adjust
+    from resect.core.collinearity import adjust_many
+
+    xy, G, R0, C0, dist = _gn_problems()
+    B = len(xy)
+    sc = numpy_adjust._Scene(xy, G, np.full(B, 100.0))
+    R1, C1, cost1, conv1, it1 = numpy_adjust._gauss_newton(sc, np.moveaxis(R0, 0, -1).copy(), C0.T.copy(), 50)
+    R2, C2, cost2, conv2, it2 = adjust_many(xy, G, 100.0, R0, C0, max_iter=50)
+    assert conv1.all() and conv2.all()
+    assert np.array_equal(it1, it2) and it1.min() >= 3
+    assert np.abs(np.moveaxis(R1, -1, 0) - R2).max() <= 1e-12
+    assert np.all(np.abs(C1.T - C2).max(1) <= 1e-12 * dist)
+    assert np.all(np.abs(cost1 - cost2) <= 1e-9 * cost2)
+
+
+def test_compiled_gauss_newton_equals_numpy_engine():
+    """The kernel's scalar Gauss–Newton (_k_gn, moment-form normal equations) takes the numpy
+    engine's steps: from the same starts the same iterations and flags, the same poses to rounding."""
+    from resect.core.batch import kernel_adjust, numpy_adjust
+
+    _compile_kernel()
+    xy, G, R0, C0, dist = _gn_problems()
+    B, n = xy.shape[:2]
+    sc = numpy_adjust._Scene(xy, G, np.full(B, 100.0))
+    R1, C1, cost1, conv1, it1 = numpy_adjust._gauss_newton(sc, np.moveaxis(R0, 0, -1).copy(), C0.T.copy(), 50)
+    assert conv1.all()
+    e = np.empty
+    for b in range(B):
+        R, C = R0[b].copy(), C0[b].copy()
+        o, X = np.ascontiguousarray(xy[b].T), np.ascontiguousarray(G[b].T)
+        cost, conv, its, _ = kernel_adjust._k_gn(o, X, 100.0, R, C, n, 50, e((6, 6)), e(6), e((6, 6)), e(6),
+                                                 e((3, 3)), e((3, 3)), e(3))
+        assert conv and its == it1[b], b
+        assert np.abs(R - R1[..., b]).max() <= 1e-12
+        assert np.abs(C - C1[:, b]).max() <= 1e-12 * dist[b]
+        assert abs(cost - cost1[b]) <= 1e-9 * cost1[b]
