@@ -35,13 +35,14 @@ from .exchange_actions import ExchangeActions
 from .i18n import tr
 from .map_tools import PickingTools
 from .markers import MarkerSync
-from .outcome_view import bar_residual_px, view_of
+from .outcome_view import bar_residual_px, view_of, with_proposed
 from .outputs import ReportOutputs
 from .pair_model import PairTableModel
 from .pairs import CONTROL
 from .picking import PickController
+from .result_widget import join_ids
 from .scale_bar import ResidualScaleBar
-from .solver import LOG_TAG, LiveSolver, build_job
+from .solver import LOG_TAG, LiveSolver, NotReadyError, build_job
 
 TITLE = "Resect"
 
@@ -62,6 +63,7 @@ class ResectDock(QDockWidget):
         self.model = PairTableModel(self.undo_stack, self)
         setup_ui(self, self.undo_stack, self.model)
 
+        self._scale_note = None
         self.control = ControlChoice(self.map_canvas)
         self.model.id_resolver = self.control.by_id
         self.project = persistence.ProjectSync(self)
@@ -135,8 +137,10 @@ class ResectDock(QDockWidget):
 
         self.image_canvas.extentsChanged.connect(self._update_scale_bar)
         self.solver.solved.connect(self._solved)
-        self.solver.failed.connect(lambda message: self._no_solution(message, error=True))
+        self.solver.offered.connect(self._offered)
+        self.solver.failed.connect(self._failed)
         self.solver.waiting.connect(self._no_solution)
+        self.result.accept_offer_requested.connect(self.accept_offer)
         self.result.copy_requested.connect(self.outputs.copy_report)
         self.result.save_json_requested.connect(self.outputs.ask_save_report)
         self.result.write_metadata_requested.connect(self.outputs.write_metadata)
@@ -275,27 +279,88 @@ class ResectDock(QDockWidget):
         self.solver.schedule()
 
     def _build_job(self):
+        """The solve job; NotReadyError (a hint, not an error) while something is still missing."""
         size = self.image_canvas.image_size()
         if size is None:
-            raise ResectError(tr("Open the image first"))
+            raise NotReadyError(tr("Next: open the image (toolbar or Inputs tab), choose the control point "
+                                   "layer, then pick pairs."))
+        if self.control.source is None and not self.model.rowCount():
+            raise NotReadyError(tr("Next: choose the control point layer in the Inputs tab, then pick "
+                                   "pairs."))
+        usable = sum(1 for p in self.model.pairs() if p.complete and p.role == CONTROL)
+        if usable < LiveSolver.MIN_POINTS:
+            hint = tr("{0} control point(s) paired, {1} needed to solve").format(usable,
+                                                                                 LiveSolver.MIN_POINTS)
+            try:
+                self.inputs.camera(size)
+            except ResectError as exc:
+                hint = tr("Next: the camera ({0}); {1}.").format(exc, hint)
+            raise NotReadyError(hint)
         return build_job(self.inputs.camera(size), self.model.pairs(), self.inputs.options(),
-                         self.control.source)
+                         self.control.source, self.image_path())
 
     def solve_now(self):
         self.solver.solve_now()
 
-    def _solved(self, outcome):
-        view = view_of(outcome, self.image_canvas.image_size(), self.inputs.options()["exaggeration"])
+    def _show_view(self, view):
         self.marker_sync.suspects = view.suspects
         self.marker_sync.exaggeration = view.exaggeration
+        self._scale_note = (tr("No redundancy: residuals are zero by construction") if view.no_redundancy
+                            else None)
         self.model.set_results(view.residuals, view.tests)
         self.marker_sync.sync()
         self._update_scale_bar()
+
+    def _solved(self, outcome):
+        if outcome.job.image != self.image_path():
+            return  # picked on another image: never shown against this one
+        view = view_of(outcome, self.image_canvas.image_size(), self.inputs.options()["exaggeration"])
+        offer = outcome.offer
+        if offer is not None:
+            view = with_proposed(view, offer.keys)
+        self.inputs.clear_highlight()
+        self._show_view(view)
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
+        self.result.set_offer(*((offer.ids, offer.disagreement_px) if offer is not None else ()))
+        if offer is not None:
+            self.result.set_status(tr("The fit is poor. The robust solve finds a consistent pose without "
+                                      "point(s) {0}.").format(join_ids(offer.ids)))
+
+    def _offered(self, offer):
+        """No consistent pose with every point: the robust solve's pose without the culprits, shown
+        as an offer (nothing saved or written from it until it is accepted)."""
+        outcome = offer.outcome
+        if outcome.job.image != self.image_path():
+            return
+        self.inputs.clear_highlight()
+        size, factor = self.image_canvas.image_size(), self.inputs.options()["exaggeration"]
+        self._show_view(view_of(outcome, size, factor))
+        self.result.set_report(outcome.report, outcome.text, outcome.seconds, preview=True)
+        self.result.set_status(tr("No consistent pose with every point ({0}). Shown: the robust solve's pose "
+                                  "without point(s) {1}.").format(offer.failure, join_ids(offer.ids)),
+                               error=True)
+        self.result.set_offer(offer.ids, offer.disagreement_px)
+
+    def accept_offer(self):
+        """Leave the robust solve's culprits out (one undo step); the pairs solve again without them."""
+        offer = self.solver.last_offer
+        if offer is None:
+            return
+        self.picking.leave_out(offer.keys, tr("Leave out point(s) {0}").format(join_ids(offer.ids)))
+        self.solver.solve_now()
+
+    def _failed(self, message, field=None):
+        if field and self.inputs.highlight(field, message):
+            self.tabs.setCurrentWidget(self.inputs_page)
+        else:
+            self.inputs.clear_highlight()
+        self._no_solution(message, error=True)
 
     def _no_solution(self, message, error=False):
         """Not enough points yet, or the core refused: no residuals, the reason in the result panel."""
         self.marker_sync.suspects = frozenset()
+        self.marker_sync.exaggeration = 0
+        self._scale_note = None
         self.model.clear_results()
         self.marker_sync.sync()
         self._update_scale_bar()
@@ -305,7 +370,8 @@ class ResectDock(QDockWidget):
         exaggeration = self._exaggeration if self.model.rowCount() else 0
         self.scale_bar.set_scale(exaggeration, bar_residual_px(
             ResidualScaleBar.BAR_PX, self.image_canvas.mapUnitsPerPixel(),
-            self.image_canvas.pixels_to_map_vector(1, 1)[0], exaggeration))
+            self.image_canvas.pixels_to_map_vector(1, 1)[0], exaggeration),
+            self._scale_note if self.model.rowCount() else None)
 
     # ------------------------------------------------------------------ outputs, files
     def copy_report(self):

@@ -148,8 +148,10 @@ def setup_ui(dock, undo_stack, model):
     dock.result = ResultWidget()
     dock.inputs = InputsWidget()
     scroll = QScrollArea()
+    scroll.setObjectName("ResectInputsPage")
     scroll.setWidgetResizable(True)
     scroll.setWidget(dock.inputs)
+    dock.inputs_page = scroll
     dock.tabs.addTab(scroll, tr("Inputs"))
     dock.tabs.addTab(dock.result, tr("Result"))
     dock.tabs.addTab(dock.result.report_page, tr("Report"))

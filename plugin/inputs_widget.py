@@ -2,7 +2,9 @@
 
 The camera is typed in (or loaded from a camera JSON, or pre-filled from EXIF, or
 remembered for this image); :meth:`InputsWidget.camera` turns it into the core's Camera
-and lets the core's own validation name a bad field.
+and lets the core's own validation find a bad value, which it names by the label the analyst
+sees ("f (mm)", not the core's key) and highlights in the form.  The camera's fields are laid
+out as they belong together: f; x0, y0; the pixel size; k1, k2, k3; p1, p2.
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ import math
 from qgis.gui import QgsFieldComboBox, QgsMapLayerComboBox
 from qgis.PyQt.QtCore import pyqtSignal
 from qgis.PyQt.QtWidgets import (
+    QCheckBox,
     QComboBox,
     QFormLayout,
     QGridLayout,
@@ -28,12 +31,36 @@ from qgis.PyQt.QtWidgets import (
 from ..core import Camera, ResectError
 from .compat import NUMERIC_FIELD_FILTER, POINT_LAYER_FILTER, RASTER_LAYER_FILTER
 from .i18n import tr
+from .outcome_view import MAX_EXAGGERATION
 
 CAMERA_FIELDS = ("focal_length", "x0", "y0", "px", "py", "k1", "k2", "k3", "p1", "p2")
+# the form's rows: the fields that belong together side by side
+CAMERA_ROWS = (("focal_length",), ("x0", "y0"), ("px", "py"), ("k1", "k2", "k3"), ("p1", "p2"))
+# the core's field names (ResectError.field) → the form's fields
+CORE_FIELDS = {"focal_length": ("focal_length",), "principal_point": ("x0", "y0"), "pixel_size": ("px", "py"),
+               **{f"distortion.{k}": (k,) for k in ("k1", "k2", "k3", "p1", "p2")},
+               **{k: (k,) for k in CAMERA_FIELDS}}
 METHODS = ("auto", "pyramid", "collinearity")
 CONVENTIONS = ("pok", "opk")
 UNITS = ("deg", "rad", "gon")
 FRAMES = ("auto", "cartesian", "local", "grid")
+SNOOP_MODES = ("flag", "iterate", "off")
+INVALID_STYLE = "QLineEdit { border: 2px solid #d0021b; background: #fff0f0; }"
+
+
+def camera_labels() -> dict:
+    """The labels the form shows, by field."""
+    return {"focal_length": tr("f (mm)"), "x0": tr("x0 (mm)"), "y0": tr("y0 (mm)"), "px": tr("pixel x (mm)"),
+            "py": tr("pixel y (mm)"), "k1": "k1", "k2": "k2", "k3": "k3", "p1": "p1", "p2": "p2"}
+
+
+def _core_reason(message: str, field: str) -> str:
+    """The core's camera message without its prefix and its key: what is wrong, for the label."""
+    text = message
+    for prefix in ("camera: ", f"field '{field}' ", f"{field} "):
+        if text.startswith(prefix):
+            text = text[len(prefix):]
+    return text
 
 
 def _number_edit(placeholder="", name=""):
@@ -108,25 +135,32 @@ class InputsWidget(QWidget):
         box = QGroupBox(tr("Camera"))
         grid = QGridLayout(box)
         self.camera_edits = {}
-        labels = {"focal_length": tr("f (mm)"), "x0": tr("x0 (mm)"), "y0": tr("y0 (mm)"),
-                  "px": tr("pixel x (mm)"), "py": tr("pixel y (mm)"), "k1": "k1", "k2": "k2", "k3": "k3",
-                  "p1": "p1", "p2": "p2"}
-        for k, name in enumerate(CAMERA_FIELDS):
-            placeholder = "0" if name not in ("focal_length", "px", "py") else ""
-            edit = _number_edit(placeholder, f"ResectCamera_{name}")
-            self.camera_edits[name] = edit
-            grid.addWidget(QLabel(labels[name]), k // 2, (k % 2) * 2)
-            grid.addWidget(edit, k // 2, (k % 2) * 2 + 1)
-            edit.editingFinished.connect(self._camera_typed)
-        n = (len(CAMERA_FIELDS) + 1) // 2
+        self.camera_label_widgets = {}
+        labels = camera_labels()
+        width = 2 * max(len(r) for r in CAMERA_ROWS)
+        for r, names in enumerate(CAMERA_ROWS):
+            for k, name in enumerate(names):
+                placeholder = "0" if name not in ("focal_length", "px", "py") else ""
+                edit = _number_edit(placeholder, f"ResectCamera_{name}")
+                label = QLabel(labels[name])
+                label.setBuddy(edit)
+                self.camera_edits[name] = edit
+                self.camera_label_widgets[name] = label
+                grid.addWidget(label, r, 2 * k)
+                grid.addWidget(edit, r, 2 * k + 1)
+                edit.editingFinished.connect(self._camera_typed)
+                edit.textEdited.connect(lambda _text, name=name: self.clear_highlight(name))
+        for c in range(1, width, 2):
+            grid.setColumnStretch(c, 1)
+        n = len(CAMERA_ROWS)
         self.size_label = QLabel("")
         self.size_label.setObjectName("ResectImageSize")
         grid.addWidget(QLabel(tr("Image size")), n, 0)
-        grid.addWidget(self.size_label, n, 1, 1, 3)
+        grid.addWidget(self.size_label, n, 1, 1, width - 1)
         self.camera_source = QLabel("")
         self.camera_source.setObjectName("ResectCameraSource")
         self.camera_source.setWordWrap(True)
-        grid.addWidget(self.camera_source, n + 1, 0, 1, 4)
+        grid.addWidget(self.camera_source, n + 1, 0, 1, width)
         row = QHBoxLayout()
         self.load_camera = QPushButton(tr("Load camera JSON…"))
         self.load_camera.setObjectName("ResectLoadCamera")
@@ -134,7 +168,7 @@ class InputsWidget(QWidget):
         self.save_camera.setObjectName("ResectSaveCamera")
         row.addWidget(self.load_camera)
         row.addWidget(self.save_camera)
-        grid.addLayout(row, n + 2, 0, 1, 4)
+        grid.addLayout(row, n + 2, 0, 1, width)
         layout.addWidget(box)
 
         # options
@@ -162,9 +196,23 @@ class InputsWidget(QWidget):
                                      tr("map grid"))):
             self.frame.addItem(label, f)
         form.addRow(tr("Frame"), self.frame)
+        self.robust = QCheckBox(tr("Robust (RANSAC): leave out points that disagree"))
+        self.robust.setObjectName("ResectRobust")
+        self.robust.setToolTip(tr("Always solve robustly. Off, the robust solve still runs when there is no "
+                                  "consistent pose or the fit is poor, and its result is offered"))
+        form.addRow(tr("Outliers"), self.robust)
+        self.snoop = QComboBox()
+        self.snoop.setObjectName("ResectSnoop")
+        for mode, label in zip(SNOOP_MODES, (tr("flag the suspect"), tr("remove suspects one by one"),
+                                             tr("off"))):
+            self.snoop.addItem(label, mode)
+        self.snoop.setToolTip(tr("Data snooping after the adjustment: flag the point with the largest test "
+                                 "statistic above the critical value, or remove it and solve again until "
+                                 "none is left (at least 4 points kept)"))
+        form.addRow(tr("Data snooping"), self.snoop)
         self.exaggeration = QSpinBox()
         self.exaggeration.setObjectName("ResectExaggeration")
-        self.exaggeration.setRange(0, 1000000)
+        self.exaggeration.setRange(0, MAX_EXAGGERATION)
         self.exaggeration.setSpecialValueText(tr("automatic"))
         self.exaggeration.setToolTip(tr("How many times longer than they are the residual vectors are drawn"))
         form.addRow(tr("Residual vectors ×"), self.exaggeration)
@@ -178,8 +226,9 @@ class InputsWidget(QWidget):
         self.control_layer.layerChanged.connect(self._control_layer_changed)
         self.id_field.fieldChanged.connect(self._control_fields_changed)
         self.z_field.fieldChanged.connect(self._control_fields_changed)
-        for combo in (self.method, self.convention, self.unit, self.frame):
+        for combo in (self.method, self.convention, self.unit, self.frame, self.snoop):
             combo.currentIndexChanged.connect(self._emit_changed)
+        self.robust.toggled.connect(self._emit_changed)
         self.exaggeration.valueChanged.connect(self._emit_changed)
 
     # -- signals ------------------------------------------------------------------------
@@ -291,12 +340,53 @@ class InputsWidget(QWidget):
         return data
 
     def camera(self, size) -> Camera:
+        """The core's Camera of the typed values; a bad one raises ResectError naming the field by
+        its label (``field``: the form's field)."""
+        labels = camera_labels()
+        for name, value in self.camera_values().items():
+            if isinstance(value, str):
+                raise ResectError(tr("{0}: not a number ({1})").format(labels[name], value), field=name)
         data = self.camera_dict(size)
         if "focal_length" not in data:
-            raise ResectError(tr("camera: enter the focal length (mm)"), field="focal_length")
+            raise ResectError(tr("{0}: enter the focal length").format(labels["focal_length"]),
+                              field="focal_length")
         if "pixel_size" not in data:
-            raise ResectError(tr("camera: enter the pixel size (mm)"), field="pixel_size")
-        return Camera.from_dict(data, source=tr("camera"))
+            raise ResectError(tr("{0}: enter the pixel size").format(labels["px"]), field="px")
+        try:
+            return Camera.from_dict(data, source=tr("camera"))
+        except ResectError as exc:
+            names = CORE_FIELDS.get(exc.field or "")
+            if not names:
+                raise
+            label = ", ".join(labels[n] for n in names)
+            raise ResectError(tr("{0}: {1}").format(label, _core_reason(str(exc), exc.field)),
+                              field=names[0]) from None
+
+    # -- field-level validation ---------------------------------------------------------
+    def field_edits(self, field) -> list:
+        """The edits of a field, by the form's name or the core's (``pixel_size`` → px, py)."""
+        return [self.camera_edits[n] for n in CORE_FIELDS.get(field or "", ())]
+
+    def highlight(self, field, message="") -> bool:
+        """Mark the field's edits as invalid (message as tooltip); False if it is not the form's."""
+        edits = self.field_edits(field)
+        self.clear_highlight()
+        for edit in edits:
+            edit.setStyleSheet(INVALID_STYLE)
+            edit.setToolTip(message)
+            edit.setProperty("invalid", True)
+        return bool(edits)
+
+    def clear_highlight(self, field=None):
+        edits = self.field_edits(field) if field else self.camera_edits.values()
+        for edit in edits:
+            if edit.property("invalid"):
+                edit.setStyleSheet("")
+                edit.setToolTip("")
+                edit.setProperty("invalid", False)
+
+    def highlighted(self) -> list:
+        return [n for n, e in self.camera_edits.items() if e.property("invalid")]
 
     def set_camera(self, data: dict, source_text: str = ""):
         """Fill the fields from a camera JSON dict (principal point relative to the centre)."""
@@ -320,15 +410,17 @@ class InputsWidget(QWidget):
     def options(self) -> dict:
         return {"method": self.method.currentData(), "angles": self.convention.currentData(),
                 "unit": self.unit.currentData(), "frame": self.frame.currentData(),
+                "robust": self.robust.isChecked(), "snoop": self.snoop.currentData(),
                 "exaggeration": int(self.exaggeration.value())}
 
     def set_options(self, options: dict):
         with self.quiet():
             for combo, key in ((self.method, "method"), (self.convention, "angles"), (self.unit, "unit"),
-                               (self.frame, "frame")):
+                               (self.frame, "frame"), (self.snoop, "snoop")):
                 k = combo.findData(options.get(key))
                 if k >= 0:
                     combo.setCurrentIndex(k)
+            self.robust.setChecked(bool(options.get("robust", False)))
             try:
                 factor = int(options.get("exaggeration", 0) or 0)
             except (TypeError, ValueError):

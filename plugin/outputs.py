@@ -2,15 +2,20 @@
 
 The report is the core's report dict as the result panel holds it; the metadata are written
 by the core's writer (:func:`resect.core.metadata.write_metadata`), which never touches the
-pixels and says what it wrote where, which :func:`describe_written` turns into one line for
-the message bar.
+pixels and says what it wrote where: :func:`written_html` turns that into the Result tab's
+metadata panel (every part and where it went, what was skipped and why, the notes), and
+:func:`describe_written` into the message bar's short line.  Before writing, the image's
+metadata are read (:func:`resect.core.metadata.reader.read_metadata`): a write over an
+orientation already there says so, and whether the values changed.
 """
 
 from __future__ import annotations
 
+import html
 import json
 import os
 
+import numpy as np
 from qgis.PyQt.QtWidgets import QFileDialog
 
 from ..core import ResectError
@@ -66,6 +71,7 @@ class ReportOutputs:
         except ImportError as exc:
             self._notify(tr("The metadata writer is not available: {0}").format(exc), MSG_CRITICAL)
             return None
+        before = previous_orientation(path)
         try:
             written = write_metadata(path, report)
         except ResectError as exc:
@@ -74,8 +80,14 @@ class ReportOutputs:
         except OSError as exc:
             self._notify(tr("Cannot write the metadata of {0}: {1}").format(path, exc), MSG_CRITICAL)
             return None
-        self._notify(tr("Metadata written: {0}").format(describe_written(written, path)), MSG_SUCCESS,
-                     duration=10)
+        again = before is not None
+        same = again and same_orientation(before, report)
+        self._result.show_metadata(written_html(written, path, again, same))
+        line = describe_written(written, path)
+        if again:
+            line = (tr("written again, the same values as before: {0}") if same
+                    else tr("written again, replacing the orientation that was there: {0}")).format(line)
+        self._notify(tr("Metadata written: {0}").format(line), MSG_SUCCESS, duration=10)
         return written
 
 
@@ -84,6 +96,58 @@ def metadata_writer():
     from ..core.metadata import write_metadata
 
     return write_metadata
+
+
+def previous_orientation(path):
+    """The Resect orientation the image's metadata already hold, or None (none, or unreadable)."""
+    try:
+        from ..core.metadata.reader import read_metadata
+
+        return read_metadata(path).get("resect")
+    except (ImportError, ResectError, OSError, ValueError):
+        return None
+
+
+def same_orientation(before: dict, report: dict) -> bool:
+    """The metadata's orientation is the report's (centre to 0.1 mm, rotation to 1e-9)."""
+    try:
+        return bool(np.allclose(before["position"], report["position"], rtol=0, atol=1e-4)
+                    and np.allclose(before["rotation_matrix"], report["rotation_matrix"], rtol=0, atol=1e-9))
+    except (KeyError, TypeError, ValueError):
+        return False
+
+
+def written_html(written, image_path, again=False, same=False) -> str:
+    """The metadata panel: a line per part written (where), per part skipped (why), the notes."""
+    esc = _esc
+    name = os.path.basename(image_path)
+    if again:
+        head = (tr("Written again to {0}: the image already had this orientation (same values).") if same
+                else tr("Written again to {0}: the orientation already in the image was replaced."))
+    else:
+        head = tr("Written to {0} (the pixels are untouched).")
+    rows = [f"<p>{esc(head).format('<b>' + esc(name) + '</b>')}</p>"]
+    if isinstance(written, dict) and "written" in written:
+        items = [f"<li><b>{esc(w.get('part', ''))}</b> → {esc(w.get('where') or w.get('path') or '')}</li>"
+                 for w in written.get("written", [])]
+        rows.append("<ul style='margin:0'>" + "".join(items) + "</ul>" if items else
+                    f"<p>{esc(tr('nothing written'))}</p>")
+        skipped = [f"<li><b>{esc(s.get('part', ''))}</b>: {esc(s.get('why', ''))}</li>"
+                   for s in written.get("skipped", [])]
+        if skipped:
+            rows.append(f"<p>{esc(tr('Skipped:'))}</p><ul style='margin:0'>" + "".join(skipped) + "</ul>")
+        if written.get("backup"):
+            rows.append(f"<p>{esc(tr('Original kept as {0}').format(written['backup']))}</p>")
+        notes = [f"<li>{esc(n)}</li>" for n in written.get("notes", [])]
+        if notes:
+            rows.append(f"<p>{esc(tr('Notes:'))}</p><ul style='margin:0'>" + "".join(notes) + "</ul>")
+    else:
+        rows.append(f"<p>{esc(describe_written(written, image_path))}</p>")
+    return "".join(rows)
+
+
+def _esc(text):
+    return html.escape(str(text), quote=False)
 
 
 def describe_written(written, image_path):

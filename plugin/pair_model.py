@@ -18,6 +18,7 @@ from qgis.PyQt.QtWidgets import QComboBox, QStyledItemDelegate
 
 from .commands import ReplacePairCommand
 from .i18n import tr
+from .outcome_view import AFFECTED, OUTLIER, PROPOSED, REMOVED, SUSPECT
 from .pairs import CHECK, CONTROL, UNUSED
 
 COLUMNS = ("id", "col", "row", "X", "Y", "Z", "use", "vx", "vy", "v", "w")
@@ -163,7 +164,9 @@ class PairTableModel(QAbstractTableModel):
                     "vx": tr("Residual observed − computed along the photo x axis (right), pixels"),
                     "vy": tr("Residual observed − computed along the photo y axis (up), pixels"),
                     "v": tr("Length of the residual vector, pixels"),
-                    "w": tr("Data snooping w-test of the point, flagged when it exceeds the critical value"),
+                    "w": tr("Data snooping: the point's test statistic (τ per point, or the larger |w| of "
+                            "its coordinates); ⚠ marks the one suspect, the others above the critical value "
+                            "are only affected by it"),
                     }.get(name)
         return None
 
@@ -186,6 +189,8 @@ class PairTableModel(QAbstractTableModel):
             w = self._wtest.get(pair.key)
             if w and w.flagged and name in ("id", "w", "v"):
                 return QBrush(QColor(200, 30, 30))
+            if w and w.flag == AFFECTED and name == "w":
+                return QBrush(QColor(150, 110, 20))
             if pair.role == UNUSED:
                 return QBrush(QColor(140, 140, 140))
             if pair.role == CHECK:
@@ -217,11 +222,7 @@ class PairTableModel(QAbstractTableModel):
             v = res[("vx", "vy", "v").index(name)]
             return repr(v) if edit else _fmt(v, _DECIMALS[name])
         if name == "w":
-            w = self._wtest.get(pair.key)
-            if not w:
-                return None
-            text = "" if w.w is None else f"{w.w:.2f}"
-            return (text + " ⚠").strip() if w.flagged else text
+            return _test_text(self._wtest.get(pair.key))
         return None
 
     def setData(self, index, value, role=Qt.ItemDataRole.EditRole):
@@ -268,13 +269,34 @@ class PairTableModel(QAbstractTableModel):
         return pair.with_(**{name: number})
 
 
+def _test_text(test):
+    """The test column: the statistic, and the flag the core's snooping gives the point."""
+    if not test:
+        return None
+    number = "" if test.w is None else f"{test.w:.2f}"
+    label = {SUSPECT: "⚠", AFFECTED: tr("(affected)"), OUTLIER: tr("⚠ left out"), REMOVED: tr("⚠ removed"),
+             PROPOSED: tr("⚠ disagrees")}.get(test.flag, "")
+    return f"{number} {label}".strip()
+
+
 def _test_tip(test):
-    """The w column's tooltip: the core's warning on the point, else the test against its critical value."""
+    """The test column's tooltip: what the flag means, the core's warning on the point, the test."""
     if test is None:
         return ""
-    if test.note is not None:
-        return test.note
-    return tr("|w| = {0:.2f}, critical value {1:.2f}").format(test.w, test.critical) if test.critical else ""
+    parts = []
+    meaning = {SUSPECT: tr("The suspected gross error: the largest test statistic above the critical value"),
+               AFFECTED: tr("Above the critical value only because another point's error spreads over the "
+                            "residuals: not flagged"),
+               OUTLIER: tr("Left out of the adjustment by the robust solve (RANSAC)"),
+               REMOVED: tr("Removed by iterated data snooping"),
+               PROPOSED: tr("The robust solve finds a consistent pose without this point")}.get(test.flag)
+    if meaning:
+        parts.append(meaning)
+    if test.note:
+        parts.append(test.note)
+    elif test.critical and test.w is not None:
+        parts.append(tr("{0} = {1:.2f}, critical value {2:.2f}").format(test.symbol, test.w, test.critical))
+    return "\n".join(parts)
 
 
 def _fmt(v, decimals):

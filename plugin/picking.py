@@ -17,7 +17,7 @@ from qgis.PyQt.QtCore import QObject, pyqtSignal
 from .commands import AddPairCommand, DeletePairsCommand, ReplacePairCommand, ResetPairsCommand
 from .compat import MSG_INFO, MSG_WARNING
 from .i18n import tr
-from .pairs import CONTROL, Pair
+from .pairs import CONTROL, UNUSED, Pair
 
 
 class PickController(QObject):
@@ -144,6 +144,16 @@ class PickController(QObject):
     def clear_pairs(self):
         if self._model.rowCount():
             self._undo.push(ResetPairsCommand(self._model, [], tr("Clear all pairs")))
+
+    def leave_out(self, keys, text):
+        """Set the pairs ``keys`` to not used, as one undo step (accepting the robust solve's offer)."""
+        pairs = [p for p in (self._model.pair(k) for k in keys) if p is not None and p.role != UNUSED]
+        if not pairs:
+            return
+        self._undo.beginMacro(text)
+        for pair in pairs:
+            self._undo.push(ReplacePairCommand(self._model, pair, pair.with_(role=UNUSED), text))
+        self._undo.endMacro()
 
     def replace_all(self, pairs, text):
         """Replace the whole list as one undo step (an import)."""

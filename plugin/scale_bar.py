@@ -26,10 +26,12 @@ class ResidualScaleBar(QWidget):
         self.setMinimumWidth(self.BAR_PX + 40)
         self.exaggeration = 0
         self.bar_value = None  # residual in image pixels the bar stands for
+        self.note = None  # why there are no vectors, when there is a reason to say
 
-    def set_scale(self, exaggeration, bar_value):
+    def set_scale(self, exaggeration, bar_value, note=None):
         self.exaggeration = exaggeration
         self.bar_value = bar_value
+        self.note = note
         self.updateGeometry()
         self.update()
 
@@ -39,6 +41,8 @@ class ResidualScaleBar(QWidget):
         return hint
 
     def text(self):
+        if self.note:
+            return self.note
         if not self.exaggeration or self.bar_value is None:
             return tr("No residual vectors")
         return tr("Residual vectors ×{0}: the bar is {1} px").format(

@@ -4,6 +4,51 @@
     <context>
         <name>Resect</name>
         <message>
+            <location filename="../../plugin/camera_actions.py" line="62" />
+            <source>Load a camera JSON</source>
+            <translation>Load a camera JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="63" />
+            <source>Camera JSON (*.json)</source>
+            <translation>Camera JSON (*.json)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="84" />
+            <source>Save the camera JSON</source>
+            <translation>Save the camera JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="42" />
+            <source>Camera: remembered for this image</source>
+            <translation>Camera: remembered for this image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="53" />
+            <source>No camera EXIF in this image: enter the camera or load a camera JSON</source>
+            <translation>No camera EXIF in this image: enter the camera or load a camera JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="78" />
+            <source>Camera: {0}</source>
+            <translation>Camera: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="49" />
+            <source>Camera: from the image's EXIF ({0})</source>
+            <translation>Camera: from the image's EXIF ({0})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="75" />
+            <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
+            <translation>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="93" />
+            <source>Camera written to {0}</source>
+            <translation>Camera written to {0}</translation>
+        </message>
+        <message>
             <location filename="../../plugin/commands.py" line="16" />
             <source>Add pair {0}</source>
             <translation>Add pair {0}</translation>
@@ -14,607 +59,622 @@
             <translation>Delete pair(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="134" />
-            <source>No residual vectors</source>
-            <translation>No residual vectors</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="164" />
+            <location filename="../../plugin/dock.py" line="57" />
             <source>Resect — space resection</source>
             <translation>Resect — space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="208" />
-            <source>Open image…</source>
-            <translation>Open image…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="210" />
-            <source>Pick pairs (image, then map)</source>
-            <translation>Pick pairs (image, then map)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="212" />
-            <source>Zoom to the whole image</source>
-            <translation>Zoom to the whole image</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="215" />
-            <source>Undo</source>
-            <translation>Undo</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="220" />
-            <source>Redo</source>
-            <translation>Redo</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="231" />
-            <source>Delete the selected pairs</source>
-            <translation>Delete the selected pairs</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="235" />
-            <source>Import a Georeferencer .points file…</source>
-            <translation>Import a Georeferencer .points file…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="237" />
-            <source>Export a Georeferencer .points file…</source>
-            <translation>Export a Georeferencer .points file…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="239" />
-            <source>Import a GCP CSV…</source>
-            <translation>Import a GCP CSV…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="241" />
-            <source>Export a GCP CSV…</source>
-            <translation>Export a GCP CSV…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="244" />
-            <source>Export an OpenDroneMap gcp_list.txt…</source>
-            <translation>Export an OpenDroneMap gcp_list.txt…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="246" />
-            <source>Clear all pairs</source>
-            <translation>Clear all pairs</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="260" />
-            <source>Open the image and choose the control layer, then pick pairs.</source>
-            <translation>Open the image and choose the control layer, then pick pairs.</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="274" />
-            <source>Link the image point just clicked to this control point</source>
-            <translation>Link the image point just clicked to this control point</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="276" />
-            <source>Link</source>
-            <translation>Link</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="300" />
-            <source>Inputs</source>
-            <translation>Inputs</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="301" />
-            <source>Result</source>
-            <translation>Result</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="302" />
-            <source>Report</source>
-            <translation>Report</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="400" />
+            <location filename="../../plugin/dock.py" line="214" />
             <source>Open the image</source>
             <translation>Open the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="401" />
+            <location filename="../../plugin/dock.py" line="215" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="457" />
-            <source>Load a camera JSON</source>
-            <translation>Load a camera JSON</translation>
+            <location filename="../../plugin/dock.py" line="308" />
+            <source>No redundancy: residuals are zero by construction</source>
+            <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="457" />
-            <source>Camera JSON (*.json)</source>
-            <translation>Camera JSON (*.json)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="480" />
-            <source>Save the camera JSON</source>
-            <translation>Save the camera JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="576" />
-            <source>No control point near the click (the tool snaps to the control layer's points).</source>
-            <translation>No control point near the click (the tool snaps to the control layer's points).</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="829" />
-            <source>Save the report JSON</source>
-            <translation>Save the report JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="829" />
-            <source>JSON (*.json)</source>
-            <translation>JSON (*.json)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="868" />
-            <source>Import a .points file</source>
-            <translation>Import a .points file</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="869" />
-            <source>Georeferencer GCPs (*.points);;All files (*)</source>
-            <translation>Georeferencer GCPs (*.points);;All files (*)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="902" />
-            <source>Export a .points file</source>
-            <translation>Export a .points file</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="903" />
-            <source>Georeferencer GCPs (*.points)</source>
-            <translation>Georeferencer GCPs (*.points)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="920" />
-            <source>Import a GCP CSV</source>
-            <translation>Import a GCP CSV</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="921" />
-            <source>CSV (*.csv *.txt);;All files (*)</source>
-            <translation>CSV (*.csv *.txt);;All files (*)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="944" />
-            <source>Export a GCP CSV</source>
-            <translation>Export a GCP CSV</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="944" />
-            <source>CSV (*.csv)</source>
-            <translation>CSV (*.csv)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="960" />
-            <source>Export a gcp_list.txt</source>
-            <translation>Export a gcp_list.txt</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="961" />
-            <source>OpenDroneMap GCPs (*.txt)</source>
-            <translation>OpenDroneMap GCPs (*.txt)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="1106" />
-            <source>nothing</source>
-            <translation>nothing</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="135" />
-            <source>Residual vectors ×{0}: the bar is {1} px</source>
-            <translation>Residual vectors ×{0}: the bar is {1} px</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="271" />
-            <source>Control point</source>
-            <translation>Control point</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="437" />
-            <source>Camera: remembered for this image</source>
-            <translation>Camera: remembered for this image</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="448" />
-            <source>No camera EXIF in this image: enter the camera or load a camera JSON</source>
-            <translation>No camera EXIF in this image: enter the camera or load a camera JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="584" />
-            <source>Click the point on the image first</source>
-            <translation>Click the point on the image first</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="594" />
-            <source>Click a point on the image, then its control point on the map.</source>
-            <translation>Click a point on the image, then its control point on the map.</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="598" />
-            <source>Choose the control point layer first</source>
-            <translation>Choose the control point layer first</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="746" />
-            <source>Open the image first</source>
-            <translation>Open the image first</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="825" />
-            <source>Report copied to the clipboard</source>
-            <translation>Report copied to the clipboard</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="836" />
-            <source>Nothing solved yet</source>
-            <translation>Nothing solved yet</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="847" />
-            <source>Solve first: there is no orientation to write</source>
-            <translation>Solve first: there is no orientation to write</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="891" />
-            <source>Import {0}</source>
-            <translation>Import {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="893" />
-            <source>{0} pairs imported from {1}</source>
-            <translation>{0} pairs imported from {1}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="1044" />
+            <location filename="../../plugin/dock.py" line="411" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="474" />
-            <source>Camera: {0}</source>
-            <translation>Camera: {0}</translation>
+            <location filename="../../plugin/dock.py" line="285" />
+            <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
+            <translation>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="548" />
-            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
-            <translation>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</translation>
+            <location filename="../../plugin/dock.py" line="288" />
+            <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
+            <translation>Next: choose the control point layer in the Inputs tab, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="573" />
-            <source>Control point {0}: now click it on the image.</source>
-            <translation>Control point {0}: now click it on the image.</translation>
+            <location filename="../../plugin/dock.py" line="292" />
+            <source>{0} control point(s) paired, {1} needed to solve</source>
+            <translation>{0} control point(s) paired, {1} needed to solve</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="613" />
-            <source>Pair {0} added. Click the next point on the image.</source>
-            <translation>Pair {0} added. Click the next point on the image.</translation>
+            <location filename="../../plugin/dock.py" line="339" />
+            <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
+            <translation>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="839" />
-            <source>Report written to {0}</source>
-            <translation>Report written to {0}</translation>
+            <location filename="../../plugin/dock.py" line="349" />
+            <source>Leave out point(s) {0}</source>
+            <translation>Leave out point(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="862" />
-            <source>Metadata written: {0}</source>
-            <translation>Metadata written: {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="916" />
-            <source>{0} pairs written to {1}</source>
-            <translation>{0} pairs written to {1}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="419" />
+            <location filename="../../plugin/dock.py" line="232" />
             <source>Cannot open the image {0}</source>
             <translation>Cannot open the image {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="427" />
+            <location filename="../../plugin/dock.py" line="239" />
             <source>Camera: from the project</source>
             <translation>Camera: from the project</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="444" />
-            <source>Camera: from the image's EXIF ({0})</source>
-            <translation>Camera: from the image's EXIF ({0})</translation>
+            <location filename="../../plugin/dock.py" line="326" />
+            <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
+            <translation>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="471" />
-            <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
-            <translation>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</translation>
+            <location filename="../../plugin/dock.py" line="297" />
+            <source>Next: the camera ({0}); {1}.</source>
+            <translation>Next: the camera ({0}); {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="489" />
-            <source>Camera written to {0}</source>
-            <translation>Camera written to {0}</translation>
+            <location filename="../../plugin/dock_ui.py" line="67" />
+            <source>Open image…</source>
+            <translation>Open image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="604" />
-            <source>Point {0} is already paired</source>
-            <translation>Point {0} is already paired</translation>
+            <location filename="../../plugin/dock_ui.py" line="68" />
+            <source>Pick pairs (image, then map)</source>
+            <translation>Pick pairs (image, then map)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="607" />
-            <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
-            <translation>Control point {0} has no Z: choose the Z field, or type Z in the table</translation>
+            <location filename="../../plugin/dock_ui.py" line="70" />
+            <source>Zoom to the whole image</source>
+            <translation>Zoom to the whole image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="621" />
-            <source>Move pair {0}</source>
-            <translation>Move pair {0}</translation>
+            <location filename="../../plugin/dock_ui.py" line="72" />
+            <source>Undo</source>
+            <translation>Undo</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="798" />
-            <source>|w| = {0:.2f}, critical value {1:.2f}</source>
-            <translation>|w| = {0:.2f}, critical value {1:.2f}</translation>
+            <location filename="../../plugin/dock_ui.py" line="77" />
+            <source>Redo</source>
+            <translation>Redo</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="895" />
+            <location filename="../../plugin/dock_ui.py" line="88" />
+            <source>Delete the selected pairs</source>
+            <translation>Delete the selected pairs</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="91" />
+            <source>Import a Georeferencer .points file…</source>
+            <translation>Import a Georeferencer .points file…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="93" />
+            <source>Export a Georeferencer .points file…</source>
+            <translation>Export a Georeferencer .points file…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="95" />
+            <source>Import a GCP CSV…</source>
+            <translation>Import a GCP CSV…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="97" />
+            <source>Export a GCP CSV…</source>
+            <translation>Export a GCP CSV…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="98" />
+            <source>Export an OpenDroneMap gcp_list.txt…</source>
+            <translation>Export an OpenDroneMap gcp_list.txt…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="100" />
+            <source>Clear all pairs</source>
+            <translation>Clear all pairs</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="113" />
+            <source>Open the image and choose the control layer, then pick pairs.</source>
+            <translation>Open the image and choose the control layer, then pick pairs.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="127" />
+            <source>Link the image point just clicked to this control point</source>
+            <translation>Link the image point just clicked to this control point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="129" />
+            <source>Link</source>
+            <translation>Link</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="155" />
+            <source>Inputs</source>
+            <translation>Inputs</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="156" />
+            <source>Result</source>
+            <translation>Result</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="157" />
+            <source>Report</source>
+            <translation>Report</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="124" />
+            <source>Control point</source>
+            <translation>Control point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <source>Import a .points file</source>
+            <translation>Import a .points file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <source>Georeferencer GCPs (*.points);;All files (*)</source>
+            <translation>Georeferencer GCPs (*.points);;All files (*)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="77" />
+            <source>Export a .points file</source>
+            <translation>Export a .points file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="78" />
+            <source>Georeferencer GCPs (*.points)</source>
+            <translation>Georeferencer GCPs (*.points)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <source>Import a GCP CSV</source>
+            <translation>Import a GCP CSV</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <source>CSV (*.csv *.txt);;All files (*)</source>
+            <translation>CSV (*.csv *.txt);;All files (*)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <source>Export a GCP CSV</source>
+            <translation>Export a GCP CSV</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <source>CSV (*.csv)</source>
+            <translation>CSV (*.csv)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="125" />
+            <source>Export a gcp_list.txt</source>
+            <translation>Export a gcp_list.txt</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="126" />
+            <source>OpenDroneMap GCPs (*.txt)</source>
+            <translation>OpenDroneMap GCPs (*.txt)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="68" />
+            <source>{0} pairs imported from {1}</source>
+            <translation>{0} pairs imported from {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <source>Import {0}</source>
+            <translation>Import {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="86" />
+            <source>{0} pairs written to {1}</source>
+            <translation>{0} pairs written to {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="70" />
             <source>({0} without a matching control point: not used until you give them an id or a Z)</source>
             <translation>({0} without a matching control point: not used until you give them an id or a Z)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="1109" />
-            <source>skipped: {0}</source>
-            <translation>skipped: {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="556" />
-            <source>Point {0} is already paired: drag its marker to move it</source>
-            <translation>Point {0} is already paired: drag its marker to move it</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="852" />
-            <source>The metadata writer is not available: {0}</source>
-            <translation>The metadata writer is not available: {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="860" />
-            <source>Cannot write the metadata of {0}: {1}</source>
-            <translation>Cannot write the metadata of {0}: {1}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="64" />
-            <source>Image</source>
-            <translation>Image</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="72" />
-            <source>Open…</source>
-            <translation>Open…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="76" />
-            <source>Raster layer</source>
-            <translation>Raster layer</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="77" />
-            <source>(no image)</source>
-            <translation>(no image)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="80" />
-            <source>File</source>
-            <translation>File</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="84" />
-            <source>Ground control</source>
-            <translation>Ground control</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="91" />
-            <source>Point layer</source>
-            <translation>Point layer</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="95" />
-            <source>Id field</source>
-            <translation>Id field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="100" />
-            <source>Empty: the Z of the point geometry</source>
-            <translation>Empty: the Z of the point geometry</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="101" />
-            <source>Z field</source>
-            <translation>Z field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="105" />
-            <source>CRS</source>
-            <translation>CRS</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="109" />
-            <source>Camera</source>
-            <translation>Camera</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>f (mm)</source>
             <translation>f (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>x0 (mm)</source>
             <translation>x0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>y0 (mm)</source>
             <translation>y0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="113" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>pixel x (mm)</source>
             <translation>pixel x (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="113" />
+            <location filename="../../plugin/inputs_widget.py" line="54" />
             <source>pixel y (mm)</source>
             <translation>pixel y (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="132" />
+            <location filename="../../plugin/inputs_widget.py" line="90" />
+            <source>Image</source>
+            <translation>Image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="98" />
+            <source>Open…</source>
+            <translation>Open…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="102" />
+            <source>Raster layer</source>
+            <translation>Raster layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="103" />
+            <source>(no image)</source>
+            <translation>(no image)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="106" />
+            <source>File</source>
+            <translation>File</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="110" />
+            <source>Ground control</source>
+            <translation>Ground control</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="117" />
+            <source>Point layer</source>
+            <translation>Point layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="121" />
+            <source>Id field</source>
+            <translation>Id field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="126" />
+            <source>Empty: the Z of the point geometry</source>
+            <translation>Empty: the Z of the point geometry</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="127" />
+            <source>Z field</source>
+            <translation>Z field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="131" />
+            <source>CRS</source>
+            <translation>CRS</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="135" />
+            <source>Camera</source>
+            <translation>Camera</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="165" />
             <source>Load camera JSON…</source>
             <translation>Load camera JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="134" />
+            <location filename="../../plugin/inputs_widget.py" line="167" />
             <source>Save camera JSON…</source>
             <translation>Save camera JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="142" />
+            <location filename="../../plugin/inputs_widget.py" line="175" />
             <source>Solution</source>
             <translation>Solution</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="149" />
+            <location filename="../../plugin/inputs_widget.py" line="182" />
             <source>Method</source>
             <translation>Method</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="152" />
+            <location filename="../../plugin/inputs_widget.py" line="185" />
             <source>φ-ω-κ (pok)</source>
             <translation>φ-ω-κ (pok)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="153" />
+            <location filename="../../plugin/inputs_widget.py" line="186" />
             <source>ω-φ-κ (opk)</source>
             <translation>ω-φ-κ (opk)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="154" />
+            <location filename="../../plugin/inputs_widget.py" line="187" />
             <source>Angles</source>
             <translation>Angles</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="159" />
+            <location filename="../../plugin/inputs_widget.py" line="192" />
             <source>Angle unit</source>
             <translation>Angle unit</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="165" />
+            <location filename="../../plugin/inputs_widget.py" line="198" />
             <source>Frame</source>
             <translation>Frame</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="169" />
+            <location filename="../../plugin/inputs_widget.py" line="199" />
+            <source>Robust (RANSAC): leave out points that disagree</source>
+            <translation>Robust (RANSAC): leave out points that disagree</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="201" />
+            <source>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="203" />
+            <source>Outliers</source>
+            <translation>Outliers</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="209" />
+            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
+            <translation>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <source>Data snooping</source>
+            <translation>Data snooping</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="216" />
             <source>automatic</source>
             <translation>automatic</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="170" />
+            <location filename="../../plugin/inputs_widget.py" line="217" />
             <source>How many times longer than they are the residual vectors are drawn</source>
             <translation>How many times longer than they are the residual vectors are drawn</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="171" />
+            <location filename="../../plugin/inputs_widget.py" line="218" />
             <source>Residual vectors ×</source>
             <translation>Residual vectors ×</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="125" />
+            <location filename="../../plugin/inputs_widget.py" line="158" />
             <source>Image size</source>
             <translation>Image size</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <location filename="../../plugin/inputs_widget.py" line="179" />
             <source>pyramid + collinearity adjustment</source>
             <translation>pyramid + collinearity adjustment</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <location filename="../../plugin/inputs_widget.py" line="179" />
             <source>pyramid method only</source>
             <translation>pyramid method only</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="147" />
+            <location filename="../../plugin/inputs_widget.py" line="180" />
             <source>collinearity adjustment only</source>
             <translation>collinearity adjustment only</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>degrees</source>
             <translation>degrees</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>radians</source>
             <translation>radians</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>gon</source>
             <translation>gon</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
+            <location filename="../../plugin/inputs_widget.py" line="195" />
             <source>cartesian (no CRS)</source>
             <translation>cartesian (no CRS)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
+            <location filename="../../plugin/inputs_widget.py" line="195" />
             <source>local ENU</source>
             <translation>local ENU</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="163" />
+            <location filename="../../plugin/inputs_widget.py" line="196" />
             <source>map grid</source>
             <translation>map grid</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="193" />
+            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <source>flag the suspect</source>
+            <translation>flag the suspect</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <source>remove suspects one by one</source>
+            <translation>remove suspects one by one</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="207" />
+            <source>off</source>
+            <translation>off</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="241" />
             <source>Camera: typed in</source>
             <translation>Camera: typed in</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <location filename="../../plugin/inputs_widget.py" line="275" />
             <source>none (cartesian coordinates)</source>
             <translation>none (cartesian coordinates)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="296" />
-            <source>camera: enter the focal length (mm)</source>
-            <translation>camera: enter the focal length (mm)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="298" />
-            <source>camera: enter the pixel size (mm)</source>
-            <translation>camera: enter the pixel size (mm)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="299" />
+            <location filename="../../plugin/inputs_widget.py" line="356" />
             <source>camera</source>
             <translation>camera</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/inputs_widget.py" line="351" />
+            <source>{0}: enter the focal length</source>
+            <translation>{0}: enter the focal length</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="354" />
+            <source>{0}: enter the pixel size</source>
+            <translation>{0}: enter the pixel size</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="348" />
+            <source>{0}: not a number ({1})</source>
+            <translation>{0}: not a number ({1})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="362" />
+            <source>{0}: {1}</source>
+            <translation>{0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="128" />
+            <source>Written to {0} (the pixels are untouched).</source>
+            <translation>Written to {0} (the pixels are untouched).</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="48" />
+            <source>Save the report JSON</source>
+            <translation>Save the report JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="49" />
+            <source>JSON (*.json)</source>
+            <translation>JSON (*.json)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="125" />
+            <source>Written again to {0}: the image already had this orientation (same values).</source>
+            <translation>Written again to {0}: the image already had this orientation (same values).</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="126" />
+            <source>Written again to {0}: the orientation already in the image was replaced.</source>
+            <translation>Written again to {0}: the orientation already in the image was replaced.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="162" />
+            <source>nothing</source>
+            <translation>nothing</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="43" />
+            <source>Report copied to the clipboard</source>
+            <translation>Report copied to the clipboard</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="56" />
+            <source>Nothing solved yet</source>
+            <translation>Nothing solved yet</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="67" />
+            <source>Solve first: there is no orientation to write</source>
+            <translation>Solve first: there is no orientation to write</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="59" />
+            <source>Report written to {0}</source>
+            <translation>Report written to {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="90" />
+            <source>Metadata written: {0}</source>
+            <translation>Metadata written: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="88" />
+            <source>written again, the same values as before: {0}</source>
+            <translation>written again, the same values as before: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="89" />
+            <source>written again, replacing the orientation that was there: {0}</source>
+            <translation>written again, replacing the orientation that was there: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="165" />
+            <source>skipped: {0}</source>
+            <translation>skipped: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="72" />
+            <source>The metadata writer is not available: {0}</source>
+            <translation>The metadata writer is not available: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="81" />
+            <source>Cannot write the metadata of {0}: {1}</source>
+            <translation>Cannot write the metadata of {0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="134" />
+            <source>nothing written</source>
+            <translation>nothing written</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="138" />
+            <source>Skipped:</source>
+            <translation>Skipped:</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="140" />
+            <source>Original kept as {0}</source>
+            <translation>Original kept as {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="143" />
+            <source>Notes:</source>
+            <translation>Notes:</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>yes</source>
             <translation>yes</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>no</source>
             <translation>no</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>check</source>
             <translation>check</translation>
         </message>
@@ -624,109 +684,164 @@
             <translation>Edit {0} of pair {1}</translation>
         </message>
         <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>(affected)</source>
+            <translation>(affected)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>⚠ left out</source>
+            <translation>⚠ left out</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>⚠ removed</source>
+            <translation>⚠ removed</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="278" />
+            <source>⚠ disagrees</source>
+            <translation>⚠ disagrees</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="287" />
+            <source>The suspected gross error: the largest test statistic above the critical value</source>
+            <translation>The suspected gross error: the largest test statistic above the critical value</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="288" />
+            <source>Above the critical value only because another point's error spreads over the residuals: not flagged</source>
+            <translation>Above the critical value only because another point's error spreads over the residuals: not flagged</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="290" />
+            <source>Left out of the adjustment by the robust solve (RANSAC)</source>
+            <translation>Left out of the adjustment by the robust solve (RANSAC)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="291" />
+            <source>Removed by iterated data snooping</source>
+            <translation>Removed by iterated data snooping</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="292" />
+            <source>The robust solve finds a consistent pose without this point</source>
+            <translation>The robust solve finds a consistent pose without this point</translation>
+        </message>
+        <message>
             <location filename="../../plugin/pair_model.py" line="250" />
             <source>An id cannot be empty</source>
             <translation>An id cannot be empty</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>id</source>
             <translation>id</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>col</source>
             <translation>col</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>row</source>
             <translation>row</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>use</source>
             <translation>use</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>vx px</source>
             <translation>vx px</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>vy px</source>
             <translation>vy px</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>|v| px</source>
             <translation>|v| px</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>w-test</source>
             <translation>w-test</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="156" />
+            <location filename="../../plugin/pair_model.py" line="157" />
             <source>Control point id (edit to link another control point)</source>
             <translation>Control point id (edit to link another control point)</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="157" />
+            <location filename="../../plugin/pair_model.py" line="158" />
             <source>Image column in pixels (0 = left edge of the first pixel)</source>
             <translation>Image column in pixels (0 = left edge of the first pixel)</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="158" />
+            <location filename="../../plugin/pair_model.py" line="159" />
             <source>Image row in pixels (0 = top edge of the first pixel)</source>
             <translation>Image row in pixels (0 = top edge of the first pixel)</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="159" />
+            <location filename="../../plugin/pair_model.py" line="160" />
             <source>Ground X (easting) in the control layer's CRS</source>
             <translation>Ground X (easting) in the control layer's CRS</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="160" />
+            <location filename="../../plugin/pair_model.py" line="161" />
             <source>Ground Y (northing) in the control layer's CRS</source>
             <translation>Ground Y (northing) in the control layer's CRS</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="161" />
+            <location filename="../../plugin/pair_model.py" line="162" />
             <source>Ground height</source>
             <translation>Ground height</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="162" />
+            <location filename="../../plugin/pair_model.py" line="163" />
             <source>yes: control point; no: not used; check: check point (not adjusted)</source>
             <translation>yes: control point; no: not used; check: check point (not adjusted)</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="163" />
+            <location filename="../../plugin/pair_model.py" line="164" />
             <source>Residual observed − computed along the photo x axis (right), pixels</source>
             <translation>Residual observed − computed along the photo x axis (right), pixels</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="164" />
+            <location filename="../../plugin/pair_model.py" line="165" />
             <source>Residual observed − computed along the photo y axis (up), pixels</source>
             <translation>Residual observed − computed along the photo y axis (up), pixels</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="165" />
+            <location filename="../../plugin/pair_model.py" line="166" />
             <source>Length of the residual vector, pixels</source>
             <translation>Length of the residual vector, pixels</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="166" />
-            <source>Data snooping w-test of the point, flagged when it exceeds the critical value</source>
-            <translation>Data snooping w-test of the point, flagged when it exceeds the critical value</translation>
+            <location filename="../../plugin/pair_model.py" line="167" />
+            <source>Data snooping: the point's test statistic (τ per point, or the larger |w| of its coordinates); ⚠ marks the one suspect, the others above the critical value are only affected by it</source>
+            <translation>Data snooping: the point's test statistic (τ per point, or the larger |w| of its coordinates); ⚠ marks the one suspect, the others above the critical value are only affected by it</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="268" />
             <source>{0} must be a finite number</source>
             <translation>{0} must be a finite number</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="298" />
+            <source>{0} = {1:.2f}, critical value {2:.2f}</source>
+            <translation>{0} = {1:.2f}, critical value {2:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="253" />
+            <source>Point {0} is already paired</source>
+            <translation>Point {0} is already paired</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="261" />
@@ -739,12 +854,62 @@
             <translation>{0} must be a number, not {1!r}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="29" />
+            <location filename="../../plugin/picking.py" line="85" />
+            <source>No control point near the click (the tool snaps to the control layer's points).</source>
+            <translation>No control point near the click (the tool snaps to the control layer's points).</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="93" />
+            <source>Click the point on the image first</source>
+            <translation>Click the point on the image first</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="101" />
+            <source>Click a point on the image, then its control point on the map.</source>
+            <translation>Click a point on the image, then its control point on the map.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="115" />
+            <source>Choose the control point layer first</source>
+            <translation>Choose the control point layer first</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="57" />
+            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
+            <translation>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="82" />
+            <source>Control point {0}: now click it on the image.</source>
+            <translation>Control point {0}: now click it on the image.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="130" />
+            <source>Pair {0} added. Click the next point on the image.</source>
+            <translation>Pair {0} added. Click the next point on the image.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="124" />
+            <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
+            <translation>Control point {0} has no Z: choose the Z field, or type Z in the table</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="138" />
+            <source>Move pair {0}</source>
+            <translation>Move pair {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="65" />
+            <source>Point {0} is already paired: drag its marker to move it</source>
+            <translation>Point {0} is already paired: drag its marker to move it</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="135" />
+            <location filename="../../plugin/processing/base.py" line="129" />
             <source>Space resection</source>
             <translation>Space resection</translation>
         </message>
@@ -844,327 +1009,392 @@
             <translation>original kept as {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/provider.py" line="33" />
+            <location filename="../../plugin/processing/provider.py" line="32" />
             <source>Resect — space resection {}</source>
             <translation>Resect — space resection {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="127" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="126" />
             <source>Space resection from control points</source>
             <translation>Space resection from control points</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="134" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="133" />
             <source>Computes the exterior orientation of one frame image — the projection centre (Xs, Ys, Zs) and the attitude — from ground control points measured in it: the pyramid method with redundant control points (Guan, Cheng &amp; Lü 2007) refined by the collinearity adjustment, as &lt;code&gt;resect solve&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Control points&lt;/b&gt;: a point layer or a table (a CSV opened as delimited text, a GeoPackage table or point layer) with one row per point, or a GCP CSV file (CONTROL_FILE, read as &lt;code&gt;resect solve&lt;/code&gt; reads it). Fields left empty are found by name: id; photo x, y (mm) or col, row (pixels); X, Y, Z; use (1/0, yes/no or check); σ columns sx, sy, sX, sY, sZ. On a point layer X, Y default to the geometry and Z to the geometry's Z (else a Z field).&lt;br&gt;&lt;b&gt;Camera&lt;/b&gt;: a camera JSON and/or the single values (which override the JSON).&lt;br&gt;&lt;b&gt;Frame&lt;/b&gt;: auto solves in a local East-North-Up frame when the control has a geographic, projected or compound CRS (the layer's, or CRS for a table) and takes the coordinates as Cartesian otherwise; local and grid need a CRS; cartesian takes the coordinates as they are (no CRS is passed).&lt;br&gt;&lt;b&gt;Gross errors&lt;/b&gt;: ROBUST runs RANSAC with P3P first (its outliers are named and left out); SNOOP flag names the point with the largest w-test above the critical value, iterate removes it and re-solves.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the report JSON (equal to &lt;code&gt;resect solve --format json&lt;/code&gt;); a point layer of the residuals, one PointZ feature per control point in its CRS (id, use, X, Y, Z, vx, vy, |v| = v in photo mm, v_px, Baarda's w-tests wx, wy); a PointZ layer with the projection centre, the six elements and their σ (std_…), σ0, and with a CRS the WGS 84 position and yaw/pitch/roll; optionally the orientation written into an image's metadata (as &lt;i&gt;Write exterior orientation to image metadata&lt;/i&gt;).&lt;br&gt;Angles: &lt;b&gt;pok&lt;/b&gt; = φ-ω-κ or &lt;b&gt;opk&lt;/b&gt; = ω-φ-κ, in deg, rad or gon.&lt;br&gt;</source>
             <translation>Computes the exterior orientation of one frame image — the projection centre (Xs, Ys, Zs) and the attitude — from ground control points measured in it: the pyramid method with redundant control points (Guan, Cheng &amp; Lü 2007) refined by the collinearity adjustment, as &lt;code&gt;resect solve&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Control points&lt;/b&gt;: a point layer or a table (a CSV opened as delimited text, a GeoPackage table or point layer) with one row per point, or a GCP CSV file (CONTROL_FILE, read as &lt;code&gt;resect solve&lt;/code&gt; reads it). Fields left empty are found by name: id; photo x, y (mm) or col, row (pixels); X, Y, Z; use (1/0, yes/no or check); σ columns sx, sy, sX, sY, sZ. On a point layer X, Y default to the geometry and Z to the geometry's Z (else a Z field).&lt;br&gt;&lt;b&gt;Camera&lt;/b&gt;: a camera JSON and/or the single values (which override the JSON).&lt;br&gt;&lt;b&gt;Frame&lt;/b&gt;: auto solves in a local East-North-Up frame when the control has a geographic, projected or compound CRS (the layer's, or CRS for a table) and takes the coordinates as Cartesian otherwise; local and grid need a CRS; cartesian takes the coordinates as they are (no CRS is passed).&lt;br&gt;&lt;b&gt;Gross errors&lt;/b&gt;: ROBUST runs RANSAC with P3P first (its outliers are named and left out); SNOOP flag names the point with the largest w-test above the critical value, iterate removes it and re-solves.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the report JSON (equal to &lt;code&gt;resect solve --format json&lt;/code&gt;); a point layer of the residuals, one PointZ feature per control point in its CRS (id, use, X, Y, Z, vx, vy, |v| = v in photo mm, v_px, Baarda's w-tests wx, wy); a PointZ layer with the projection centre, the six elements and their σ (std_…), σ0, and with a CRS the WGS 84 position and yaw/pitch/roll; optionally the orientation written into an image's metadata (as &lt;i&gt;Write exterior orientation to image metadata&lt;/i&gt;).&lt;br&gt;Angles: &lt;b&gt;pok&lt;/b&gt; = φ-ω-κ or &lt;b&gt;opk&lt;/b&gt; = ω-φ-κ, in deg, rad or gon.&lt;br&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Point id field</source>
             <translation>Point id field</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Image x (mm) or col (px) field</source>
             <translation>Image x (mm) or col (px) field</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
             <source>Image y (mm) or row (px) field</source>
             <translation>Image y (mm) or row (px) field</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
             <source>Ground X field (empty: point geometry)</source>
             <translation>Ground X field (empty: point geometry)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
             <source>Ground Y field (empty: point geometry)</source>
             <translation>Ground Y field (empty: point geometry)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
             <source>Ground Z field (empty: geometry Z or a Z field)</source>
             <translation>Ground Z field (empty: geometry Z or a Z field)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="173" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
             <source>Use field (1/0, yes/no, check)</source>
             <translation>Use field (1/0, yes/no, check)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="130" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="129" />
             <source>photogrammetry,resection,exterior orientation,camera pose,gcp,collinearity,pyramid</source>
             <translation>photogrammetry,resection,exterior orientation,camera pose,gcp,collinearity,pyramid</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="163" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="162" />
             <source>Control points (point layer or table)</source>
             <translation>Control points (point layer or table)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="166" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="165" />
             <source>…or a GCP CSV file (id, x, y | col, row, X, Y, Z[, use])</source>
             <translation>…or a GCP CSV file (id, x, y | col, row, X, Y, Z[, use])</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="178" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="177" />
             <source>Image coordinates (auto: from the field names x, y or col, row)</source>
             <translation>Image coordinates (auto: from the field names x, y or col, row)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="181" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="180" />
             <source>CRS of the ground coordinates (for a table, or a layer in an undefined CRS)</source>
             <translation>CRS of the ground coordinates (for a table, or a layer in an undefined CRS)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="184" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="183" />
             <source>Camera JSON</source>
             <translation>Camera JSON</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="185" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="184" />
             <source>Focal length f (mm)</source>
             <translation>Focal length f (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="186" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="185" />
             <source>Principal point x0 (mm, photo system)</source>
             <translation>Principal point x0 (mm, photo system)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="187" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="186" />
             <source>Principal point y0 (mm, photo system)</source>
             <translation>Principal point y0 (mm, photo system)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="188" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="187" />
             <source>Pixel size px (mm)</source>
             <translation>Pixel size px (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="189" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="188" />
             <source>Pixel size py (mm, empty: px)</source>
             <translation>Pixel size py (mm, empty: px)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="190" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="189" />
             <source>Image width W (pixels)</source>
             <translation>Image width W (pixels)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="191" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="190" />
             <source>Image height H (pixels)</source>
             <translation>Image height H (pixels)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="203" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="202" />
             <source>Angle convention (pok = φ-ω-κ, opk = ω-φ-κ)</source>
             <translation>Angle convention (pok = φ-ω-κ, opk = ω-φ-κ)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="209" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="208" />
             <source>Frame (auto: local with a geodetic CRS, else cartesian; cartesian: the coordinates as they are; local: topocentric ENU; grid: the map coordinates)</source>
             <translation>Frame (auto: local with a geodetic CRS, else cartesian; cartesian: the coordinates as they are; local: topocentric ENU; grid: the map coordinates)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="213" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="212" />
             <source>Robust estimation (RANSAC with P3P, outliers left out)</source>
             <translation>Robust estimation (RANSAC with P3P, outliers left out)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="215" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="214" />
             <source>Data snooping, Baarda's w-test (flag: name the suspect; iterate: remove it and re-solve; off)</source>
             <translation>Data snooping, Baarda's w-test (flag: name the suspect; iterate: remove it and re-solve; off)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="220" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="219" />
             <source>RANSAC threshold on |v| (image unit, or with one: 2px, 0.01mm)</source>
             <translation>RANSAC threshold on |v| (image unit, or with one: 2px, 0.01mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="222" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="221" />
             <source>RANSAC confidence (0..1)</source>
             <translation>RANSAC confidence (0..1)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="224" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="223" />
             <source>RANSAC: most triples drawn</source>
             <translation>RANSAC: most triples drawn</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="226" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="225" />
             <source>RANSAC random seed (reproducible draws)</source>
             <translation>RANSAC random seed (reproducible draws)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="228" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="227" />
             <source>A-priori image σ (mm) where the points give none</source>
             <translation>A-priori image σ (mm) where the points give none</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="230" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="229" />
             <source>Maximum iterations</source>
             <translation>Maximum iterations</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="237" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="236" />
             <source>Image to write the orientation into (optional)</source>
             <translation>Image to write the orientation into (optional)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="242" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="241" />
             <source>Residuals</source>
             <translation>Residuals</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="245" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="244" />
             <source>Projection centre</source>
             <translation>Projection centre</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="247" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="246" />
             <source>σ0 (mm)</source>
             <translation>σ0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="248" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="247" />
             <source>Control points used</source>
             <translation>Control points used</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="249" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="248" />
             <source>Converged</source>
             <translation>Converged</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="434" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="420" />
             <source>{} control points ({} used); solving ({}, frame {})</source>
             <translation>{} control points ({} used); solving ({}, frame {})</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="463" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="449" />
             <source>centre {}; σ0 = {} mm</source>
             <translation>centre {}; σ0 = {} mm</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="196" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="195" />
             <source>Distortion {} (Brown, photo mm)</source>
             <translation>Distortion {} (Brown, photo mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="422" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="408" />
             <source>Fields: {}</source>
             <translation>Fields: {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="445" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="431" />
             <source>warning [{}]: {}</source>
             <translation>warning [{}]: {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="33" />
+            <location filename="../../plugin/resect_plugin.py" line="29" />
             <source>&amp;Resect</source>
             <translation>&amp;Resect</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="53" />
+            <location filename="../../plugin/resect_plugin.py" line="49" />
             <source>Resect: space resection</source>
             <translation>Resect: space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="55" />
+            <location filename="../../plugin/resect_plugin.py" line="51" />
             <source>Exterior orientation of an image from ground control points</source>
             <translation>Exterior orientation of an image from ground control points</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="42" />
+            <location filename="../../plugin/resect_plugin.py" line="38" />
             <source>Could not register the Resect Processing provider</source>
             <translation>Could not register the Resect Processing provider</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="81" />
-            <source>Copy report</source>
-            <translation>Copy report</translation>
+            <location filename="../../plugin/result_widget.py" line="362" />
+            <source>Keep it out</source>
+            <translation>Keep it out</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="86" />
+            <location filename="../../plugin/result_widget.py" line="362" />
+            <source>Keep them out</source>
+            <translation>Keep them out</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="175" />
+            <source>Warnings</source>
+            <translation>Warnings</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="179" />
+            <source>Metadata written</source>
+            <translation>Metadata written</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="192" />
             <source>Save report JSON…</source>
             <translation>Save report JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="88" />
+            <location filename="../../plugin/result_widget.py" line="194" />
             <source>Write metadata</source>
             <translation>Write metadata</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="90" />
+            <location filename="../../plugin/result_widget.py" line="196" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>Write the orientation into the image's metadata (the pixels are never touched)</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="158" />
-            <source>Solved.</source>
-            <translation>Solved.</translation>
+            <location filename="../../plugin/result_widget.py" line="216" />
+            <source>Copy report</source>
+            <translation>Copy report</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="160" />
-            <source>Not converged.</source>
-            <translation>Not converged.</translation>
+            <location filename="../../plugin/result_widget.py" line="348" />
+            <source>{0} and {1}</source>
+            <translation>{0} and {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="357" />
+            <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
+            <translation>Pose found with points {0} left out (they disagree by {1} px); keep them out?</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="379" />
+            <source>Removed by data snooping: {0}.</source>
+            <translation>Removed by data snooping: {0}.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="380" />
+            <source>Left out by the robust solve: {0}.</source>
+            <translation>Left out by the robust solve: {0}.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="381" />
+            <source>The robust solve disagrees with: {0}.</source>
+            <translation>The robust solve disagrees with: {0}.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="382" />
+            <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
+            <translation>Above the critical value only because of the suspect (not flagged): {0}.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>value</source>
             <translation>value</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>unit</source>
             <translation>unit</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="156" />
+            <location filename="../../plugin/result_widget.py" line="307" />
             <source>No warnings.</source>
             <translation>No warnings.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="144" />
+            <location filename="../../plugin/result_widget.py" line="317" />
+            <source>Solved.</source>
+            <translation>Solved.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="319" />
+            <source>Not converged.</source>
+            <translation>Not converged.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="354" />
+            <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
+            <translation>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="298" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="158" />
-            <source>Solved in {0:.1f} ms.</source>
-            <translation>Solved in {0:.1f} ms.</translation>
+            <location filename="../../plugin/result_widget.py" line="377" />
+            <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
+            <translation>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="152" />
+            <location filename="../../plugin/result_widget.py" line="306" />
+            <source>Warnings ({0})</source>
+            <translation>Warnings ({0})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="311" />
             <source>point {0}: </source>
             <translation>point {0}: </translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="154" />
-            <source>Warnings:</source>
-            <translation>Warnings:</translation>
+            <location filename="../../plugin/result_widget.py" line="317" />
+            <source>Solved in {0:.1f} ms.</source>
+            <translation>Solved in {0:.1f} ms.</translation>
         </message>
         <message>
-            <location filename="../../plugin/solver.py" line="161" />
+            <location filename="../../plugin/scale_bar.py" line="47" />
+            <source>No residual vectors</source>
+            <translation>No residual vectors</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/scale_bar.py" line="48" />
+            <source>Residual vectors ×{0}: the bar is {1} px</source>
+            <translation>Residual vectors ×{0}: the bar is {1} px</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/solver.py" line="258" />
             <source>Resect: solving</source>
             <translation>Resect: solving</translation>
         </message>
         <message>
-            <location filename="../../plugin/solver.py" line="130" />
-            <source>{0} control point(s) paired, {1} needed to solve</source>
-            <translation>{0} control point(s) paired, {1} needed to solve</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/solver.py" line="147" />
+            <location filename="../../plugin/solver.py" line="244" />
             <source>internal error in the solver: {0}</source>
             <translation>internal error in the solver: {0}</translation>
         </message>

@@ -4,6 +4,51 @@
     <context>
         <name>Resect</name>
         <message>
+            <location filename="../../plugin/camera_actions.py" line="62" />
+            <source>Load a camera JSON</source>
+            <translation>加载相机 JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="63" />
+            <source>Camera JSON (*.json)</source>
+            <translation>相机 JSON (*.json)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="84" />
+            <source>Save the camera JSON</source>
+            <translation>保存相机 JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="42" />
+            <source>Camera: remembered for this image</source>
+            <translation>相机：沿用此影像上次的参数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="53" />
+            <source>No camera EXIF in this image: enter the camera or load a camera JSON</source>
+            <translation>此影像没有相机 EXIF：请输入相机参数或加载相机 JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="78" />
+            <source>Camera: {0}</source>
+            <translation>相机：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="49" />
+            <source>Camera: from the image's EXIF ({0})</source>
+            <translation>相机：来自影像的 EXIF（{0}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="75" />
+            <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
+            <translation>相机参数对应 {0} × {1} 像素，影像为 {2} × {3} 像素：采用影像的尺寸</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/camera_actions.py" line="93" />
+            <source>Camera written to {0}</source>
+            <translation>相机参数已写入 {0}</translation>
+        </message>
+        <message>
             <location filename="../../plugin/commands.py" line="16" />
             <source>Add pair {0}</source>
             <translation>添加点对 {0}</translation>
@@ -14,607 +59,622 @@
             <translation>删除点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="134" />
-            <source>No residual vectors</source>
-            <translation>无残差矢量</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="164" />
+            <location filename="../../plugin/dock.py" line="57" />
             <source>Resect — space resection</source>
             <translation>Resect — 空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="208" />
-            <source>Open image…</source>
-            <translation>打开影像…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="210" />
-            <source>Pick pairs (image, then map)</source>
-            <translation>采集点对（先影像，后地图）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="212" />
-            <source>Zoom to the whole image</source>
-            <translation>缩放至整幅影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="215" />
-            <source>Undo</source>
-            <translation>撤销</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="220" />
-            <source>Redo</source>
-            <translation>重做</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="231" />
-            <source>Delete the selected pairs</source>
-            <translation>删除所选点对</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="235" />
-            <source>Import a Georeferencer .points file…</source>
-            <translation>导入地理配准器 .points 文件…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="237" />
-            <source>Export a Georeferencer .points file…</source>
-            <translation>导出地理配准器 .points 文件…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="239" />
-            <source>Import a GCP CSV…</source>
-            <translation>导入控制点 CSV…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="241" />
-            <source>Export a GCP CSV…</source>
-            <translation>导出控制点 CSV…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="244" />
-            <source>Export an OpenDroneMap gcp_list.txt…</source>
-            <translation>导出 OpenDroneMap gcp_list.txt…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="246" />
-            <source>Clear all pairs</source>
-            <translation>清除所有点对</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="260" />
-            <source>Open the image and choose the control layer, then pick pairs.</source>
-            <translation>打开影像并选择控制点图层，然后采集点对。</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="274" />
-            <source>Link the image point just clicked to this control point</source>
-            <translation>将刚点击的像点与此控制点关联</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="276" />
-            <source>Link</source>
-            <translation>关联</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="300" />
-            <source>Inputs</source>
-            <translation>输入</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="301" />
-            <source>Result</source>
-            <translation>结果</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="302" />
-            <source>Report</source>
-            <translation>报告</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="400" />
+            <location filename="../../plugin/dock.py" line="214" />
             <source>Open the image</source>
             <translation>打开影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="401" />
+            <location filename="../../plugin/dock.py" line="215" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>影像 (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="457" />
-            <source>Load a camera JSON</source>
-            <translation>加载相机 JSON</translation>
+            <location filename="../../plugin/dock.py" line="308" />
+            <source>No redundancy: residuals are zero by construction</source>
+            <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="457" />
-            <source>Camera JSON (*.json)</source>
-            <translation>相机 JSON (*.json)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="480" />
-            <source>Save the camera JSON</source>
-            <translation>保存相机 JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="576" />
-            <source>No control point near the click (the tool snaps to the control layer's points).</source>
-            <translation>点击处附近没有控制点（该工具捕捉控制点图层中的点）。</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="829" />
-            <source>Save the report JSON</source>
-            <translation>保存报告 JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="829" />
-            <source>JSON (*.json)</source>
-            <translation>JSON (*.json)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="868" />
-            <source>Import a .points file</source>
-            <translation>导入 .points 文件</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="869" />
-            <source>Georeferencer GCPs (*.points);;All files (*)</source>
-            <translation>地理配准器控制点 (*.points);;所有文件 (*)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="902" />
-            <source>Export a .points file</source>
-            <translation>导出 .points 文件</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="903" />
-            <source>Georeferencer GCPs (*.points)</source>
-            <translation>地理配准器控制点 (*.points)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="920" />
-            <source>Import a GCP CSV</source>
-            <translation>导入控制点 CSV</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="921" />
-            <source>CSV (*.csv *.txt);;All files (*)</source>
-            <translation>CSV (*.csv *.txt);;所有文件 (*)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="944" />
-            <source>Export a GCP CSV</source>
-            <translation>导出控制点 CSV</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="944" />
-            <source>CSV (*.csv)</source>
-            <translation>CSV (*.csv)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="960" />
-            <source>Export a gcp_list.txt</source>
-            <translation>导出 gcp_list.txt</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="961" />
-            <source>OpenDroneMap GCPs (*.txt)</source>
-            <translation>OpenDroneMap 控制点 (*.txt)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="1106" />
-            <source>nothing</source>
-            <translation>无</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="135" />
-            <source>Residual vectors ×{0}: the bar is {1} px</source>
-            <translation>残差矢量放大 {0} 倍：比例尺条代表 {1} 像素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="271" />
-            <source>Control point</source>
-            <translation>控制点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="437" />
-            <source>Camera: remembered for this image</source>
-            <translation>相机：沿用此影像上次的参数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="448" />
-            <source>No camera EXIF in this image: enter the camera or load a camera JSON</source>
-            <translation>此影像没有相机 EXIF：请输入相机参数或加载相机 JSON</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="584" />
-            <source>Click the point on the image first</source>
-            <translation>请先在影像上点击像点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="594" />
-            <source>Click a point on the image, then its control point on the map.</source>
-            <translation>在影像上点击一个像点，然后在地图上点击对应的控制点。</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="598" />
-            <source>Choose the control point layer first</source>
-            <translation>请先选择控制点图层</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="746" />
-            <source>Open the image first</source>
-            <translation>请先打开影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="825" />
-            <source>Report copied to the clipboard</source>
-            <translation>报告已复制到剪贴板</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="836" />
-            <source>Nothing solved yet</source>
-            <translation>尚未解算</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="847" />
-            <source>Solve first: there is no orientation to write</source>
-            <translation>请先解算：没有可写入的外方位元素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="891" />
-            <source>Import {0}</source>
-            <translation>导入 {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="893" />
-            <source>{0} pairs imported from {1}</source>
-            <translation>已从 {1} 导入 {0} 个点对</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="1044" />
+            <location filename="../../plugin/dock.py" line="411" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="474" />
-            <source>Camera: {0}</source>
-            <translation>相机：{0}</translation>
+            <location filename="../../plugin/dock.py" line="285" />
+            <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
+            <translation>下一步：打开影像（工具栏或“输入”选项卡），选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="548" />
-            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
-            <translation>像点位于第 {0:.2f} 列、第 {1:.2f} 行：现在请在地图上点击对应的控制点，或选择其编号并按“关联”。右键取消。</translation>
+            <location filename="../../plugin/dock.py" line="288" />
+            <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
+            <translation>下一步：在“输入”选项卡中选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="573" />
-            <source>Control point {0}: now click it on the image.</source>
-            <translation>控制点 {0}：现在请在影像上点击它。</translation>
+            <location filename="../../plugin/dock.py" line="292" />
+            <source>{0} control point(s) paired, {1} needed to solve</source>
+            <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="613" />
-            <source>Pair {0} added. Click the next point on the image.</source>
-            <translation>已添加点对 {0}。请在影像上点击下一个点。</translation>
+            <location filename="../../plugin/dock.py" line="339" />
+            <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
+            <translation>使用全部点无法得到一致的位姿（{0}）。显示的是稳健解算去掉点 {1} 后的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="839" />
-            <source>Report written to {0}</source>
-            <translation>报告已写入 {0}</translation>
+            <location filename="../../plugin/dock.py" line="349" />
+            <source>Leave out point(s) {0}</source>
+            <translation>剔除点 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="862" />
-            <source>Metadata written: {0}</source>
-            <translation>元数据已写入：{0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="916" />
-            <source>{0} pairs written to {1}</source>
-            <translation>{0} 个点对已写入 {1}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="419" />
+            <location filename="../../plugin/dock.py" line="232" />
             <source>Cannot open the image {0}</source>
             <translation>无法打开影像 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="427" />
+            <location filename="../../plugin/dock.py" line="239" />
             <source>Camera: from the project</source>
             <translation>相机：来自工程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="444" />
-            <source>Camera: from the image's EXIF ({0})</source>
-            <translation>相机：来自影像的 EXIF（{0}）</translation>
+            <location filename="../../plugin/dock.py" line="326" />
+            <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
+            <translation>拟合较差。稳健解算在去掉点 {0} 后得到一致的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="471" />
-            <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
-            <translation>相机参数对应 {0} × {1} 像素，影像为 {2} × {3} 像素：采用影像的尺寸</translation>
+            <location filename="../../plugin/dock.py" line="297" />
+            <source>Next: the camera ({0}); {1}.</source>
+            <translation>下一步：相机（{0}）；{1}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="489" />
-            <source>Camera written to {0}</source>
-            <translation>相机参数已写入 {0}</translation>
+            <location filename="../../plugin/dock_ui.py" line="67" />
+            <source>Open image…</source>
+            <translation>打开影像…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="604" />
-            <source>Point {0} is already paired</source>
-            <translation>点 {0} 已配对</translation>
+            <location filename="../../plugin/dock_ui.py" line="68" />
+            <source>Pick pairs (image, then map)</source>
+            <translation>采集点对（先影像，后地图）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="607" />
-            <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
-            <translation>控制点 {0} 没有 Z 值：请选择 Z 字段，或在表中输入 Z</translation>
+            <location filename="../../plugin/dock_ui.py" line="70" />
+            <source>Zoom to the whole image</source>
+            <translation>缩放至整幅影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="621" />
-            <source>Move pair {0}</source>
-            <translation>移动点对 {0}</translation>
+            <location filename="../../plugin/dock_ui.py" line="72" />
+            <source>Undo</source>
+            <translation>撤销</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="798" />
-            <source>|w| = {0:.2f}, critical value {1:.2f}</source>
-            <translation>|w| = {0:.2f}，临界值 {1:.2f}</translation>
+            <location filename="../../plugin/dock_ui.py" line="77" />
+            <source>Redo</source>
+            <translation>重做</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="895" />
+            <location filename="../../plugin/dock_ui.py" line="88" />
+            <source>Delete the selected pairs</source>
+            <translation>删除所选点对</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="91" />
+            <source>Import a Georeferencer .points file…</source>
+            <translation>导入地理配准器 .points 文件…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="93" />
+            <source>Export a Georeferencer .points file…</source>
+            <translation>导出地理配准器 .points 文件…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="95" />
+            <source>Import a GCP CSV…</source>
+            <translation>导入控制点 CSV…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="97" />
+            <source>Export a GCP CSV…</source>
+            <translation>导出控制点 CSV…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="98" />
+            <source>Export an OpenDroneMap gcp_list.txt…</source>
+            <translation>导出 OpenDroneMap gcp_list.txt…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="100" />
+            <source>Clear all pairs</source>
+            <translation>清除所有点对</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="113" />
+            <source>Open the image and choose the control layer, then pick pairs.</source>
+            <translation>打开影像并选择控制点图层，然后采集点对。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="127" />
+            <source>Link the image point just clicked to this control point</source>
+            <translation>将刚点击的像点与此控制点关联</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="129" />
+            <source>Link</source>
+            <translation>关联</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="155" />
+            <source>Inputs</source>
+            <translation>输入</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="156" />
+            <source>Result</source>
+            <translation>结果</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="157" />
+            <source>Report</source>
+            <translation>报告</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="124" />
+            <source>Control point</source>
+            <translation>控制点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <source>Import a .points file</source>
+            <translation>导入 .points 文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <source>Georeferencer GCPs (*.points);;All files (*)</source>
+            <translation>地理配准器控制点 (*.points);;所有文件 (*)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="77" />
+            <source>Export a .points file</source>
+            <translation>导出 .points 文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="78" />
+            <source>Georeferencer GCPs (*.points)</source>
+            <translation>地理配准器控制点 (*.points)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <source>Import a GCP CSV</source>
+            <translation>导入控制点 CSV</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <source>CSV (*.csv *.txt);;All files (*)</source>
+            <translation>CSV (*.csv *.txt);;所有文件 (*)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <source>Export a GCP CSV</source>
+            <translation>导出控制点 CSV</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <source>CSV (*.csv)</source>
+            <translation>CSV (*.csv)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="125" />
+            <source>Export a gcp_list.txt</source>
+            <translation>导出 gcp_list.txt</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="126" />
+            <source>OpenDroneMap GCPs (*.txt)</source>
+            <translation>OpenDroneMap 控制点 (*.txt)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="68" />
+            <source>{0} pairs imported from {1}</source>
+            <translation>已从 {1} 导入 {0} 个点对</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <source>Import {0}</source>
+            <translation>导入 {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="86" />
+            <source>{0} pairs written to {1}</source>
+            <translation>{0} 个点对已写入 {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/exchange_actions.py" line="70" />
             <source>({0} without a matching control point: not used until you give them an id or a Z)</source>
             <translation>（{0} 个没有匹配的控制点：在给出编号或 Z 值之前不参与解算）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="1109" />
-            <source>skipped: {0}</source>
-            <translation>跳过：{0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="556" />
-            <source>Point {0} is already paired: drag its marker to move it</source>
-            <translation>点 {0} 已配对：拖动其标记即可移动</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="852" />
-            <source>The metadata writer is not available: {0}</source>
-            <translation>元数据写入模块不可用：{0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="860" />
-            <source>Cannot write the metadata of {0}: {1}</source>
-            <translation>无法写入 {0} 的元数据：{1}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="64" />
-            <source>Image</source>
-            <translation>影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="72" />
-            <source>Open…</source>
-            <translation>打开…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="76" />
-            <source>Raster layer</source>
-            <translation>栅格图层</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="77" />
-            <source>(no image)</source>
-            <translation>（无影像）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="80" />
-            <source>File</source>
-            <translation>文件</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="84" />
-            <source>Ground control</source>
-            <translation>地面控制</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="91" />
-            <source>Point layer</source>
-            <translation>点图层</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="95" />
-            <source>Id field</source>
-            <translation>编号字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="100" />
-            <source>Empty: the Z of the point geometry</source>
-            <translation>留空：使用点几何的 Z 值</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="101" />
-            <source>Z field</source>
-            <translation>Z 字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="105" />
-            <source>CRS</source>
-            <translation>坐标参考系</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="109" />
-            <source>Camera</source>
-            <translation>相机</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>f (mm)</source>
             <translation>焦距 f (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>x0 (mm)</source>
             <translation>x0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="112" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>y0 (mm)</source>
             <translation>y0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="113" />
+            <location filename="../../plugin/inputs_widget.py" line="53" />
             <source>pixel x (mm)</source>
             <translation>像元 x (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="113" />
+            <location filename="../../plugin/inputs_widget.py" line="54" />
             <source>pixel y (mm)</source>
             <translation>像元 y (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="132" />
+            <location filename="../../plugin/inputs_widget.py" line="90" />
+            <source>Image</source>
+            <translation>影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="98" />
+            <source>Open…</source>
+            <translation>打开…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="102" />
+            <source>Raster layer</source>
+            <translation>栅格图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="103" />
+            <source>(no image)</source>
+            <translation>（无影像）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="106" />
+            <source>File</source>
+            <translation>文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="110" />
+            <source>Ground control</source>
+            <translation>地面控制</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="117" />
+            <source>Point layer</source>
+            <translation>点图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="121" />
+            <source>Id field</source>
+            <translation>编号字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="126" />
+            <source>Empty: the Z of the point geometry</source>
+            <translation>留空：使用点几何的 Z 值</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="127" />
+            <source>Z field</source>
+            <translation>Z 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="131" />
+            <source>CRS</source>
+            <translation>坐标参考系</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="135" />
+            <source>Camera</source>
+            <translation>相机</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="165" />
             <source>Load camera JSON…</source>
             <translation>加载相机 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="134" />
+            <location filename="../../plugin/inputs_widget.py" line="167" />
             <source>Save camera JSON…</source>
             <translation>保存相机 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="142" />
+            <location filename="../../plugin/inputs_widget.py" line="175" />
             <source>Solution</source>
             <translation>解算</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="149" />
+            <location filename="../../plugin/inputs_widget.py" line="182" />
             <source>Method</source>
             <translation>方法</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="152" />
+            <location filename="../../plugin/inputs_widget.py" line="185" />
             <source>φ-ω-κ (pok)</source>
             <translation>φ-ω-κ (pok)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="153" />
+            <location filename="../../plugin/inputs_widget.py" line="186" />
             <source>ω-φ-κ (opk)</source>
             <translation>ω-φ-κ (opk)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="154" />
+            <location filename="../../plugin/inputs_widget.py" line="187" />
             <source>Angles</source>
             <translation>转角系统</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="159" />
+            <location filename="../../plugin/inputs_widget.py" line="192" />
             <source>Angle unit</source>
             <translation>角度单位</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="165" />
+            <location filename="../../plugin/inputs_widget.py" line="198" />
             <source>Frame</source>
             <translation>解算坐标系</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="169" />
+            <location filename="../../plugin/inputs_widget.py" line="199" />
+            <source>Robust (RANSAC): leave out points that disagree</source>
+            <translation>稳健解算（RANSAC）：剔除不一致的点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="201" />
+            <source>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>始终进行稳健解算。关闭时，若无一致位姿或拟合较差，仍会运行稳健解算并提供其结果</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="203" />
+            <source>Outliers</source>
+            <translation>粗差点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="209" />
+            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
+            <translation>平差后的数据探测：标记检验统计量最大且超过临界值的点，或将其剔除后重新解算，直至没有此类点（至少保留 4 个点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <source>Data snooping</source>
+            <translation>数据探测</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="216" />
             <source>automatic</source>
             <translation>自动</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="170" />
+            <location filename="../../plugin/inputs_widget.py" line="217" />
             <source>How many times longer than they are the residual vectors are drawn</source>
             <translation>残差矢量绘制时的放大倍数</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="171" />
+            <location filename="../../plugin/inputs_widget.py" line="218" />
             <source>Residual vectors ×</source>
             <translation>残差矢量放大 ×</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="125" />
+            <location filename="../../plugin/inputs_widget.py" line="158" />
             <source>Image size</source>
             <translation>影像尺寸</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <location filename="../../plugin/inputs_widget.py" line="179" />
             <source>pyramid + collinearity adjustment</source>
             <translation>金字塔法 + 共线方程平差</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <location filename="../../plugin/inputs_widget.py" line="179" />
             <source>pyramid method only</source>
             <translation>仅金字塔法</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="147" />
+            <location filename="../../plugin/inputs_widget.py" line="180" />
             <source>collinearity adjustment only</source>
             <translation>仅共线方程平差</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>degrees</source>
             <translation>度</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>radians</source>
             <translation>弧度</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="157" />
+            <location filename="../../plugin/inputs_widget.py" line="190" />
             <source>gon</source>
             <translation>百分度 (gon)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
+            <location filename="../../plugin/inputs_widget.py" line="195" />
             <source>cartesian (no CRS)</source>
             <translation>笛卡尔坐标（不用坐标参考系）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
+            <location filename="../../plugin/inputs_widget.py" line="195" />
             <source>local ENU</source>
             <translation>局部东北天 (ENU)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="163" />
+            <location filename="../../plugin/inputs_widget.py" line="196" />
             <source>map grid</source>
             <translation>地图格网</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="193" />
+            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <source>flag the suspect</source>
+            <translation>标记可疑点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <source>remove suspects one by one</source>
+            <translation>逐个剔除可疑点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="207" />
+            <source>off</source>
+            <translation>关闭</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="241" />
             <source>Camera: typed in</source>
             <translation>相机：手工输入</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <location filename="../../plugin/inputs_widget.py" line="275" />
             <source>none (cartesian coordinates)</source>
             <translation>无（笛卡尔坐标）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="296" />
-            <source>camera: enter the focal length (mm)</source>
-            <translation>相机：请输入焦距 (mm)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="298" />
-            <source>camera: enter the pixel size (mm)</source>
-            <translation>相机：请输入像元大小 (mm)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="299" />
+            <location filename="../../plugin/inputs_widget.py" line="356" />
             <source>camera</source>
             <translation>相机</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/inputs_widget.py" line="351" />
+            <source>{0}: enter the focal length</source>
+            <translation>{0}：请输入焦距</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="354" />
+            <source>{0}: enter the pixel size</source>
+            <translation>{0}：请输入像素尺寸</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="348" />
+            <source>{0}: not a number ({1})</source>
+            <translation>{0}：不是数字（{1}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="362" />
+            <source>{0}: {1}</source>
+            <translation>{0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="128" />
+            <source>Written to {0} (the pixels are untouched).</source>
+            <translation>已写入 {0}（像素未改动）。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="48" />
+            <source>Save the report JSON</source>
+            <translation>保存报告 JSON</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="49" />
+            <source>JSON (*.json)</source>
+            <translation>JSON (*.json)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="125" />
+            <source>Written again to {0}: the image already had this orientation (same values).</source>
+            <translation>再次写入 {0}：影像中已有此外方位元素（数值相同）。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="126" />
+            <source>Written again to {0}: the orientation already in the image was replaced.</source>
+            <translation>再次写入 {0}：影像中原有的外方位元素已被替换。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="162" />
+            <source>nothing</source>
+            <translation>无</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="43" />
+            <source>Report copied to the clipboard</source>
+            <translation>报告已复制到剪贴板</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="56" />
+            <source>Nothing solved yet</source>
+            <translation>尚未解算</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="67" />
+            <source>Solve first: there is no orientation to write</source>
+            <translation>请先解算：没有可写入的外方位元素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="59" />
+            <source>Report written to {0}</source>
+            <translation>报告已写入 {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="90" />
+            <source>Metadata written: {0}</source>
+            <translation>元数据已写入：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="88" />
+            <source>written again, the same values as before: {0}</source>
+            <translation>再次写入，数值与之前相同：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="89" />
+            <source>written again, replacing the orientation that was there: {0}</source>
+            <translation>再次写入，替换了原有的外方位元素：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="165" />
+            <source>skipped: {0}</source>
+            <translation>跳过：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="72" />
+            <source>The metadata writer is not available: {0}</source>
+            <translation>元数据写入模块不可用：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="81" />
+            <source>Cannot write the metadata of {0}: {1}</source>
+            <translation>无法写入 {0} 的元数据：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="134" />
+            <source>nothing written</source>
+            <translation>未写入任何内容</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="138" />
+            <source>Skipped:</source>
+            <translation>跳过：</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="140" />
+            <source>Original kept as {0}</source>
+            <translation>原文件保留为 {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/outputs.py" line="143" />
+            <source>Notes:</source>
+            <translation>说明：</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>yes</source>
             <translation>是</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>no</source>
             <translation>否</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="29" />
+            <location filename="../../plugin/pair_model.py" line="31" />
             <source>check</source>
             <translation>检查点</translation>
         </message>
@@ -624,109 +684,164 @@
             <translation>编辑点对 {1} 的 {0}</translation>
         </message>
         <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>(affected)</source>
+            <translation>（受影响）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>⚠ left out</source>
+            <translation>⚠ 已剔除</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="277" />
+            <source>⚠ removed</source>
+            <translation>⚠ 已移除</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="278" />
+            <source>⚠ disagrees</source>
+            <translation>⚠ 不一致</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="287" />
+            <source>The suspected gross error: the largest test statistic above the critical value</source>
+            <translation>可疑粗差：超过临界值的最大检验统计量</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="288" />
+            <source>Above the critical value only because another point's error spreads over the residuals: not flagged</source>
+            <translation>仅因另一点的误差扩散到残差中而超过临界值：不予标记</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="290" />
+            <source>Left out of the adjustment by the robust solve (RANSAC)</source>
+            <translation>已被稳健解算（RANSAC）排除在平差之外</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="291" />
+            <source>Removed by iterated data snooping</source>
+            <translation>已被迭代数据探测移除</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="292" />
+            <source>The robust solve finds a consistent pose without this point</source>
+            <translation>稳健解算在去掉此点后得到一致的位姿</translation>
+        </message>
+        <message>
             <location filename="../../plugin/pair_model.py" line="250" />
             <source>An id cannot be empty</source>
             <translation>编号不能为空</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>id</source>
             <translation>编号</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>col</source>
             <translation>列</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>row</source>
             <translation>行</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>use</source>
             <translation>使用</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="153" />
+            <location filename="../../plugin/pair_model.py" line="154" />
             <source>vx px</source>
             <translation>vx 像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>vy px</source>
             <translation>vy 像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>|v| px</source>
             <translation>|v| 像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="154" />
+            <location filename="../../plugin/pair_model.py" line="155" />
             <source>w-test</source>
             <translation>w 检验</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="156" />
+            <location filename="../../plugin/pair_model.py" line="157" />
             <source>Control point id (edit to link another control point)</source>
             <translation>控制点编号（修改即关联另一个控制点）</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="157" />
+            <location filename="../../plugin/pair_model.py" line="158" />
             <source>Image column in pixels (0 = left edge of the first pixel)</source>
             <translation>影像列坐标，像素（0 = 第一个像元的左边缘）</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="158" />
+            <location filename="../../plugin/pair_model.py" line="159" />
             <source>Image row in pixels (0 = top edge of the first pixel)</source>
             <translation>影像行坐标，像素（0 = 第一个像元的上边缘）</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="159" />
+            <location filename="../../plugin/pair_model.py" line="160" />
             <source>Ground X (easting) in the control layer's CRS</source>
             <translation>地面 X（东坐标），控制点图层的坐标参考系</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="160" />
+            <location filename="../../plugin/pair_model.py" line="161" />
             <source>Ground Y (northing) in the control layer's CRS</source>
             <translation>地面 Y（北坐标），控制点图层的坐标参考系</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="161" />
+            <location filename="../../plugin/pair_model.py" line="162" />
             <source>Ground height</source>
             <translation>地面高程</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="162" />
+            <location filename="../../plugin/pair_model.py" line="163" />
             <source>yes: control point; no: not used; check: check point (not adjusted)</source>
             <translation>是：控制点；否：不使用；检查点：不参与平差</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="163" />
+            <location filename="../../plugin/pair_model.py" line="164" />
             <source>Residual observed − computed along the photo x axis (right), pixels</source>
             <translation>沿像片 x 轴（向右）的残差 观测值 − 计算值，像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="164" />
+            <location filename="../../plugin/pair_model.py" line="165" />
             <source>Residual observed − computed along the photo y axis (up), pixels</source>
             <translation>沿像片 y 轴（向上）的残差 观测值 − 计算值，像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="165" />
+            <location filename="../../plugin/pair_model.py" line="166" />
             <source>Length of the residual vector, pixels</source>
             <translation>残差矢量长度，像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/pair_model.py" line="166" />
-            <source>Data snooping w-test of the point, flagged when it exceeds the critical value</source>
-            <translation>该点的数据探测 w 检验，超过临界值时标记</translation>
+            <location filename="../../plugin/pair_model.py" line="167" />
+            <source>Data snooping: the point's test statistic (τ per point, or the larger |w| of its coordinates); ⚠ marks the one suspect, the others above the critical value are only affected by it</source>
+            <translation>数据探测：该点的检验统计量（逐点 τ，或其坐标中较大的 |w|）；⚠ 标记唯一的可疑点，其余超过临界值的点只是受其影响</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="268" />
             <source>{0} must be a finite number</source>
             <translation>{0} 必须是有限数值</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="298" />
+            <source>{0} = {1:.2f}, critical value {2:.2f}</source>
+            <translation>{0} = {1:.2f}，临界值 {2:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pair_model.py" line="253" />
+            <source>Point {0} is already paired</source>
+            <translation>点 {0} 已配对</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="261" />
@@ -739,12 +854,62 @@
             <translation>{0} 必须是数值，而不是 {1!r}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="29" />
+            <location filename="../../plugin/picking.py" line="85" />
+            <source>No control point near the click (the tool snaps to the control layer's points).</source>
+            <translation>点击处附近没有控制点（该工具捕捉控制点图层中的点）。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="93" />
+            <source>Click the point on the image first</source>
+            <translation>请先在影像上点击像点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="101" />
+            <source>Click a point on the image, then its control point on the map.</source>
+            <translation>在影像上点击一个像点，然后在地图上点击对应的控制点。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="115" />
+            <source>Choose the control point layer first</source>
+            <translation>请先选择控制点图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="57" />
+            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
+            <translation>像点位于第 {0:.2f} 列、第 {1:.2f} 行：现在请在地图上点击对应的控制点，或选择其编号并按“关联”。右键取消。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="82" />
+            <source>Control point {0}: now click it on the image.</source>
+            <translation>控制点 {0}：现在请在影像上点击它。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="130" />
+            <source>Pair {0} added. Click the next point on the image.</source>
+            <translation>已添加点对 {0}。请在影像上点击下一个点。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="124" />
+            <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
+            <translation>控制点 {0} 没有 Z 值：请选择 Z 字段，或在表中输入 Z</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="138" />
+            <source>Move pair {0}</source>
+            <translation>移动点对 {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="65" />
+            <source>Point {0} is already paired: drag its marker to move it</source>
+            <translation>点 {0} 已配对：拖动其标记即可移动</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;约定&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;像素坐标&lt;/b&gt; (col, row)：原点位于左上角像素的&lt;i&gt;左上角&lt;/i&gt;（GDAL 的约定；第一个像素的中心为 0.5, 0.5）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像片坐标&lt;/b&gt; (x, y)，单位 mm：&lt;i&gt;x 向右，y 向上&lt;/i&gt;，原点位于影像中心（数码影像）或框标中心（扫描胶片）；x = (col − W/2)·px，y = (H/2 − row)·py。像主点 (x0, y0) 也在该坐标系中给出。&lt;/li&gt;&lt;li&gt;点的像方向量为 (x − x0, y − y0, −f)：相机沿其 −z 轴方向摄影。&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;将像方向量变换为地面方向&lt;/i&gt;：(X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f)；地面点的相机坐标为 Rᵀ·(P − C)。&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt;（φ-ω-κ，教科书及金字塔法论文采用）：R = Rφ·Rω·Rκ，φ 绕 y 轴（Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]），ω 绕 x 轴，κ 绕 z 轴；tan φ = −a3/c3，sin ω = −b3，tan κ = b1/b2。&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt;（ω-φ-κ，PATB / Pix4D / OpenDroneMap 采用）：R = Rx(ω)·Ry(φ)·Rz(κ)，均为逆时针旋转；ω = atan2(−R23, R33)，φ = asin(R13)，κ = atan2(−R12, R11)。&lt;/li&gt;&lt;li&gt;残差 v = 观测值 − 计算值，像片坐标，单位 mm。地面坐标 X, Y, Z 按坐标参考系的东坐标/经度在前的顺序给出。&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="135" />
+            <location filename="../../plugin/processing/base.py" line="129" />
             <source>Space resection</source>
             <translation>空间后方交会</translation>
         </message>
@@ -844,327 +1009,392 @@
             <translation>原文件保留为 {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/provider.py" line="33" />
+            <location filename="../../plugin/processing/provider.py" line="32" />
             <source>Resect — space resection {}</source>
             <translation>Resect — 空间后方交会 {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="127" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="126" />
             <source>Space resection from control points</source>
             <translation>由控制点进行空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="134" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="133" />
             <source>Computes the exterior orientation of one frame image — the projection centre (Xs, Ys, Zs) and the attitude — from ground control points measured in it: the pyramid method with redundant control points (Guan, Cheng &amp; Lü 2007) refined by the collinearity adjustment, as &lt;code&gt;resect solve&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Control points&lt;/b&gt;: a point layer or a table (a CSV opened as delimited text, a GeoPackage table or point layer) with one row per point, or a GCP CSV file (CONTROL_FILE, read as &lt;code&gt;resect solve&lt;/code&gt; reads it). Fields left empty are found by name: id; photo x, y (mm) or col, row (pixels); X, Y, Z; use (1/0, yes/no or check); σ columns sx, sy, sX, sY, sZ. On a point layer X, Y default to the geometry and Z to the geometry's Z (else a Z field).&lt;br&gt;&lt;b&gt;Camera&lt;/b&gt;: a camera JSON and/or the single values (which override the JSON).&lt;br&gt;&lt;b&gt;Frame&lt;/b&gt;: auto solves in a local East-North-Up frame when the control has a geographic, projected or compound CRS (the layer's, or CRS for a table) and takes the coordinates as Cartesian otherwise; local and grid need a CRS; cartesian takes the coordinates as they are (no CRS is passed).&lt;br&gt;&lt;b&gt;Gross errors&lt;/b&gt;: ROBUST runs RANSAC with P3P first (its outliers are named and left out); SNOOP flag names the point with the largest w-test above the critical value, iterate removes it and re-solves.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the report JSON (equal to &lt;code&gt;resect solve --format json&lt;/code&gt;); a point layer of the residuals, one PointZ feature per control point in its CRS (id, use, X, Y, Z, vx, vy, |v| = v in photo mm, v_px, Baarda's w-tests wx, wy); a PointZ layer with the projection centre, the six elements and their σ (std_…), σ0, and with a CRS the WGS 84 position and yaw/pitch/roll; optionally the orientation written into an image's metadata (as &lt;i&gt;Write exterior orientation to image metadata&lt;/i&gt;).&lt;br&gt;Angles: &lt;b&gt;pok&lt;/b&gt; = φ-ω-κ or &lt;b&gt;opk&lt;/b&gt; = ω-φ-κ, in deg, rad or gon.&lt;br&gt;</source>
             <translation>由影像上量测的地面控制点计算单张框幅式影像的外方位元素——摄影中心 (Xs, Ys, Zs) 及姿态：先用顾及多余控制点的金字塔法（Guan, Cheng &amp; Lü 2007）求解，再经共线方程平差精化，与 &lt;code&gt;resect solve&lt;/code&gt; 的功能相同。&lt;br&gt;&lt;b&gt;控制点&lt;/b&gt;：点图层或表（以分隔文本方式打开的 CSV、GeoPackage 表或点图层），每个点一行；或控制点 CSV 文件（CONTROL_FILE，按 &lt;code&gt;resect solve&lt;/code&gt; 的方式读取）。留空的字段按字段名自动识别：id；像片坐标 x, y (mm) 或 col, row（像素）；X, Y, Z；use（1/0、yes/no 或 check）；σ 列 sx, sy, sX, sY, sZ。对于点图层，X, Y 默认取自几何，Z 默认取几何的 Z 值（若无则取 Z 字段）。&lt;br&gt;&lt;b&gt;相机&lt;/b&gt;：相机 JSON 和/或单项数值（单项数值优先于 JSON）。&lt;br&gt;&lt;b&gt;解算坐标系&lt;/b&gt;：auto 在控制点具有地理、投影或复合坐标参考系（图层的坐标参考系，对表而言则为 CRS 参数）时在局部东北天 (East-North-Up) 坐标系中解算，否则将坐标视为笛卡尔坐标；local 和 grid 需要坐标参考系；cartesian 按原样使用坐标（不传入坐标参考系）。&lt;br&gt;&lt;b&gt;粗差&lt;/b&gt;：ROBUST 先运行 RANSAC + P3P（列出其识别的粗差点并剔除）；SNOOP 取 flag 时指出 w 检验值超过临界值且最大的点，取 iterate 时剔除该点并重新解算。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：报告 JSON（与 &lt;code&gt;resect solve --format json&lt;/code&gt; 相同）；残差点图层，每个控制点一个 PointZ 要素，采用控制点的坐标参考系（id, use, X, Y, Z, vx, vy, |v| = 像片坐标 v（mm），v_px，Baarda w 检验值 wx, wy）；摄影中心 PointZ 图层，含六个外方位元素及其 σ (std_…)、σ0，有坐标参考系时还含 WGS 84 位置和 yaw/pitch/roll；可选择将外方位元素写入影像元数据（同 &lt;i&gt;将外方位元素写入影像元数据&lt;/i&gt;）。&lt;br&gt;角度：&lt;b&gt;pok&lt;/b&gt; = φ-ω-κ 或 &lt;b&gt;opk&lt;/b&gt; = ω-φ-κ，单位为 deg、rad 或 gon。&lt;br&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Point id field</source>
             <translation>点编号字段</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Image x (mm) or col (px) field</source>
             <translation>像点 x (mm) 或列 (像素) 字段</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
             <source>Image y (mm) or row (px) field</source>
             <translation>像点 y (mm) 或行 (像素) 字段</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
             <source>Ground X field (empty: point geometry)</source>
             <translation>地面 X 字段（留空：点几何）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
             <source>Ground Y field (empty: point geometry)</source>
             <translation>地面 Y 字段（留空：点几何）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
             <source>Ground Z field (empty: geometry Z or a Z field)</source>
             <translation>地面 Z 字段（留空：几何 Z 或 Z 字段）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="173" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
             <source>Use field (1/0, yes/no, check)</source>
             <translation>使用字段（1/0、yes/no、check）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="130" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="129" />
             <source>photogrammetry,resection,exterior orientation,camera pose,gcp,collinearity,pyramid</source>
             <translation>photogrammetry,resection,exterior orientation,camera pose,gcp,collinearity,pyramid,摄影测量,后方交会,外方位元素,控制点,共线方程,金字塔法</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="163" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="162" />
             <source>Control points (point layer or table)</source>
             <translation>控制点（点图层或表）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="166" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="165" />
             <source>…or a GCP CSV file (id, x, y | col, row, X, Y, Z[, use])</source>
             <translation>…或控制点 CSV 文件 (id, x, y | col, row, X, Y, Z[, use])</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="178" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="177" />
             <source>Image coordinates (auto: from the field names x, y or col, row)</source>
             <translation>像点坐标（自动：根据字段名 x, y 或 col, row）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="181" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="180" />
             <source>CRS of the ground coordinates (for a table, or a layer in an undefined CRS)</source>
             <translation>地面坐标的坐标参考系（用于表，或坐标参考系未定义的图层）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="184" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="183" />
             <source>Camera JSON</source>
             <translation>相机 JSON</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="185" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="184" />
             <source>Focal length f (mm)</source>
             <translation>焦距 f (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="186" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="185" />
             <source>Principal point x0 (mm, photo system)</source>
             <translation>像主点 x0（mm，像平面坐标系）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="187" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="186" />
             <source>Principal point y0 (mm, photo system)</source>
             <translation>像主点 y0（mm，像平面坐标系）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="188" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="187" />
             <source>Pixel size px (mm)</source>
             <translation>像元大小 px (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="189" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="188" />
             <source>Pixel size py (mm, empty: px)</source>
             <translation>像元大小 py（mm，留空：同 px）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="190" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="189" />
             <source>Image width W (pixels)</source>
             <translation>影像宽度 W（像素）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="191" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="190" />
             <source>Image height H (pixels)</source>
             <translation>影像高度 H（像素）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="203" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="202" />
             <source>Angle convention (pok = φ-ω-κ, opk = ω-φ-κ)</source>
             <translation>转角系统（pok = φ-ω-κ，opk = ω-φ-κ）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="209" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="208" />
             <source>Frame (auto: local with a geodetic CRS, else cartesian; cartesian: the coordinates as they are; local: topocentric ENU; grid: the map coordinates)</source>
             <translation>解算坐标系（自动：有大地坐标参考系时用局部坐标系，否则用笛卡尔坐标；笛卡尔：坐标原样使用；局部：站心东北天 ENU；格网：地图坐标）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="213" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="212" />
             <source>Robust estimation (RANSAC with P3P, outliers left out)</source>
             <translation>稳健估计（RANSAC + P3P，剔除粗差点）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="215" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="214" />
             <source>Data snooping, Baarda's w-test (flag: name the suspect; iterate: remove it and re-solve; off)</source>
             <translation>数据探测，Baarda w 检验（标记：指出可疑点；迭代：剔除后重新解算；关闭）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="220" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="219" />
             <source>RANSAC threshold on |v| (image unit, or with one: 2px, 0.01mm)</source>
             <translation>RANSAC 的 |v| 阈值（像点单位，或带单位：2px、0.01mm）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="222" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="221" />
             <source>RANSAC confidence (0..1)</source>
             <translation>RANSAC 置信度 (0..1)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="224" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="223" />
             <source>RANSAC: most triples drawn</source>
             <translation>RANSAC：最多抽取的三点组数</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="226" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="225" />
             <source>RANSAC random seed (reproducible draws)</source>
             <translation>RANSAC 随机种子（可重复抽样）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="228" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="227" />
             <source>A-priori image σ (mm) where the points give none</source>
             <translation>点未给出时的像点先验 σ (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="230" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="229" />
             <source>Maximum iterations</source>
             <translation>最大迭代次数</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="237" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="236" />
             <source>Image to write the orientation into (optional)</source>
             <translation>写入外方位元素的影像（可选）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="242" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="241" />
             <source>Residuals</source>
             <translation>残差</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="245" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="244" />
             <source>Projection centre</source>
             <translation>摄影中心</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="247" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="246" />
             <source>σ0 (mm)</source>
             <translation>σ0 (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="248" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="247" />
             <source>Control points used</source>
             <translation>使用的控制点</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="249" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="248" />
             <source>Converged</source>
             <translation>已收敛</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="434" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="420" />
             <source>{} control points ({} used); solving ({}, frame {})</source>
             <translation>{} 个控制点（使用 {} 个）；正在解算（{}，坐标系 {}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="463" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="449" />
             <source>centre {}; σ0 = {} mm</source>
             <translation>摄影中心 {}；σ0 = {} mm</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="196" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="195" />
             <source>Distortion {} (Brown, photo mm)</source>
             <translation>畸变参数 {}（Brown 模型，像平面 mm）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="422" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="408" />
             <source>Fields: {}</source>
             <translation>字段：{}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="445" />
+            <location filename="../../plugin/processing/resection_algorithm.py" line="431" />
             <source>warning [{}]: {}</source>
             <translation>警告 [{}]：{}</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="33" />
+            <location filename="../../plugin/resect_plugin.py" line="29" />
             <source>&amp;Resect</source>
             <translation>&amp;Resect</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="53" />
+            <location filename="../../plugin/resect_plugin.py" line="49" />
             <source>Resect: space resection</source>
             <translation>Resect：空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="55" />
+            <location filename="../../plugin/resect_plugin.py" line="51" />
             <source>Exterior orientation of an image from ground control points</source>
             <translation>由地面控制点求解影像的外方位元素</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="42" />
+            <location filename="../../plugin/resect_plugin.py" line="38" />
             <source>Could not register the Resect Processing provider</source>
             <translation>无法注册 Resect 处理工具提供者</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="81" />
-            <source>Copy report</source>
-            <translation>复制报告</translation>
+            <location filename="../../plugin/result_widget.py" line="362" />
+            <source>Keep it out</source>
+            <translation>剔除该点</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="86" />
+            <location filename="../../plugin/result_widget.py" line="362" />
+            <source>Keep them out</source>
+            <translation>剔除这些点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="175" />
+            <source>Warnings</source>
+            <translation>警告</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="179" />
+            <source>Metadata written</source>
+            <translation>已写入的元数据</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="192" />
             <source>Save report JSON…</source>
             <translation>保存报告 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="88" />
+            <location filename="../../plugin/result_widget.py" line="194" />
             <source>Write metadata</source>
             <translation>写入元数据</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="90" />
+            <location filename="../../plugin/result_widget.py" line="196" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>将外方位元素写入影像元数据（绝不改动像素）</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="158" />
-            <source>Solved.</source>
-            <translation>已解算。</translation>
+            <location filename="../../plugin/result_widget.py" line="216" />
+            <source>Copy report</source>
+            <translation>复制报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="160" />
-            <source>Not converged.</source>
-            <translation>未收敛。</translation>
+            <location filename="../../plugin/result_widget.py" line="348" />
+            <source>{0} and {1}</source>
+            <translation>{0} 和 {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="357" />
+            <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
+            <translation>去掉点 {0} 后得到位姿（它们相差 {1} 像素）；是否剔除它们？</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="379" />
+            <source>Removed by data snooping: {0}.</source>
+            <translation>被数据探测移除：{0}。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="380" />
+            <source>Left out by the robust solve: {0}.</source>
+            <translation>被稳健解算剔除：{0}。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="381" />
+            <source>The robust solve disagrees with: {0}.</source>
+            <translation>与稳健解算不一致：{0}。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="382" />
+            <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
+            <translation>仅因可疑点而超过临界值（不予标记）：{0}。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>value</source>
             <translation>值</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="50" />
+            <location filename="../../plugin/result_widget.py" line="146" />
             <source>unit</source>
             <translation>单位</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="156" />
+            <location filename="../../plugin/result_widget.py" line="307" />
             <source>No warnings.</source>
             <translation>无警告。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="144" />
+            <location filename="../../plugin/result_widget.py" line="317" />
+            <source>Solved.</source>
+            <translation>已解算。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="319" />
+            <source>Not converged.</source>
+            <translation>未收敛。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="354" />
+            <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
+            <translation>去掉点 {0} 后得到位姿（它相差 {1} 像素）；是否剔除该点？</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="298" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · 使用 {3} 个点中的 {2} 个 · {4}，迭代 {5} 次 · 转角 {6} · 坐标系 {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="158" />
-            <source>Solved in {0:.1f} ms.</source>
-            <translation>解算用时 {0:.1f} 毫秒。</translation>
+            <location filename="../../plugin/result_widget.py" line="377" />
+            <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
+            <translation>点 {0} 是可疑粗差{1}：请检查其编号、影像点及地面坐标。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="152" />
+            <location filename="../../plugin/result_widget.py" line="306" />
+            <source>Warnings ({0})</source>
+            <translation>警告（{0}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/result_widget.py" line="311" />
             <source>point {0}: </source>
             <translation>点 {0}：</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="154" />
-            <source>Warnings:</source>
-            <translation>警告：</translation>
+            <location filename="../../plugin/result_widget.py" line="317" />
+            <source>Solved in {0:.1f} ms.</source>
+            <translation>解算用时 {0:.1f} 毫秒。</translation>
         </message>
         <message>
-            <location filename="../../plugin/solver.py" line="161" />
+            <location filename="../../plugin/scale_bar.py" line="47" />
+            <source>No residual vectors</source>
+            <translation>无残差矢量</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/scale_bar.py" line="48" />
+            <source>Residual vectors ×{0}: the bar is {1} px</source>
+            <translation>残差矢量放大 {0} 倍：比例尺条代表 {1} 像素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/solver.py" line="258" />
             <source>Resect: solving</source>
             <translation>Resect：正在解算</translation>
         </message>
         <message>
-            <location filename="../../plugin/solver.py" line="130" />
-            <source>{0} control point(s) paired, {1} needed to solve</source>
-            <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/solver.py" line="147" />
+            <location filename="../../plugin/solver.py" line="244" />
             <source>internal error in the solver: {0}</source>
             <translation>解算器内部错误：{0}</translation>
         </message>

@@ -192,12 +192,17 @@ def test_errors_from_the_core_show_inline_never_a_traceback(picked):
     dock.inputs.camera_edits["focal_length"].editingFinished.emit()
     dock.solve_now()
     assert dock.result.is_error()
-    assert "focal_length" in dock.result.status.text()
+    # named by the label the analyst sees, not the core's key, and the field highlighted
+    status = dock.result.status.text()
+    assert status.startswith("f (mm): ") and "focal_length" not in status
+    assert dock.inputs.highlighted() == ["focal_length"]
+    assert dock.tabs.currentWidget() is dock.inputs_page
     assert dock.model.residual(dock.model.pairs()[0].key) is None
     dock.inputs.camera_edits["focal_length"].setText("153.24")
     dock.inputs.camera_edits["focal_length"].editingFinished.emit()
     dock.solve_now()
     assert not dock.result.is_error()
+    assert dock.inputs.highlighted() == []
 
 
 def test_the_project_keeps_the_pairs(picked, tmp_path):
@@ -375,12 +380,13 @@ def test_no_pairs_without_control_layer(dock, example, qtbot):
     assert dock.model.rowCount() == 0
 
 
-def test_build_job_refuses_missing_pixel_size(dock, example, control_layer):
-    set_up(dock, example, control_layer)
+def test_build_job_refuses_missing_pixel_size(picked):
+    dock = picked[0]
     dock.inputs.camera_edits["px"].setText("")
     dock.inputs.camera_edits["py"].setText("")
-    with pytest.raises(ResectError, match="pixel size"):
+    with pytest.raises(ResectError, match="pixel size") as err:
         dock._build_job()
+    assert err.value.field == "px" and str(err.value).startswith("pixel x (mm): ")
 
 
 def test_control_in_a_projected_crs_with_a_z_field_picked_on_a_web_mercator_map(dock, example, qtbot,
