@@ -32,13 +32,49 @@ _MIN_SHARE = 256
 
 @dataclass(frozen=True)
 class BatchResult(PoseAccessors):
-    """B solved images.  Rows whose ``status`` is not ``converged`` hold NaN.
+    """B solved images, one row each: what :func:`solve_batch` returns.
 
-    ``position`` (B, 3), ``rotation`` (B, 3, 3) in the control's frame; ``covariance`` (B, 6, 6)
-    over [Xs, Ys, Zs, θx, θy, θz] exactly as :class:`.results.Resection` (θ a small rotation on the
-    ground side); ``sigma0`` (B,) mm; ``residuals`` (B, n, 2) observed − computed, photo mm, for
-    every point with finite coordinates (NaN elsewhere); ``status`` (B,) strings of
-    :data:`STATUSES`; ``iterations`` and ``n_used`` (B,).
+    Rows whose ``status`` is not ``converged`` hold NaN.  The read-outs of a single
+    :class:`.results.Resection` work row by row, with the leading batch axis:
+    ``position_std`` (B, 3), ``angles(convention, unit)`` and ``angles_std(convention, unit)``
+    (B, 3), ``elements_covariance(convention)`` (B, 6, 6).
+
+    Parameters
+    ----------
+    position : ndarray, shape (B, 3)
+        The projection centres, in the control's frame.
+    rotation : ndarray, shape (B, 3, 3)
+        The rotations R (camera to control frame, as :class:`.results.Resection`'s).
+    covariance : ndarray, shape (B, 6, 6)
+        Over [Xs, Ys, Zs, θx, θy, θz] exactly as :class:`.results.Resection`'s (θ a small
+        rotation on the ground side).
+    sigma0 : ndarray, shape (B,)
+        The a-posteriori σ0, photo mm.
+    residuals : ndarray, shape (B, n, 2)
+        Observed − computed, photo mm, for every point with finite coordinates (used or not;
+        NaN elsewhere).
+    status : ndarray of str, shape (B,)
+        One of :data:`STATUSES` per image.
+    iterations : ndarray of int, shape (B,)
+        The Gauss–Newton iterations of the adjustment that gave the pose.
+    n_used : ndarray of int, shape (B,)
+        The points used (masked in and finite).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from resect.core import Camera, solve_batch
+    >>> from resect.core.synthetic import make_scene
+    >>> rng = np.random.default_rng(1)
+    >>> scenes = [make_scene(rng, "vertical", 6) for _ in range(2)]
+    >>> res = solve_batch([s[2] for s in scenes], [s[3] for s in scenes], Camera(focal_length=100.0),
+    ...                   mask=[[True] * 6, [True] * 2 + [False] * 4], engine="numpy")
+    >>> len(res), res.ok.tolist(), res.n_used.tolist()
+    (2, [True, False], [6, 2])
+    >>> res.messages[1]
+    'fewer than 3 usable control points'
+    >>> res.angles("opk", "deg").shape, bool(np.isnan(res.position_std[1]).all())
+    ((2, 3), True)
     """
 
     position: np.ndarray
@@ -55,10 +91,12 @@ class BatchResult(PoseAccessors):
 
     @property
     def ok(self) -> np.ndarray:
+        """(B,) bool: True where the image converged to an accepted pose."""
         return self.status == CONVERGED
 
     @property
     def messages(self):
+        """One sentence per image saying why it failed ("" where it converged)."""
         return tuple(_MESSAGES[s] for s in self.status)
 
 
@@ -68,19 +106,76 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
                 progress: Optional[Callable[[int], None]] = None, engine: str = "auto") -> BatchResult:
     """Exterior orientation of B images: the answer of :func:`.solver.solve` for each.
 
-    ``image_xy`` (B, n, 2): photo mm (``unit="mm"``) or pixels (``unit="px"``, the camera needs
-    pixel geometry), measured (the camera's distortion is corrected here); ``ground_xyz``
-    (B, n, 3) in a Cartesian frame; ``camera``: one :class:`Camera` or a sequence of B;
-    ``mask`` (B, n) bool, True where a point is used (default: every point with finite
-    coordinates; non-finite points are always left out).
-    ``check_up_to``: the independent P3P starts are tried for every image with at most this many
-    points (default :data:`.thresholds.CHECK_ALWAYS_UP_TO`, which makes the answer equal the single
-    solve's; lower it for speed — suspicious results are always checked).
-    ``threads``: worker threads over chunks (numpy releases the GIL; default the CPU count).
-    ``progress``: called with the number of images finished after each chunk.
-    ``engine``: ``auto`` (the compiled fast path when numba is installed — the ``fast`` extra —
-    and B ≥ :data:`AUTO_NUMBA_FROM` or it is compiled already, unless RESECT_BATCH_ENGINE=numpy),
-    ``numpy`` or ``numba``; the answers are the same.
+    The single solve's steps (geometry checks, the pyramid seed, the collinearity adjustment,
+    the independent P3P starts where it runs them) vectorised over the images, in chunks on
+    worker threads.  One bad image never raises: it gets a status and NaN rows.
+
+    Parameters
+    ----------
+    image_xy : array_like, shape (B, n, 2)
+        Measured image coordinates, photo mm (``unit="mm"``) or pixels (``unit="px"``); the
+        camera's distortion is corrected here.
+    ground_xyz : array_like, shape (B, n, 3)
+        The control, in a Cartesian frame.
+    camera : Camera or sequence of Camera
+        One camera for every image, or a sequence of B (one per image).
+    mask : array_like of bool, shape (B, n), optional
+        True where a point is used (default: every point).  Points with a non-finite
+        coordinate are always left out, so images of fewer points can be padded with NaN.
+    unit : {"mm", "px"}, optional
+        The unit of ``image_xy``; pixels need the camera's pixel geometry.
+    max_iter : int, optional
+        The most iterations of each iterative stage, as in :func:`.solver.solve`.
+    chunk_size : int, optional
+        Images solved together (default :data:`DEFAULT_CHUNK`); smaller when the batch would
+        otherwise leave a worker thread without a chunk.
+    threads : int, optional
+        Worker threads over the chunks (numpy and the compiled engine release the GIL);
+        default the CPU count.
+    check_up_to : int, optional
+        The independent P3P starts are tried for every image with at most this many used points
+        (default :data:`.thresholds.CHECK_ALWAYS_UP_TO`, which makes the answer equal the single
+        solve's); lower it for speed — suspicious results are always checked.
+    progress : callable, optional
+        Called with the number of images finished after each chunk.
+    engine : {"auto", "numpy", "numba"}, optional
+        ``numpy``: the numpy engine (the reference); ``numba``: the compiled one (the ``fast``
+        extra; it compiles in about 30 s once per process); ``auto`` (default): the compiled
+        engine when numba is installed and B ≥ :data:`AUTO_NUMBA_FROM` or it is compiled
+        already, unless the environment sets RESECT_BATCH_ENGINE=numpy.  The answers are the
+        same.
+
+    Returns
+    -------
+    BatchResult
+        One row per image (``position``, ``rotation``, ``covariance``, ``sigma0``,
+        ``residuals``, ``status``, …); rows whose status is not ``converged`` hold NaN.
+
+    Raises
+    ------
+    ResectError
+        Malformed input only: array shapes, the unit, the mask's shape, neither one camera nor
+        B of them, pixels without the camera's pixel geometry, an unknown engine, or
+        ``engine="numba"`` without numba installed.
+
+    Examples
+    --------
+    Three synthetic images of 6 points; the third keeps only 2 of them:
+
+    >>> import numpy as np
+    >>> from resect.core import Camera, solve_batch
+    >>> from resect.core.synthetic import make_scene
+    >>> rng = np.random.default_rng(0)
+    >>> scenes = [make_scene(rng, "vertical", 6, noise=0.002) for _ in range(3)]
+    >>> xy = np.array([s[4] for s in scenes])  # noisy photo coordinates, mm
+    >>> ground = np.array([s[3] for s in scenes])
+    >>> mask = np.ones((3, 6), dtype=bool)
+    >>> mask[2, 2:] = False
+    >>> res = solve_batch(xy, ground, Camera(focal_length=100.0), mask=mask, engine="numpy")
+    >>> res.status.tolist()
+    ['converged', 'converged', 'too_few_points']
+    >>> bool(np.all(np.abs(res.position[:2] - [s[1] for s in scenes[:2]]) < 1.0))  # metres
+    True
     """
     xy = np.ascontiguousarray(image_xy, dtype=float)
     P = np.ascontiguousarray(ground_xyz, dtype=float)

@@ -142,7 +142,7 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
     """One chunk, every image from the raw input to its row of the result: the camera's pixel
     conversion and distortion correction, the used points, :func:`_k_fast` or else
     :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table
-    (:func:`_camera_table`), ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]``
+    (:func:`.cameras._camera_table`), ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]``
     :func:`.starts.triples` (m).  ``out_status``: a code of :data:`STATUSES`, or _PENDING for
     the images left to the numpy path (which then writes their rows)."""
     B, n = xy.shape[0], xy.shape[1]
@@ -258,7 +258,7 @@ def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4
 def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov):
     """The exact path for one image → (decided, σ0, iterations), R, C, cov: the paper's pyramid,
     its adjustment and, for at most ``check_up_to`` points or a suspicious fit,
-    :func:`_p3p_check`'s P3P starts.  Not decided: not converged, behind or no consistent fit
+    :func:`.numpy_engine._p3p_check`'s P3P starts.  Not decided: not converged, behind or no consistent fit
     there (left to the numpy path)."""
     r = 2 * m - 6
     if not _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
@@ -280,7 +280,7 @@ def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov)
 
 def _k_clear_geometry(o, X, m):
     """True where the geometry is clearly sound — a sufficient test, stricter than
-    :func:`_check_geometry`'s, without eigen-solves: no two points closer than 1e-8 of twice
+    :func:`.numpy_engine._check_geometry`'s, without eigen-solves: no two points closer than 1e-8 of twice
     the largest distance from the centroid (image and ground; ≥ the extent, 1e-9 of it there),
     and scatter eigenvalue ratios above 1e-11 (1e-12 there) by the invariants: for symmetric
     S ≥ 0 with eigenvalues λ0 ≤ λ1 ≤ λ2, λ1/λ2 ≥ c2/(3 tr²) (c2 the sum of the principal 2×2
@@ -332,7 +332,7 @@ def _k_same(R1, C1, R2, C2, scale, tol, strict):
 
 def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, E, Rt, Ct, N4,
              lam4, V4):
-    """:func:`_p3p_check` for one image: (R, C) the seed's adjustment, replaced in place by the
+    """:func:`.numpy_engine._p3p_check` for one image: (R, C) the seed's adjustment, replaced in place by the
     winner → (cost, converged, iterations)."""
     T = tri.shape[0]
     K = 4 * T

@@ -13,7 +13,7 @@ from .kernel_linalg import _k_chol, _k_chol_solve_inplace, _k_rodrigues
 
 
 def _k_gn(o, X, fb, R, C, m, max_iter, N6, g6, L6, st, E, Rt, Ct):
-    """:func:`_gauss_newton` for one image from (R, C), updated in place → (cost, converged,
+    """:func:`.numpy_adjust._gauss_newton` for one image from (R, C), updated in place → (cost, converged,
     iterations, fresh).  The same steps and convergence test; ``fresh``: N6 and its factor L6
     were built within the last step (< 1e-11 relative) of the returned pose, and serve for
     the covariance (which then differs from one built at the pose by ~1e-11 relative)."""

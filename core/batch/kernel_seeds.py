@@ -14,7 +14,7 @@ from .kernel_p3p import _k_p3p
 
 
 def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
-    """The exact path's seed: the paper's pyramid (:func:`_pyramid`, iterations to tolerance,
+    """The exact path's seed: the paper's pyramid (:func:`.numpy_pyramid._pyramid`, iterations to tolerance,
     the paper's start among the candidates) → (R, C); False where it finds nothing."""
     u, cosm, D2 = ws.u, ws.cosm, ws.D2
     nz, ssum = 0, 0.0
@@ -46,7 +46,7 @@ def _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
 
 def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, cands, N6, g6, L6, H, Rc,
             N4, lam4, V4, C, Rb, Cb):
-    """:func:`_pyramid` for one image → (Rb, Cb), the paper's method as the numpy exact path
+    """:func:`.numpy_pyramid._pyramid` for one image → (Rb, Cb), the paper's method as the numpy exact path
     runs it (at most ``iters`` iterations to tolerance, the paper's start among the candidates);
     False where it finds nothing.  C is scratch."""
     tol = 1e-6
@@ -161,7 +161,7 @@ def _k_seed(o, X, fb, m, u, cosm, D2, scale, lam, V, iters, S, Nm, gm, Lm, Q, ca
 
 
 def _k_trilat(Q, S, m, lam, cands):
-    """:func:`_trilaterate` for one image: candidates (in principal-axis coordinates)."""
+    """:func:`.numpy_pyramid._trilaterate` for one image: candidates (in principal-axis coordinates)."""
     A = np.zeros((4, 4))
     y = np.zeros(4)
     for k in range(m):
