@@ -17,6 +17,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .plausibility import MAX_FOCAL_LENGTH, MAX_IMAGE_SIDE, MAX_MAGNITUDE, MAX_PIXEL_SIZE, check_camera_value
 from .textfile import read_text
 
 PRINCIPAL_POINT_ORIGINS = ("center", "top-left-y-down")
@@ -70,8 +71,9 @@ class Camera:
     Raises
     ------
     ResectError
-        A value is not finite, not positive, or (width, height) not a whole number of pixels;
-        the message names the field.
+        A value is not finite, not positive, or (width, height) not a whole number of pixels,
+        or a value is beyond any plausible one (f above 1 km, a pixel above 1 m, an image side
+        above 10⁷ pixels: :mod:`.plausibility`); the message names the field.
 
     Examples
     --------
@@ -91,26 +93,33 @@ class Camera:
 
     def __post_init__(self):
         f = self.focal_length
-        if not (isinstance(f, (int, float)) and math.isfinite(f) and f > 0):
-            raise ResectError(f"camera: focal_length must be a positive number, got {f!r}",
+        if not (isinstance(f, (int, float)) and _finite(f) and f > 0):
+            raise ResectError(f"camera: focal_length must be a positive number, got {_brief(f)}",
                               field="focal_length")
-        pp = tuple(float(v) for v in self.principal_point)
+        # finite but absurd values (1e308) are refused before the solver squares them
+        check_camera_value("focal_length", f, MAX_FOCAL_LENGTH, "mm")
+        pp = tuple(_float(v) for v in self.principal_point)
         if len(pp) != 2 or not all(math.isfinite(v) for v in pp):
             raise ResectError("camera: principal_point must be two finite numbers [x0, y0] in mm",
                               field="principal_point")
+        for v in pp:
+            check_camera_value("principal_point", v, MAX_MAGNITUDE, "mm")
         object.__setattr__(self, "principal_point", pp)
         if self.pixel_size is not None:
-            ps = tuple(float(v) for v in self.pixel_size)
+            ps = tuple(_float(v) for v in self.pixel_size)
             if len(ps) != 2 or not all(math.isfinite(v) and v > 0 for v in ps):
                 raise ResectError("camera: pixel_size must be two positive numbers [px, py] in mm",
                                   field="pixel_size")
+            for v in ps:
+                check_camera_value("pixel_size", v, MAX_PIXEL_SIZE, "mm")
             object.__setattr__(self, "pixel_size", ps)
         for name in ("width", "height"):
             v = getattr(self, name)
             if v is not None:
-                if not (isinstance(v, (int, float)) and float(v).is_integer() and v > 0):
+                if not (isinstance(v, (int, float)) and _finite(v) and float(v).is_integer() and v > 0):
                     raise ResectError(f"camera: {name} must be a positive whole number of pixels, "
-                                      f"got {v!r}", field=name)
+                                      f"got {_brief(v)}", field=name)
+                check_camera_value(name, v, MAX_IMAGE_SIDE, "px")
                 object.__setattr__(self, name, int(v))
 
     # -- pixel <-> photo ---------------------------------------------------------------
@@ -152,11 +161,14 @@ class Camera:
         if d.is_zero:
             return xy.copy()
         x0, y0 = self.principal_point
-        xb, yb = xy[..., 0] - x0, xy[..., 1] - y0
-        r2 = xb * xb + yb * yb
-        radial = d.k1 * r2 + d.k2 * r2**2 + d.k3 * r2**3
-        xc = xy[..., 0] + xb * radial + d.p1 * (r2 + 2 * xb * xb) + 2 * d.p2 * xb * yb
-        yc = xy[..., 1] + yb * radial + 2 * d.p1 * xb * yb + d.p2 * (r2 + 2 * yb * yb)
+        # coefficients meant for another unit overflow r⁶; the inf is refused by the solve's
+        # plausibility check, with its cause, instead of a RuntimeWarning here
+        with np.errstate(over="ignore", invalid="ignore"):
+            xb, yb = xy[..., 0] - x0, xy[..., 1] - y0
+            r2 = xb * xb + yb * yb
+            radial = d.k1 * r2 + d.k2 * r2**2 + d.k3 * r2**3
+            xc = xy[..., 0] + xb * radial + d.p1 * (r2 + 2 * xb * xb) + 2 * d.p2 * xb * yb
+            yc = xy[..., 1] + yb * radial + 2 * d.p1 * xb * yb + d.p2 * (r2 + 2 * yb * yb)
         return np.stack([xc, yc], -1)
 
     def image_vectors(self, xy_corrected) -> np.ndarray:
@@ -358,9 +370,30 @@ class Camera:
 
 
 def _number(value, source, name) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ResectError(f"{source}: field {name!r} must be a finite number, got {value!r}", field=name)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not _finite(value):
+        raise ResectError(f"{source}: field {name!r} must be a finite number, got {_brief(value)}",
+                          field=name)
     return float(value)
+
+
+def _finite(value) -> bool:
+    """math.isfinite, False for an integer too large for a float (JSON allows 400 digits)."""
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
+
+
+def _float(value) -> float:
+    try:
+        return float(value)
+    except OverflowError:
+        return math.inf
+
+
+def _brief(value, limit: int = 40) -> str:
+    text = repr(value)
+    return text if len(text) <= limit else text[: limit - 1] + "…"
 
 
 def _pair(value, source, name):

@@ -17,6 +17,7 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .plausibility import check_values
 from .textfile import read_text
 
 # roles of a point in the solution
@@ -62,8 +63,9 @@ class ControlPoints:
     Raises
     ------
     ResectError
-        The shapes disagree, an id repeats, a value is not finite, a σ is out of range, or a
-        role or unit is unknown; the message names the point and the field.
+        The shapes disagree, an id repeats, a value is not finite or beyond any plausible
+        coordinate (|value| > 1e9, :mod:`.plausibility`), a σ is out of range, or a role or unit
+        is unknown; the message names the point and the field.
 
     Examples
     --------
@@ -106,8 +108,12 @@ class ControlPoints:
                 raise ResectError(f"point {pid}: duplicate id (rows {seen[pid] + 1} and {k + 1})",
                                   point=pid, field="id")
             seen[pid] = k
-        _check_finite(ids, image, ("x", "y") if self.unit == "mm" else ("col", "row"))
+        img_names = ("x", "y") if self.unit == "mm" else ("col", "row")
+        _check_finite(ids, image, img_names)
         _check_finite(ids, ground, ("X", "Y", "Z"))
+        # finite but absurd (1e308): refused here, before any square of it overflows
+        check_values(ids, image, img_names, "photo coordinate" if self.unit == "mm" else "pixel coordinate")
+        check_values(ids, ground, ("X", "Y", "Z"))
         roles = tuple(self.roles) if self.roles is not None else (CONTROL,) * n
         if len(roles) != n or any(r not in ROLES for r in roles):
             raise ResectError("control points: roles must be one of control/unused/check per point",
@@ -118,6 +124,7 @@ class ControlPoints:
                 a = np.array(arr, dtype=float).reshape(n, cols)
                 names = ("sx", "sy") if cols == 2 else ("sX", "sY", "sZ")
                 _check_finite(ids, a, names)
+                check_values(ids, a, names, "σ")
                 bad = np.argwhere(a < 0) if cols == 3 else np.argwhere(a <= 0)
                 if bad.size:
                     i, j = bad[0]

@@ -15,7 +15,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
-from . import collinearity, diagnostics, geometry, pyramid, snooping, starts, weighting
+from . import collinearity, diagnostics, geometry, plausibility, pyramid, snooping, starts, weighting
 from . import robust as robust_mode
 from .camera import Camera
 from .control import UNUSED, ControlPoints
@@ -113,7 +113,10 @@ def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_it
     Raises
     ------
     ResectError
-        Bad input (the message names the point or field), or no trustworthy solution (not
+        Bad input (the message names the point or field) — magnitudes are checked before
+        anything is solved (photo coordinates outside the image frame or too far off the axis
+        for f, a point far from all others: :mod:`.plausibility`; a CRS's ranges:
+        :func:`.crs.check_ranges`), naming the likely cause — or no trustworthy solution (not
         converged, a point behind the camera, σ0 above 2 % of f).
 
     Examples
@@ -166,6 +169,9 @@ def _solve_cartesian(points: ControlPoints, camera: Camera, method: str = "auto"
     if len(points) and points.unit == "px" and not camera.has_pixel_geometry:
         raise ResectError("camera: pixel coordinates (col, row) need pixel_size, width and height",
                           field="pixel_size")
+    # magnitudes before anything is computed: a wrong unit or a typo named as such, not as the
+    # failure it leads to (control in a CRS arrives here in the metric solving frame)
+    plausibility.check(points, camera)
     wt = weighting.weighting(points, camera, image_sigma)
     notes, extras = [], {"weighting": wt.to_dict()}
     if robust:
