@@ -178,6 +178,95 @@ def require_metres(crs: CRS, axes, what: str):
                           "metres (use frame 'local')", field="frame")
 
 
+def check_ranges(crs: CRS, ground, ids) -> None:
+    """Refuse control coordinates the CRS cannot hold, naming the point and the likely cause.
+
+    Geographic CRS: a latitude beyond ±90° or a longitude outside −180…360° (in the CRS's
+    angular unit) — latitude and longitude swapped when most points are out of range and swapping
+    them fits every point, projected
+    coordinates declared geographic when every point is out of range.  Projected CRS: every
+    point inside the CRS's area of use when read as longitude, latitude, and outside it as map
+    coordinates — degrees declared projected.  Geocentric CRS: a point more than a tenth of the
+    earth's radius below the ellipsoid — not geocentric coordinates.
+
+    Parameters
+    ----------
+    crs : pyproj.CRS
+    ground : ndarray, shape (n, 3)
+        X, Y, Z easting/longitude first.
+    ids : sequence of str
+
+    Raises
+    ------
+    ResectError
+        ``point`` and ``field`` set, ``code="crs_range"``.
+    """
+    G = np.asarray(ground, dtype=float).reshape(-1, 3)
+    if not len(G):
+        return
+    X, Y = G[:, 0], G[:, 1]
+    horizontal = crs.sub_crs_list[0] if crs.is_compound else crs
+    if crs.is_geocentric:
+        a = ellipsoid_of(crs).a
+        r = np.linalg.norm(G, axis=1)
+        k = int(np.argmin(r))
+        if r[k] < 0.9 * a:
+            raise ResectError(f"point {ids[k]}: ({', '.join(f'{v:.6g}' for v in G[k])}) lies "
+                              f"{(a - r[k]) / 1e3:.0f} km below the surface of the earth: not geocentric "
+                              f"coordinates, but {label(crs)} is geocentric (X, Y, Z from the earth's "
+                              "centre, metres); give the CRS the coordinates are in", point=ids[k], field="X",
+                              code="crs_range")
+    elif horizontal.is_geographic:
+        axis = next((x for x in horizontal.axis_info if x.direction.lower() in ("east", "west")),
+                    horizontal.axis_info[0])
+        unit = axis.unit_name or "degree"
+        per_degree = np.pi / 180.0 / (axis.unit_conversion_factor or np.pi / 180.0)  # units per degree
+        lat_max, lon_min, lon_max = 90.0 * per_degree, -180.0 * per_degree, 360.0 * per_degree
+        bad_lat, bad_lon = np.abs(Y) > lat_max, (X < lon_min) | (X > lon_max)
+        bad = bad_lat | bad_lon
+        if not bad.any():
+            return
+        k = int(np.flatnonzero(bad)[0])
+        where = f"point {ids[k]}: "
+        what = f"{label(crs)} is geographic, X longitude and Y latitude in {unit}s"
+        if bad.all() and np.all(np.abs(np.c_[X, Y]) > lon_max):
+            raise ResectError(f"{where}X = {X[k]:.10g}, Y = {Y[k]:.10g} are not longitude and latitude: "
+                              f"they look like projected coordinates (metres), but {what}; give the CRS they "
+                              "are in (a UTM zone, EPSG:326xx, or the national grid)", point=ids[k],
+                              field="X", code="crs_range")
+        # most points out of range, and all in range when swapped: a swap, not a typo
+        if (2 * bad.sum() > len(G) and np.all(np.abs(X) <= lat_max)
+                and np.all((Y >= lon_min) & (Y <= lon_max))):
+            raise ResectError(f"{where}latitude Y = {Y[k]:.10g} is beyond ±{lat_max:g} {unit}s: latitude and "
+                              f"longitude look swapped ({what}: longitude first)", point=ids[k], field="Y",
+                              code="crs_range")
+        if bad_lat[k]:
+            raise ResectError(f"{where}latitude Y = {Y[k]:.10g} is beyond ±{lat_max:g} {unit}s ({what})",
+                              point=ids[k], field="Y", code="crs_range")
+        raise ResectError(f"{where}longitude X = {X[k]:.10g} is outside {lon_min:g}…{lon_max:g} {unit}s "
+                          f"({what})", point=ids[k], field="X", code="crs_range")
+    elif horizontal.is_projected and horizontal.area_of_use is not None:
+        w, s, e, n = horizontal.area_of_use.bounds
+        margin = 0.5
+        if w > e:  # an area across the antimeridian: no simple box
+            return
+        as_degrees = np.all((X >= w - margin) & (X <= e + margin) & (Y >= s - margin) & (Y <= n + margin))
+        if not as_degrees or horizontal.geodetic_crs is None:
+            return
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            lon, lat = Transformer.from_crs(horizontal, horizontal.geodetic_crs,
+                                            always_xy=True).transform(X, Y)
+        lon, lat = np.asarray(lon, dtype=float), np.asarray(lat, dtype=float)
+        inside = np.isfinite(lon) & np.isfinite(lat) & (lon >= w - margin) & (lon <= e + margin) & (
+            lat >= s - margin) & (lat <= n + margin)
+        if not inside.any():
+            raise ResectError(f"point {ids[0]}: X = {X[0]:.10g}, Y = {Y[0]:.10g} look like longitude and "
+                              f"latitude in degrees (inside the area of {label(crs)} read so, far outside it "
+                              "as map coordinates); give their geographic CRS (EPSG:4326 or the datum's "
+                              "own), or the projected coordinates", point=ids[0], field="X", code="crs_range")
+
+
 def geometry_transformer(crs: CRS, geod3: CRS) -> Transformer:
     """The operation CRS → its own geographic 3-D CRS: a conversion, plus a geoid model for
     gravity-related heights.  Ballpark operations (which treat such heights as ellipsoidal) and
@@ -255,5 +344,5 @@ def _first_line(exc: Exception) -> str:
     return text[:200]
 
 
-__all__ = ["WGS84_3D", "describe", "ellipsoid_of", "epsg_code", "geometry_transformer", "horizontal_kind",
-           "label", "parse_crs", "require_metres", "to_3d", "wgs84_transformer"]
+__all__ = ["WGS84_3D", "check_ranges", "describe", "ellipsoid_of", "epsg_code", "geometry_transformer",
+           "horizontal_kind", "label", "parse_crs", "require_metres", "to_3d", "wgs84_transformer"]

@@ -13,7 +13,9 @@ from dataclasses import replace
 import numpy as np
 
 from .crs import describe, label
+from .errors import ResectError
 from .ground_frame import GroundFrame
+from .plausibility import check_ground
 from .results import Note
 from .rotation import angle_jacobian, angle_names, angles_from_matrix, yaw_pitch_roll, yaw_pitch_roll_jacobian
 
@@ -67,6 +69,22 @@ def solve_in_frame(solve_cartesian, points, camera, crs, frame: str = "local", *
     >>> bool(np.allclose(result.position, at.from_local(C[None])[0], rtol=0, atol=1e-6))
     True
     """
+    gf, inner = _in_frame(points, crs, frame)
+    try:
+        result = solve_cartesian(inner, camera, **options)
+    except ResectError as exc:
+        if gf.kind == "geographic" and exc.code in _NO_POSE:
+            _refuse_if_swapped(gf, solve_cartesian, points, camera, frame, options)
+        raise
+    return express(gf, result, points)
+
+
+# the failures that latitude and longitude given in the wrong order lead to
+_NO_POSE = ("no_solution", "not_converged", "behind_camera")
+
+
+def _in_frame(points, crs, frame):
+    """(GroundFrame, the points with their ground in its solving frame), the ground checked there."""
     gf = GroundFrame.build(crs, points.ground, frame, ids=points.ids)
     inner = replace(points, ground=gf.to_solve(points.ground, ids=points.ids))
     if points.ground_sigma is not None and gf.kind == "geocentric" and gf.frame == "local":
@@ -74,7 +92,29 @@ def solve_in_frame(solve_cartesian, points, camera, crs, frame: str = "local", *
         # weighting takes one σ per axis, so their correlations are dropped).  For map and
         # geographic CRSs they lie along east, north, up already, to within the convergence.
         inner = replace(inner, ground_sigma=np.sqrt(points.ground_sigma**2 @ (gf._enu0**2).T))
-    return express(gf, solve_cartesian(inner, camera, **options), points)
+    active = points.used | points.check
+    check_ground([pid for pid, a in zip(points.ids, active) if a], inner.ground[active],
+                 frame=f"the metric frame of {label(gf.crs)}")
+    return gf, inner
+
+
+def _refuse_if_swapped(gf, solve_cartesian, points, camera, frame, options):
+    """No pose in a geographic CRS: when the control with X and Y swapped gives one, say so.
+
+    Latitude and longitude in the wrong order are still valid coordinates wherever both are
+    below 90° (Europe, Africa, most of the Americas' latitudes), so no range check sees them;
+    the mirrored ground they make has no pose.  Only reached after a failure: one more solve."""
+    swapped = replace(points, ground=points.ground[:, [1, 0, 2]])
+    try:
+        _, inner = _in_frame(swapped, gf.crs, frame)
+        result = solve_cartesian(inner, camera, **options)
+    except ResectError:
+        return
+    if any(n.code == "poor_fit" for n in result.warnings):
+        return
+    raise ResectError(f"control points: no pose fits them as given, but one does with X and Y swapped "
+                      f"(σ0 = {result.sigma0:.3g} mm): latitude and longitude look swapped ({label(gf.crs)} "
+                      "takes X as the longitude, Y as the latitude)", field="X", code="crs_swapped")
 
 
 def express(gf: GroundFrame, result, points):

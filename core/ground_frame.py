@@ -50,6 +50,7 @@ from pyproj import CRS, Transformer
 from pyproj.enums import TransformDirection
 
 from .crs import (
+    check_ranges,
     ellipsoid_of,
     geometry_transformer,
     horizontal_kind,
@@ -146,8 +147,9 @@ class GroundFrame:
         Raises
         ------
         ResectError
-            An unknown frame; no points; a CRS that is not geographic, projected, compound or
-            geocentric, or has no datum; heights PROJ cannot convert here (a missing geoid
+            An unknown frame; no points; coordinates the CRS cannot hold (a latitude beyond
+            ±90°, metres declared degrees, degrees declared a map grid: :func:`~.crs.check_ranges`);
+            a CRS that is not geographic, projected, compound or geocentric, or has no datum; heights PROJ cannot convert here (a missing geoid
             grid, no known transformation); a point PROJ cannot transform; ``grid`` with a CRS
             that is not a map grid in metres with right-handed axes.
 
@@ -172,6 +174,7 @@ class GroundFrame:
         if len(ground) == 0:
             raise ResectError("control points: no ground coordinates to place in a CRS", field="X")
         ids = list(ids) if ids is not None else [str(k + 1) for k in range(len(ground))]
+        check_ranges(crs, ground, ids)  # degrees beyond ±90°, metres declared degrees, …
         notes = []
         z_factor, z_unit = 1.0, "metre"
         if crs.is_geocentric:
