@@ -4,16 +4,26 @@ Every failure the user can cause prints one line on stderr and exits 2; no trace
 partial output file.  Each command group is a module with a ``register(subparsers)``
 function, listed in :data:`COMMAND_GROUPS`; they share option builders from :mod:`.options`
 and none of them imports this module.
+
+:func:`main` checks ``-o`` for every command before it runs (the folder exists, the output
+is not a folder and not one of the command's inputs), keeps Python's and numpy's warnings
+from the user, and turns anything unexpected into one line, exit 1 (``--debug``: the
+traceback).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
+import traceback
+import warnings
 
+from ..atomic import check_writable, refuse_overwrite
 from ..errors import ResectError
 from ..version import __version__
 from . import batch_command, exchange_commands, metadata_commands, solve_command
+from .options import input_paths
 
 # in the order ``resect --help`` lists them
 COMMAND_GROUPS = (
@@ -43,11 +53,27 @@ def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="resect", description="Exterior orientation of a single image from ground "
                      "control points (pyramid method + collinearity adjustment).")
     parser.add_argument("--version", action="version", version=f"resect {__version__}")
+    parser.add_argument("--debug", action="store_true", help=_DEBUG_HELP)
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for group in COMMAND_GROUPS:
         group.register(sub)
+    _add_debug(parser)
     return parser
+
+
+_DEBUG_HELP = "on an internal error, show the traceback (and Python's, numpy's and GDAL's own warnings)"
+
+
+def _add_debug(parser):
+    """``--debug`` after any (sub)command too; unset there, so the top-level one stands."""
+    for action in parser._actions:  # argparse keeps the subcommands' parsers only here
+        if isinstance(action, argparse._SubParsersAction):
+            for child in set(action.choices.values()):
+                if "--debug" not in child._option_string_actions:
+                    child.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                                       help=_DEBUG_HELP)
+                _add_debug(child)
 
 
 def main(argv=None) -> int:
@@ -62,15 +88,54 @@ def main(argv=None) -> int:
     -------
     int
         The exit code: 0 on success, 2 on bad input (one line ``resect: error: …`` on stderr),
-        130 when interrupted.  A bad command line exits 2 from the parser itself.
+        1 on an internal error (one line ``resect: internal error: …``; the traceback with
+        ``--debug``), 130 when interrupted.  A bad command line exits 2 from the parser itself.
     """
     parser = build_parser()
     args = parser.parse_args(argv)
+    debug = bool(getattr(args, "debug", False))
     try:
-        return int(args.handler(args) or 0)
+        with warnings.catch_warnings():
+            if not debug:  # the user reads the tool's own lines (numpy's overflow, pyproj's notes)
+                warnings.simplefilter("ignore")
+            _check_output(args)
+            return int(args.handler(args) or 0)
     except ResectError as exc:
-        print(f"resect: error: {exc}", file=sys.stderr)
+        print(f"resect: error: {_one_line(exc)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("resect: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:  # resect … | head: the reader has gone, nothing to say
+        _silence_stdout()
+        return 1
+    except Exception as exc:  # noqa: BLE001 - the last net: never a traceback without --debug
+        if debug:
+            traceback.print_exc()
+        else:
+            print(f"resect: internal error: {type(exc).__name__}: {_one_line(exc)} "
+                  "(run with --debug for details)", file=sys.stderr)
+        return 1
+
+
+def _check_output(args):
+    """``-o FILE``: its folder exists, it is not a folder and not one of the command's inputs.
+    Commands writing into an ``-o DIR`` (``output_folder``) check each file they write."""
+    output = getattr(args, "output", None)
+    if not output or getattr(args, "output_folder", False):
+        return
+    check_writable(output)
+    refuse_overwrite(output, input_paths(args))
+
+
+def _one_line(exc, limit: int = 500) -> str:
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= limit else text[: limit - 1] + "…"
+
+
+def _silence_stdout():
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):
+        pass

@@ -23,12 +23,13 @@ import os
 import sys
 
 from .. import importers, odm
-from ..atomic import write_text_atomic
+from ..atomic import refuse_overwrite, write_text_atomic
 from ..camera import Camera
 from ..control import CHECK, CONTROL, ControlPoints, read_csv, write_csv
 from ..errors import ResectError
 from ..report import format_text, to_dict
 from ..solver import solve
+from .options import input_paths
 
 
 def register(subparsers) -> None:
@@ -56,7 +57,7 @@ def register(subparsers) -> None:
     pm.add_argument("--no-ground-sigma", action="store_true",
                     help="do not write PhotoModeler's σX, σY, σZ of the points")
     pm.add_argument("-o", "--output", metavar="DIR", required=True)
-    pm.set_defaults(handler=_import_photomodeler)
+    pm.set_defaults(handler=_import_photomodeler, output_folder=True)
 
     db = sub.add_parser("dbat", help="DBAT image measurements (markpts) and control points")
     db.add_argument("markpts", metavar="MARKPTS.txt", help="id, image, x, y (pixels)")
@@ -70,7 +71,7 @@ def register(subparsers) -> None:
     db.add_argument("--image-sigma", type=float, metavar="PX", help="image σ in pixels (overrides the "
                     "project's)")
     db.add_argument("-o", "--output", metavar="DIR", required=True)
-    db.set_defaults(handler=_import_dbat)
+    db.set_defaults(handler=_import_dbat, output_folder=True)
 
     o = subparsers.add_parser("odm", help="OpenDroneMap's gcp_list.txt: split, write, solve")
     osub = o.add_subparsers(dest="odm_command", metavar="ACTION", parser_class=type(o))
@@ -78,7 +79,7 @@ def register(subparsers) -> None:
     sp = osub.add_parser("split", help="one GCP CSV (pixels) per image of a gcp_list.txt")
     sp.add_argument("gcp_list", metavar="gcp_list.txt")
     sp.add_argument("-o", "--output", metavar="DIR", required=True)
-    sp.set_defaults(handler=_odm_split)
+    sp.set_defaults(handler=_odm_split, output_folder=True)
 
     wr = osub.add_parser("write", help="write a gcp_list.txt from GCP CSVs")
     wr.add_argument("pairs", nargs="+", metavar="IMAGE=GCPS.csv",
@@ -113,6 +114,13 @@ def _mkdir(path):
         raise ResectError(f"{path}: cannot create the output folder ({exc.strerror})", path=path) from None
 
 
+def _refuse_inputs(args, paths):
+    """Before anything is written into ``-o DIR``: none of the files would replace an input."""
+    inputs = input_paths(args)
+    for path in paths:
+        refuse_overwrite(path, inputs)
+
+
 def _write_points(points: ControlPoints, path, comment: str = "") -> None:
     buf = io.StringIO()
     if comment:
@@ -138,9 +146,11 @@ def _import_photomodeler(args) -> int:
                                      ground_sigma=not args.no_ground_sigma)
         outputs.append((st, pts))
     cam_path = os.path.join(args.output, "camera.json")
+    st_path = os.path.join(args.output, "stations.csv")
+    _refuse_inputs(args, [cam_path, st_path] + [os.path.join(args.output, f"{st.stem}_gcps.csv")
+                                                 for st, _ in outputs])
     importers.write_camera_json(project.camera_json, cam_path)
     _say(cam_path, "camera")
-    st_path = os.path.join(args.output, "stations.csv")
     importers.write_stations_csv(stations, st_path)
     _say(st_path, f"{len(stations)} PhotoModeler orientations, opk degrees, camera to world")
     for st, pts in outputs:
@@ -173,6 +183,8 @@ def _import_dbat(args) -> int:
     outputs = [(im, importers.dbat_control_points(marks, control, im, check, image_sigma=sigma))
                for im in images]
     _mkdir(args.output)
+    _refuse_inputs(args, [os.path.join(args.output, "camera.json")] * bool(project)
+                   + [os.path.join(args.output, f"image{im}_gcps.csv") for im, _ in outputs])
     if project:
         cam_path = os.path.join(args.output, "camera.json")
         importers.write_camera_json(project.camera_json, cam_path)
@@ -190,9 +202,12 @@ def _odm_split(args) -> int:
     gl = odm.read_gcp_list(args.gcp_list)
     _mkdir(args.output)
     stems = [os.path.splitext(name)[0] for name in gl.images]
-    for (name, pts), stem in zip(gl.images.items(), stems):
+    paths = []
+    for name, stem in zip(gl.images, stems):
         base = stem if stems.count(stem) == 1 else name  # a.jpg and a.tif must not collide
-        path = os.path.join(args.output, f"{base.replace(os.sep, '_')}_gcps.csv")
+        paths.append(os.path.join(args.output, f"{base.replace(os.sep, '_')}_gcps.csv"))
+    _refuse_inputs(args, paths)
+    for (name, pts), path in zip(gl.images.items(), paths):
         _write_points(pts, path, f"{name} from {os.path.basename(args.gcp_list)}; CRS: {gl.crs} "
                       f"(ODM: {gl.crs_header})")
         _say(path, _count(pts))

@@ -8,12 +8,34 @@ by those functions when they run, so building the parser does not load it.
 
 from __future__ import annotations
 
+import functools
 import json
 import sys
 
 from ..metadata import FORMATS, PARTS, export, read_metadata, to_text, write_metadata
+from ..metadata.image import gdal_messages
 
 
+def _gdal_after(handler):
+    """Run a command with GDAL's messages collected (:func:`.metadata.image.gdal_messages`):
+    nothing of GDAL's reaches stderr before or instead of the tool's own line.  After a success
+    each distinct message follows as a ``resect: note: GDAL: …`` line; a failure is the error's
+    one line alone.  With ``--debug`` GDAL prints as it likes."""
+
+    @functools.wraps(handler)
+    def run(args):
+        if getattr(args, "debug", False):
+            return handler(args)
+        with gdal_messages() as messages:
+            code = handler(args)
+        for text in dict.fromkeys(messages):
+            print(f"resect: note: GDAL: {text}", file=sys.stderr)
+        return code
+
+    return run
+
+
+@_gdal_after
 def _write(args) -> int:
     summary = write_metadata(args.image, args.report, backup=args.backup, only=args.only)
     if args.format == "json":
@@ -31,6 +53,7 @@ def _write(args) -> int:
     return 0
 
 
+@_gdal_after
 def _read(args) -> int:
     result = read_metadata(args.image)
     if args.format == "json":
@@ -40,6 +63,7 @@ def _read(args) -> int:
     return 0
 
 
+@_gdal_after
 def _export(args) -> int:
     text = export(args.reports, args.to, args.output, angles=args.angles)
     if args.output is None:

@@ -6,6 +6,7 @@ A leaf of the command-line package: the command modules import it, it imports no
 from __future__ import annotations
 
 import argparse
+import os
 
 from ..camera import Camera
 from ..errors import ResectError
@@ -159,3 +160,52 @@ def check_options(args: argparse.Namespace) -> dict:
             "ransac_confidence": args.ransac_confidence, "ransac_iterations": args.ransac_iterations,
             "seed": args.seed, "snoop": args.snoop, "image_sigma": args.image_sigma,
             "prior": Prior.from_mapping(items, args.angles, args.angle_unit)}
+
+
+# what the refusal to overwrite an input calls each argument that names a file
+_ROLES = {"gcps": "the GCP CSV", "camera": "the camera JSON", "cameras": "the cameras file",
+          "reports": "a report", "report": "the report", "gcp_list": "the gcp_list", "pairs": "a GCP CSV",
+          "crs": "the CRS file", "export": "the PhotoModeler export", "markpts": "the image measurements",
+          "control": "the control points", "fixed": "the fixed control points",
+          "project": "the project XML", "image": "the image"}
+_NOT_INPUTS = ("output", "handler", "command")
+
+
+def input_paths(args: argparse.Namespace):
+    """The files a parsed command reads, for :func:`.atomic.refuse_overwrite`.
+
+    Every argument value (or list item) naming an existing file counts, the path after ``=`` of
+    ``IMAGE=PATH`` items too, so that a command registered later is covered without declaring
+    anything; under a ``--cameras`` folder, its camera JSONs.
+
+    Parameters
+    ----------
+    args : argparse.Namespace
+
+    Returns
+    -------
+    list of (str, str)
+        (path, role) pairs.
+    """
+    out = []
+    for key, value in vars(args).items():
+        if key in _NOT_INPUTS or key.startswith("_"):
+            continue
+        role = _ROLES.get(key, key.replace("_", "-"))
+        for item in value if isinstance(value, (list, tuple)) else [value]:
+            if not isinstance(item, str) or not item:
+                continue
+            for cand in (item, item.partition("=")[2]):
+                if cand and os.path.isfile(cand):
+                    out.append((cand, role))
+            if key == "cameras" and os.path.isdir(item):
+                out += [(os.path.join(item, name), "a camera in the --cameras folder")
+                        for name in _json_files(item)]
+    return out
+
+
+def _json_files(folder):
+    try:
+        return sorted(n for n in os.listdir(folder) if n.lower().endswith(".json"))
+    except OSError:
+        return []

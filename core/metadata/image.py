@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import struct
 from contextlib import contextmanager
 from dataclasses import dataclass
@@ -56,6 +57,40 @@ def gdal_exceptions():
     finally:
         if not before:
             g.DontUseExceptions()
+
+
+@contextmanager
+def gdal_messages():
+    """GDAL's own messages (libjpeg's and libtiff's too) collected, not printed, within a block.
+
+    GDAL prints its warnings ("Warning 1: libjpeg: Premature end of JPEG file") on stderr
+    itself, before and beside the tool's one line.  A handler pushed here takes them instead;
+    errors still raise as exceptions where exceptions are on.  Without GDAL, nothing happens.
+
+    Yields
+    ------
+    list of str
+        Filled with the warnings and errors GDAL reports inside the block, one line each, in
+        order, without GDAL's advice on its configuration options.
+    """
+    collected = []
+    try:
+        from osgeo import gdal as _gdal
+    except ImportError:
+        yield collected
+        return
+
+    def handler(level, number, message):
+        if level >= _gdal.CE_Warning:
+            text = " ".join(str(message).split())
+            text = re.sub(r"\s*\(this warning can be turned as an error by setting \w+ to TRUE\)$", "", text)
+            collected.append(text)
+
+    _gdal.PushErrorHandler(handler)
+    try:
+        yield collected
+    finally:
+        _gdal.PopErrorHandler()
 
 
 @dataclass(frozen=True)

@@ -225,5 +225,5 @@ def test_command_modules_import_no_other_command_module():
                 found |= {node.module} if node.module else {a.name for a in node.names}
         imports[name] = found & modules
     assert imports.pop("options") == set()
-    assert imports.pop("app") == modules - {"app", "options"}
+    assert imports.pop("app") == modules - {"app"}  # the command modules, and options for -o
     assert imports and all(found <= {"options"} for found in imports.values()), imports
