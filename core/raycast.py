@@ -1,0 +1,549 @@
+"""First intersection of rays with a DEM's bilinear surface: a max-mipmap march on the DEM's grid.
+
+Rays come in the DEM's own grid space (node-grid coordinates u, v and the DEM's heights z,
+:mod:`.dem`) as chains of straight segments (:mod:`.terrain` makes them).  Along a segment the
+march visits the cells of the DEM's maximum mipmap (:attr:`.dem.DEM.pyramid`) in the order the
+ray crosses them: a block whose highest post lies below the ray's lowest point over the block
+is skipped whole (and the march climbs to the next coarser level when it crosses that level's
+boundary); any other block is descended into; a cell of the DEM itself (level 0) is tested
+exactly.  Over a cell the ray's height is linear and the bilinear surface's height along the
+ray's straight track a quadratic in the parameter, so their difference is a quadratic whose
+first root in the cell (or before the vertex, for a ray that dips in and out of one cell)
+is the intersection — the limit of a bisection, in closed form.  Nothing is sampled, so no
+step can jump over a ridge, however steep the terrain or grazing the ray.
+
+Two engines give the same answers: ``numpy`` (every ray in lockstep, the tested reference) and
+``numba`` (the optional ``fast`` extra: one compiled loop per chunk of rays, chunks on worker
+threads).  ``auto`` takes numba when it is installed, for :data:`AUTO_NUMBA_FROM` rays or more
+(or once it is loaded); ``RESECT_RAY_ENGINE=numpy`` keeps numpy.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from .errors import ResectError
+
+HIT, MISS, BELOW, ENTERS_BELOW, NO_DATA = 0, 1, 2, 3, 4
+ENGINES = ("auto", "numpy", "numba")
+_CHUNK = 16384
+_KERNEL = None
+AUTO_NUMBA_FROM = 20_000  # rays: fewer are marched by numpy unless the kernel is loaded already
+
+
+def march(dem, knots, nseg=None, engine: str = "auto", threads=None):
+    """The first intersection of each ray with the DEM.
+
+    Parameters
+    ----------
+    dem : DEM
+    knots : ndarray, shape (n, K + 1, 3)
+        Each ray as K straight segments between knots (u, v, z) in the DEM's grid space.
+    nseg : ndarray of int, shape (n,), optional
+        Segments to march per ray (default K).
+    engine : {"auto", "numpy", "numba"}
+
+    Returns
+    -------
+    seg : ndarray of int64 (n,)
+        The segment of the hit (or of the event), −1 for a miss.
+    s : ndarray (n,)
+        The parameter (0 … 1) on that segment.
+    code : ndarray of int8 (n,)
+        ``HIT``; ``MISS`` (left the DEM without meeting it); ``BELOW`` (the ray starts under
+        the surface); ``ENTERS_BELOW`` (it enters the DEM's extent from a side below the
+        surface there: the ground it meets lies off the DEM); ``NO_DATA`` (it goes into a no-data
+        area lower than a post on the area's rim: what it meets there is unknown).
+    """
+    if engine not in ENGINES:
+        raise ResectError(f"intersect: unknown engine {engine!r} (use {', '.join(ENGINES)})", field="engine")
+    knots = np.ascontiguousarray(knots, dtype=np.float64)
+    n, k1 = knots.shape[:2]
+    nseg = np.full(n, k1 - 1, dtype=np.int64) if nseg is None else np.asarray(nseg, dtype=np.int64)
+    pyr = dem.pyramid
+    kernel = _kernel(engine, n)
+    if kernel is None:
+        return _march_numpy(dem.heights, pyr, knots, nseg)
+    seg = np.full(n, -1, dtype=np.int64)
+    s = np.full(n, np.nan)
+    code = np.full(n, MISS, dtype=np.int8)
+    wid, hei = _level_sizes(dem, pyr)
+    args = (dem.heights, pyr.data, pyr.offsets, wid, hei)
+    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
+
+    def run(b):
+        i, j = b
+        kernel(knots[i:j], nseg[i:j], *args, seg[i:j], s[i:j], code[i:j])
+
+    workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
+    if workers == 1:
+        for b in bounds:
+            run(b)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(run, bounds))
+    return seg, s, code
+
+
+def _level_sizes(dem, pyr):
+    """Cells a side per level, level 0 (the DEM's own cells) included."""
+    nx, ny = dem.nodes
+    wid, hei = pyr.widths.copy(), pyr.heights.copy()
+    wid[0], hei[0] = nx - 1, ny - 1
+    return wid, hei
+
+
+def _kernel(engine, n=None):
+    """The compiled march, or None for the numpy engine.  ``auto`` compiles it (a few seconds
+    the first time, then from numba's cache) only for this many rays at once, or once loaded."""
+    global _KERNEL
+    if engine == "numpy" or (engine == "auto" and os.environ.get("RESECT_RAY_ENGINE") == "numpy"):
+        return None
+    if engine == "auto" and _KERNEL is None and n is not None and n < AUTO_NUMBA_FROM:
+        return None
+    if _KERNEL is None:
+        try:
+            import numba
+        except ImportError:
+            if engine == "numba":
+                raise ResectError("intersect: engine='numba' needs numba (pip install resect[fast])",
+                                  field="engine") from None
+            _KERNEL = False
+        else:
+            jit = numba.njit(cache=True, nogil=True)
+            # compiled code resolves the helpers it calls as module globals when it compiles
+            g = globals()
+            for name in ("_first_root", "_cell_root", "_cell"):
+                g[name] = jit(g[name])
+            _KERNEL = jit(_march_kernel)
+    return _KERNEL or None
+
+
+# ---------------------------------------------------------------------------- scalar kernel
+def _march_kernel(knots, nseg, Z, pyr, offs, wid, hei, out_seg, out_s, out_code):  # noqa: C901
+    """The compiled engine: plain loops over one chunk of rays (numba compiles this).
+
+    ``wid``/``hei``: cells a side per level, level 0 (the DEM's own cells) included.
+    """
+    ny, nx = Z.shape
+    top = offs.shape[0] - 1
+    for i in range(knots.shape[0]):
+        out_seg[i] = -1
+        out_s[i] = np.nan
+        out_code[i] = MISS
+        for k in range(nseg[i]):
+            p0u, p0v, p0z = knots[i, k, 0], knots[i, k, 1], knots[i, k, 2]
+            du, dv, dz = knots[i, k + 1, 0] - p0u, knots[i, k + 1, 1] - p0v, knots[i, k + 1, 2] - p0z
+            if not (np.isfinite(p0u) and np.isfinite(du) and np.isfinite(p0v) and np.isfinite(dv)
+                    and np.isfinite(p0z) and np.isfinite(dz)):
+                break
+            # clip the segment to the posts' box
+            sa, sb = 0.0, 1.0
+            empty = False
+            for ax in range(2):
+                p = p0u if ax == 0 else p0v
+                d = du if ax == 0 else dv
+                hi = (nx - 1.0) if ax == 0 else (ny - 1.0)
+                if d != 0.0:
+                    s1, s2 = (0.0 - p) / d, (hi - p) / d
+                    if s1 > s2:
+                        s1, s2 = s2, s1
+                    sa, sb = max(sa, s1), min(sb, s2)
+                elif p < 0.0 or p > hi:
+                    empty = True
+            if empty or sa >= sb:
+                continue
+            clipped = sa > 0.0
+            first = (k == 0) or clipped
+            iu = 1.0 / du if du != 0.0 else np.inf
+            iv = 1.0 / dv if dv != 0.0 else np.inf
+            L = top
+            s = sa
+            size = float(1 << L)
+            a = _cell(p0u + s * du, du, size, wid[L])
+            b = _cell(p0v + s * dv, dv, size, hei[L])
+            result = MISS
+            guard = 4 * (nx + ny) * (top + 2) + 64
+            while guard > 0:
+                guard -= 1
+                size = float(1 << L)
+                su = ((a + 1) * size - p0u) * iu if du > 0 else ((a * size - p0u) * iu if du < 0 else np.inf)
+                sv = ((b + 1) * size - p0v) * iv if dv > 0 else ((b * size - p0v) * iv if dv < 0 else np.inf)
+                se = min(su, sv)
+                last = se >= sb
+                if last:
+                    se = sb
+                if se < s:
+                    se = s
+                zlo = p0z + (se if dz < 0 else s) * dz
+                skip = True
+                if L > 0:
+                    if zlo <= pyr[offs[L] + b * wid[L] + a]:
+                        # descend into the child block that holds the ray at s
+                        skip = False
+                        L -= 1
+                        half = 0.5 * size
+                        mid = (2 * a + 1) * half
+                        pu = p0u + s * du
+                        a = 2 * a + (1 if (pu > mid or (pu == mid and du >= 0)) else 0)
+                        mid = (2 * b + 1) * half
+                        pv = p0v + s * dv
+                        b = 2 * b + (1 if (pv > mid or (pv == mid and dv >= 0)) else 0)
+                        a = min(a, wid[L] - 1)
+                        b = min(b, hei[L] - 1)
+                else:
+                    z00, z10 = Z[b, a], Z[b, a + 1]
+                    z01, z11 = Z[b + 1, a], Z[b + 1, a + 1]
+                    if np.isfinite(z00) and np.isfinite(z10) and np.isfinite(z01) and np.isfinite(z11):
+                        r = _cell_root(p0u + s * du - a, p0v + s * dv - b, p0z + s * dz, du, dv, dz,
+                                       float(z00), float(z10), float(z01), float(z11), se - s)
+                        if r == -2.0:  # under the surface where the cell begins
+                            if first and s == sa:
+                                result = ENTERS_BELOW if clipped else BELOW
+                            else:
+                                result = HIT
+                            out_s[i] = s
+                            skip = False
+                            guard = -1
+                        elif r >= 0.0:
+                            result = HIT
+                            out_s[i] = s + r
+                            skip = False
+                            guard = -1
+                    else:
+                        # a no-data cell: transparent, unless the ray passes below a post of its rim
+                        mx = -np.inf
+                        for zc in (z00, z10, z01, z11):
+                            if np.isfinite(zc) and zc > mx:
+                                mx = zc
+                        if zlo <= mx:
+                            result = NO_DATA
+                            out_s[i] = s
+                            skip = False
+                            guard = -1
+                if skip:
+                    if last:
+                        break
+                    if su <= sv:
+                        na = a + (1 if du > 0 else -1)
+                        if na < 0 or na >= wid[L]:
+                            break
+                        up = (na >> 1) != (a >> 1)
+                        a = na
+                    else:
+                        nb = b + (1 if dv > 0 else -1)
+                        if nb < 0 or nb >= hei[L]:
+                            break
+                        up = (nb >> 1) != (b >> 1)
+                        b = nb
+                    s = se
+                    if up and L < top:
+                        L += 1
+                        a >>= 1
+                        b >>= 1
+            if result != MISS:
+                out_code[i] = result
+                out_seg[i] = k
+                break
+
+
+def _cell(p, d, size, w):
+    """The cell (of ``size`` base cells) holding coordinate p, the one ahead when p lies on a
+    boundary and the ray goes down; clamped into 0 … w − 1."""
+    x = p / size
+    c = int(np.floor(x))
+    if d < 0 and c == x:
+        c -= 1
+    return min(max(c, 0), w - 1)
+
+
+def _cell_root(fu, fv, zr, du, dv, dz, z00, z10, z01, z11, T):
+    """First τ in [0, T] where the ray (height zr + τ·dz at fractional cell position
+    (fu + τ·du, fv + τ·dv)) meets the bilinear patch; −1 for none, −2 when it starts below.
+
+    f(τ) = c0 + c1 τ + c2 τ² is the ray's height above the patch; the patch is
+    h = z00 + e·fu + g·fv + q·fu·fv with e = z10 − z00, g = z01 − z00, q = z00 − z10 − z01 + z11.
+    """
+    e, g, q = z10 - z00, z01 - z00, z00 - z10 - z01 + z11
+    c0 = zr - (z00 + e * fu + g * fv + q * fu * fv)
+    if c0 <= 0.0:
+        return -2.0
+    c1 = dz - (e * du + g * dv + q * (fu * dv + fv * du))
+    c2 = -q * du * dv
+    hi = T
+    if c0 + (c1 + c2 * T) * T > 0.0:
+        # no sign change at the end: a dip below the patch needs the vertex inside the cell
+        if c2 <= 0.0:
+            return -1.0
+        tv = -c1 / (2.0 * c2)
+        if not (0.0 < tv < T) or c0 + (c1 + c2 * tv) * tv > 0.0:
+            return -1.0
+        hi = tv
+    return _first_root(c0, c1, c2, hi)
+
+
+def _first_root(c0, c1, c2, hi):
+    """The root of c0 + c1 τ + c2 τ² in (0, hi] where f(0) > 0 ≥ f(hi) (stable closed form)."""
+    if abs(c2) * hi <= 1e-12 * abs(c1):
+        r = -c0 / c1
+    else:
+        disc = max(c1 * c1 - 4.0 * c2 * c0, 0.0)
+        sq = np.sqrt(disc)
+        qq = -0.5 * (c1 + sq) if c1 >= 0 else -0.5 * (c1 - sq)
+        r1 = qq / c2
+        r2 = c0 / qq if qq != 0.0 else np.inf
+        r = np.inf
+        if 0.0 <= r1 <= hi * (1.0 + 1e-12) + 1e-15:
+            r = r1
+        if 0.0 <= r2 <= hi * (1.0 + 1e-12) + 1e-15 and r2 < r:
+            r = r2
+        if r == np.inf:
+            r = hi
+    return min(max(r, 0.0), hi)
+
+
+# ---------------------------------------------------------------------------- numpy engine
+def _march_numpy(Z, pyr, knots, nseg):  # noqa: C901
+    """The same march with every ray in lockstep (one numpy step per cell visit of all rays)."""
+    n = knots.shape[0]
+    ny, nx = Z.shape
+    top = pyr.top
+    widths = pyr.widths.copy()
+    heights = pyr.heights.copy()
+    widths[0], heights[0] = nx - 1, ny - 1
+    out_seg = np.full(n, -1, dtype=np.int64)
+    out_s = np.full(n, np.nan)
+    out_code = np.full(n, MISS, dtype=np.int8)
+    Zf = Z.ravel()
+
+    # ---- state of the active rays (index ``idx`` into the output)
+    idx = np.arange(n)
+    k = np.zeros(n, dtype=np.int64)
+    st = _load(knots, idx, k, nseg, nx, ny)
+    keep = st["ok"]
+    idx, k = idx[keep], k[keep]
+    st = {key: val[keep] for key, val in st.items()}
+
+    def start(st):
+        L = np.full(len(st["sa"]), top, dtype=np.int64)
+        s = st["sa"].copy()
+        size = 2.0 ** L
+        a = _cell_np(st["pu"] + s * st["du"], st["du"], size, widths[L])
+        b = _cell_np(st["pv"] + s * st["dv"], st["dv"], size, heights[L])
+        return L, s, a, b
+
+    L, s, a, b = start(st)
+    guard = 4 * (nx + ny) * (top + 2) + 64
+    while len(idx) and guard > 0:
+        guard -= 1
+        pu, pv, pz, du, dv, dz, sa, sb = (st[x] for x in ("pu", "pv", "pz", "du", "dv", "dz", "sa", "sb"))
+        size = 2.0 ** L
+        wl, hl = widths[L], heights[L]
+        iu, iv = st["iu"], st["iv"]
+        su = np.where(du > 0, ((a + 1) * size - pu) * iu, np.where(du < 0, (a * size - pu) * iu, np.inf))
+        sv = np.where(dv > 0, ((b + 1) * size - pv) * iv, np.where(dv < 0, (b * size - pv) * iv, np.inf))
+        se = np.minimum(su, sv)
+        last = se >= sb
+        se = np.where(last, sb, se)
+        se = np.maximum(se, s)
+        zlo = pz + np.where(dz < 0, se, s) * dz
+        coarse = L > 0
+        skip = np.ones(len(idx), dtype=bool)
+        # coarse blocks: skip or descend into the child block that holds the ray at s
+        cz = np.flatnonzero(coarse)
+        if cz.size:
+            m = pyr.data[pyr.offsets[L[cz]] + b[cz] * widths[L[cz]] + a[cz]]
+            dn = cz[zlo[cz] <= m]
+            skip[dn] = False
+            if dn.size:
+                L[dn] -= 1
+                half = 0.5 * size[dn]
+                for cell, p, d, lim in ((a, pu, du, widths), (b, pv, dv, heights)):
+                    mid = (2 * cell[dn] + 1) * half
+                    q = p[dn] + s[dn] * d[dn]
+                    cell[dn] = np.minimum(2 * cell[dn] + ((q > mid) | ((q == mid) & (d[dn] >= 0))),
+                                          lim[L[dn]] - 1)
+        # base cells: the exact test
+        bz = np.flatnonzero(~coarse)
+        done = np.zeros(len(idx), dtype=bool)
+        if bz.size:
+            ab, bb = a[bz], b[bz]
+            base = bb * nx + ab
+            z00, z10 = Zf[base].astype(float), Zf[base + 1].astype(float)
+            z01, z11 = Zf[base + nx].astype(float), Zf[base + nx + 1].astype(float)
+            fin = np.isfinite(z00) & np.isfinite(z10) & np.isfinite(z01) & np.isfinite(z11)
+            r = np.full(bz.size, -1.0)
+            f = np.flatnonzero(fin)
+            sf = s[bz][f]
+            g = bz[f]
+            r[f] = _cell_root_np(pu[g] + sf * du[g] - ab[f], pv[g] + sf * dv[g] - bb[f], pz[g] + sf * dz[g],
+                                 du[g], dv[g], dz[g], z00[f], z10[f], z01[f], z11[f], se[g] - sf)
+            below = r == -2.0
+            hit = r >= 0.0
+            # no-data cells: transparent unless the ray passes below a post of their rim
+            nd = np.flatnonzero(~fin)
+            if nd.size:
+                rim = np.fmax(np.fmax(z00[nd], z10[nd]), np.fmax(z01[nd], z11[nd]))
+                g = bz[nd]
+                low = zlo[g] <= rim
+                stop = g[low]
+                skip[stop] = False
+                done[stop] = True
+                out_seg[idx[stop]] = k[stop]
+                out_s[idx[stop]] = s[stop]
+                out_code[idx[stop]] = NO_DATA
+            ev = bz[below | hit]
+            skip[ev] = False
+            done[ev] = True
+            rows = idx[ev]
+            out_seg[rows] = k[ev]
+            out_s[rows] = np.where(below[below | hit], s[ev], s[ev] + r[below | hit])
+            first_start = (k[ev] == 0) | st["clipped"][ev]
+            first_start &= s[ev] == sa[ev]
+            code = np.full(ev.size, HIT, dtype=np.int8)
+            bel = below[below | hit] & first_start
+            code[bel] = np.where(st["clipped"][ev][bel], ENTERS_BELOW, BELOW)
+            out_code[rows] = code
+        # skipping: the next block along the ray, or the end of the segment
+        sk = np.flatnonzero(skip)
+        seg_end = np.zeros(len(idx), dtype=bool)
+        if sk.size:
+            seg_end[sk[last[sk]]] = True
+            mv = sk[~last[sk]]
+            byu = su[mv] <= sv[mv]
+            mu, mvv = mv[byu], mv[~byu]
+            na = a[mu] + np.where(du[mu] > 0, 1, -1)
+            nb = b[mvv] + np.where(dv[mvv] > 0, 1, -1)
+            out_u = (na < 0) | (na >= wl[mu])
+            out_v = (nb < 0) | (nb >= hl[mvv])
+            seg_end[mu[out_u]] = True
+            seg_end[mvv[out_v]] = True
+            upu = (na >> 1) != (a[mu] >> 1)
+            upv = (nb >> 1) != (b[mvv] >> 1)
+            a[mu] = np.where(out_u, a[mu], na)
+            b[mvv] = np.where(out_v, b[mvv], nb)
+            s[mv] = se[mv]
+            up = np.zeros(len(idx), dtype=bool)
+            up[mu[~out_u & upu]] = True
+            up[mvv[~out_v & upv]] = True
+            up &= L < top
+            L[up] += 1
+            a[up] >>= 1
+            b[up] >>= 1
+        # rays whose segment ended: the next segment, or a miss
+        nxt = np.flatnonzero(seg_end)
+        if nxt.size:
+            k[nxt] += 1
+            new = _load(knots, idx[nxt], k[nxt], nseg, nx, ny)
+            has = new["ok"]
+            done[nxt[~has]] = True
+            fill = nxt[has]
+            for key in st:
+                st[key][fill] = new[key][has]
+            k[fill] = new["k"][has]
+            L2, s2, a2, b2 = start({key: val[has] for key, val in new.items()})
+            L[fill], s[fill], a[fill], b[fill] = L2, s2, a2, b2
+        if done.any():
+            keep = ~done
+            idx, k, L, s, a, b = idx[keep], k[keep], L[keep], s[keep], a[keep], b[keep]
+            st = {key: val[keep] for key, val in st.items()}
+    return out_seg, out_s, out_code
+
+
+def _load(knots, rows, k, nseg, nx, ny):
+    """Segment k (or the next non-empty one) of each ray, clipped to the posts' box."""
+    m = len(rows)
+    out = {key: np.zeros(m) for key in ("pu", "pv", "pz", "du", "dv", "dz", "sa", "sb", "iu", "iv")}
+    out["clipped"] = np.zeros(m, dtype=bool)
+    out["ok"] = np.zeros(m, dtype=bool)
+    out["k"] = k.copy()
+    todo = np.arange(m)
+    kk = k.copy()
+    while todo.size:
+        live = kk[todo] < nseg[rows[todo]]
+        todo = todo[live]
+        if not todo.size:
+            break
+        r, kt = rows[todo], kk[todo]
+        p0 = knots[r, kt]
+        d = knots[r, kt + 1] - p0
+        fin = np.all(np.isfinite(p0), axis=1) & np.all(np.isfinite(d), axis=1)
+        sa = np.zeros(todo.size)
+        sb = np.ones(todo.size)
+        empty = ~fin
+        for ax, hi in ((0, nx - 1.0), (1, ny - 1.0)):
+            p, dd = p0[:, ax], d[:, ax]
+            with np.errstate(divide="ignore", invalid="ignore"):
+                s1, s2 = (0.0 - p) / dd, (hi - p) / dd
+            lo, up = np.minimum(s1, s2), np.maximum(s1, s2)
+            zero = dd == 0
+            empty |= zero & ((p < 0) | (p > hi))
+            sa = np.where(zero, sa, np.maximum(sa, lo))
+            sb = np.where(zero, sb, np.minimum(sb, up))
+        good = ~empty & (sa < sb)
+        g = todo[good]
+        for key, val in (("pu", p0[:, 0]), ("pv", p0[:, 1]), ("pz", p0[:, 2]), ("du", d[:, 0]),
+                         ("dv", d[:, 1]), ("dz", d[:, 2]), ("sa", sa), ("sb", sb)):
+            out[key][g] = val[good]
+        with np.errstate(divide="ignore"):
+            out["iu"][g] = np.where(d[good, 0] != 0, 1.0 / d[good, 0], np.inf)
+            out["iv"][g] = np.where(d[good, 1] != 0, 1.0 / d[good, 1], np.inf)
+        out["clipped"][g] = sa[good] > 0
+        out["ok"][g] = True
+        out["k"][g] = kt[good]
+        # a finite but empty segment: try the next; a NaN knot ends the ray
+        retry = todo[~good & fin]
+        kk[retry] += 1
+        todo = retry
+    return out
+
+
+def _cell_np(p, d, size, w):
+    x = p / size
+    c = np.floor(x)
+    c = np.where((d < 0) & (c == x), c - 1, c)
+    return np.minimum(np.maximum(c.astype(np.int64), 0), w - 1)
+
+
+def _cell_root_np(fu, fv, zr, du, dv, dz, z00, z10, z01, z11, T):
+    """:func:`_cell_root`, vectorised."""
+    e, g, q = z10 - z00, z01 - z00, z00 - z10 - z01 + z11
+    c0 = zr - (z00 + e * fu + g * fv + q * fu * fv)
+    c1 = dz - (e * du + g * dv + q * (fu * dv + fv * du))
+    c2 = -q * du * dv
+    out = np.full(c0.shape, -1.0)
+    below = c0 <= 0.0
+    out[below] = -2.0
+    end_pos = c0 + (c1 + c2 * T) * T > 0.0
+    with np.errstate(divide="ignore", invalid="ignore"):
+        tv = -c1 / (2.0 * c2)
+        dip = (end_pos & (c2 > 0.0) & (tv > 0.0) & (tv < T) & (c0 + (c1 + c2 * tv) * tv <= 0.0))
+    cross = ~below & (~end_pos | dip)
+    hi = np.where(dip, tv, T)
+    w = np.flatnonzero(cross)
+    if w.size:
+        out[w] = _first_root_np(c0[w], c1[w], c2[w], hi[w])
+    return out
+
+
+def _first_root_np(c0, c1, c2, hi):
+    with np.errstate(divide="ignore", invalid="ignore"):
+        lin = np.abs(c2) * hi <= 1e-12 * np.abs(c1)
+        disc = np.maximum(c1 * c1 - 4.0 * c2 * c0, 0.0)
+        sq = np.sqrt(disc)
+        qq = np.where(c1 >= 0, -0.5 * (c1 + sq), -0.5 * (c1 - sq))
+        r1 = qq / c2
+        r2 = np.where(qq != 0.0, c0 / qq, np.inf)
+        lim = hi * (1.0 + 1e-12) + 1e-15
+        r = np.full(c0.shape, np.inf)
+        r = np.where((r1 >= 0.0) & (r1 <= lim), r1, r)
+        r = np.where((r2 >= 0.0) & (r2 <= lim) & (r2 < r), r2, r)
+        r = np.where(np.isinf(r), hi, r)
+        r = np.where(lin, -c0 / c1, r)
+    return np.minimum(np.maximum(r, 0.0), hi)
+
+
+__all__ = ["BELOW", "ENGINES", "ENTERS_BELOW", "HIT", "MISS", "NO_DATA", "march"]
