@@ -1,0 +1,558 @@
+"""Orthorectification: the image resampled onto a map grid of the control's CRS through a DEM.
+
+:func:`orthorectify` writes a Cloud-Optimised GeoTIFF (tiled, compressed, overviews) whose
+bands are the image's, plus a last band that says what each map pixel is: 1 ground seen in
+the image, 2 ground hidden behind terrain (occluded), no data outside the image or the DEM.
+Image bands hold their no-data value (0 for unsigned integers, the type's minimum for signed
+ones, NaN for floats; a seen pixel of that value is moved by one) wherever that band is not 1.
+
+Per block of the map grid (bounded memory, whatever the image's size):
+
+1. the DEM's height under each map pixel's centre (bilinear, :mod:`.dem`), the ground point
+   in the pose's working frame (:mod:`.terrain`) and its pixel in the raw image
+   (:func:`.projection.project_work`: the collinearity equations and the inverse of the
+   distortion, exact for every map pixel);
+2. visibility: the image's depth map — the distance to the first intersection of the rays of a
+   lattice of image pixels (:mod:`.raycast`) — says, for most map pixels, whether the ground
+   point is what the image sees there (its distance matches the depth) or lies behind it; where
+   the lattice cannot tell (near silhouettes, where the depth jumps), the ground point's own ray
+   is cast.  Ground behind a hill is marked occluded instead of receiving the hill's pixels a
+   second time;
+3. the resampling is GDAL's: the block's source coordinates go to GDAL's warper as a
+   destination geolocation array (``DST_METHOD=GEOLOC_ARRAY``, exact transformation), and the
+   warper interpolates the image bilinearly at exactly those points (``XSCALE=YSCALE=1``: no
+   widening of the kernel where a map pixel spans several image pixels).
+
+Why not the alternatives: GDAL's RPC transformer with a DEM would need rational polynomials
+fitted to the frame camera, which cannot follow a wide-angle oblique view with distortion to a
+fraction of a pixel near the horizon, and knows nothing of occlusion; a source geolocation
+array (the ground point of each image pixel) makes GDAL invert a map that folds behind every
+hill — the double mapping this module exists to avoid.  Giving GDAL the exact per-map-pixel
+source coordinates keeps the geometry ours and the resampling, no-data handling and file
+writing GDAL's.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import threading
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Optional, Tuple
+
+import numpy as np
+
+from .errors import ResectError
+
+SEEN, HIDDEN = 1, 2
+BLOCK = 512
+_DEPTH_NODES = 400_000  # the depth map's lattice, at most
+_LATTICE = 16  # map pixels between exact PROJ transformations of a block (DEM in another CRS)
+_GEOLOC_TOL = 0.05  # image pixels: the geolocation lattice's interpolation error at most
+_MAX_PIXELS = 2_000_000_000
+
+
+@dataclass(frozen=True)
+class Orthophoto:
+    """What :func:`orthorectify` wrote: ``path``, ``size`` (columns, rows), ``geotransform``,
+    ``resolution`` (x, y) in the CRS's units, ``resolution_m`` the asked/chosen ground pixel in
+    metres, ``counts`` map pixels per class (``outside``, ``seen``, ``hidden``), ``crs`` WKT or
+    None, ``notes``."""
+
+    path: str
+    size: Tuple[int, int]
+    geotransform: Tuple[float, ...]
+    resolution: Tuple[float, float]
+    resolution_m: float
+    counts: dict
+    crs: Optional[str]
+    notes: Tuple[Tuple[str, str], ...] = ()
+
+
+def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=None, *,
+                 engine: str = "auto", block: int = BLOCK, compress: str = "DEFLATE",
+                 threads: Optional[int] = None) -> Orthophoto:
+    """Orthorectify ``image`` through ``pose`` onto ``dem``; write a COG to ``out_path``.
+
+    Parameters
+    ----------
+    image : str or os.PathLike
+        The raw image (any raster GDAL reads; its size must be the camera's).
+    pose : Pose, Resection, dict or path
+    dem : Terrain, DEM or path
+    resolution : float, optional
+        Ground pixel in metres; default the image's median ground sampling distance, coarser
+        where needed to keep the map within twice the image's pixel count.
+    out_path : str or os.PathLike
+        The GeoTIFF to write (atomically: a failure leaves nothing behind).
+    compress : str
+        GeoTIFF compression (DEFLATE, ZSTD, LZW, …).
+
+    Raises
+    ------
+    ResectError
+        GDAL missing; an unreadable image or one whose size is not the camera's; a pose with a
+        geocentric CRS (no map grid); a bad resolution; nothing of the image on the DEM.
+    """
+    try:
+        from osgeo import gdal, osr
+    except ImportError:
+        raise ResectError("orthorectify needs GDAL (python3-gdal), which is not installed here",
+                          field="image") from None
+    from .monoplot import terrain_for
+
+    gdal.UseExceptions()
+    if out_path is None:
+        raise ResectError("orthorectify: give the output path", field="output")
+    if resolution is not None and not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
+                                       and resolution > 0):
+        raise ResectError(f"--resolution: must be a positive number of metres, got {resolution!r}",
+                          field="resolution")
+    terrain = terrain_for(pose, dem, engine)
+    pose = terrain.pose
+    cam = pose.camera
+    if not cam.has_pixel_geometry:
+        raise ResectError("orthorectify: the camera needs pixel_size, width and height", field="pixel_size")
+    name = os.fspath(image)
+    try:
+        src = gdal.Open(name, gdal.GA_ReadOnly)
+    except RuntimeError as exc:
+        raise ResectError(f"{name}: cannot open the image ({' '.join(str(exc).split())[:160]})",
+                          path=name) from None
+    if (src.RasterXSize, src.RasterYSize) != (cam.width, cam.height):
+        raise ResectError(f"{name}: the image is {src.RasterXSize} × {src.RasterYSize} pixels, the camera "
+                          f"{cam.width} × {cam.height}", path=name, field="width")
+    if pose.ground_frame is not None and pose.ground_frame.kind == "geocentric":
+        raise ResectError("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS",
+                          field="crs")
+    grid = _plan(terrain, resolution)
+    return _write(gdal, osr, src, terrain, grid, os.fspath(out_path), block, compress, threads)
+
+
+# ---------------------------------------------------------------------------- the map grid
+@dataclass(frozen=True)
+class _Grid:
+    x0: float
+    y1: float
+    rx: float
+    ry: float
+    nx: int
+    ny: int
+    res_m: float
+    depth: object  # the depth map
+    tol: float  # m: how far behind the seen surface a ground point still counts as seen
+    mean_height: float  # the DEM's mean height (for map pixels it has no height for)
+
+
+@dataclass(frozen=True)
+class _DepthMap:
+    """Distances to the first intersection of the rays of every ``step``-th image pixel."""
+
+    step: int
+    D: np.ndarray  # (rows, cols), inf where the ray meets nothing
+
+
+def _plan(terrain, resolution) -> _Grid:
+    from .footprint import footprint
+    from .monoplot import intersect_rays
+    from .projection import ray
+
+    pose = terrain.pose
+    cam = pose.camera
+    W, H = cam.width, cam.height
+    step = max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
+    # a uniform lattice: its last row and column may lie just past the border (rays all the same)
+    cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
+    rays = ray(pose, np.column_stack([cc.ravel(), rr.ravel()]))
+    hits = intersect_rays(terrain, rays.origin, rays.directions, with_sigma=False)
+    D = np.where(hits.ok, hits.distance, np.inf).reshape(cc.shape)
+    ok = hits.ok.reshape(cc.shape)
+    if not ok.any():
+        raise ResectError("orthorectify: no part of the image meets the DEM", field="dem")
+    fp = footprint(pose, terrain, samples=64)
+    pts = np.vstack([hits.xyz[hits.ok], fp.polygon])
+    xmin, ymin = pts[:, 0].min(), pts[:, 1].min()
+    xmax, ymax = pts[:, 0].max(), pts[:, 1].max()
+    # ground sampling distance between neighbouring lattice hits, per image pixel
+    Wk = hits.work.reshape(cc.shape + (3,))
+    gx = np.linalg.norm(Wk[:, 1:] - Wk[:, :-1], axis=-1) / step
+    gy = np.linalg.norm(Wk[1:] - Wk[:-1], axis=-1) / step
+    g = np.concatenate([gx[np.isfinite(gx)], gy[np.isfinite(gy)]])
+    gsd = float(np.median(g)) if g.size else terrain.cell_size
+    per_m = _units_per_metre(pose, 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
+    area_m2 = _polygon_area(fp.polygon) / (per_m[0] * per_m[1])
+    if resolution is None:
+        res = max(gsd, math.sqrt(max(area_m2, 0.0) / (2.0 * W * H)))
+        res = float(f"{res:.2g}") if res > 0 else terrain.cell_size
+    else:
+        res = float(resolution)
+    rx, ry = res * per_m[0], res * per_m[1]
+    x0 = math.floor(xmin / rx) * rx
+    y1 = math.ceil(ymax / ry) * ry
+    nx = max(1, int(math.ceil((xmax - x0) / rx)))
+    ny = max(1, int(math.ceil((y1 - ymin) / ry)))
+    if nx * ny > _MAX_PIXELS:
+        raise ResectError(f"--resolution: {res:g} m makes a map of {nx} × {ny} pixels; give a coarser one",
+                          field="resolution")
+    tol = 1.5 * terrain.cell_size + 0.5 * res
+    return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, float(np.nanmean(terrain.dem.heights)))
+
+
+def _units_per_metre(pose, x, y):
+    """CRS units per metre along X and Y at (x, y): 1 for metre grids and cartesian poses,
+    the axis unit's factor for a grid in feet, degrees per metre for a geographic CRS."""
+    gf = pose.ground_frame
+    if gf is None:
+        return 1.0, 1.0
+    if gf.kind == "geographic":
+        lon, lat, _ = gf.to_geodetic(np.array([[x, y, 0.0]]))
+        e2 = gf.ellipsoid.e2
+        s = math.sin(math.radians(float(lat[0])))
+        w = math.sqrt(1 - e2 * s * s)
+        n_rad = gf.ellipsoid.a / w
+        m_rad = gf.ellipsoid.a * (1 - e2) / w**3
+        return (math.degrees(1.0 / (n_rad * math.cos(math.radians(float(lat[0]))))),
+                math.degrees(1.0 / m_rad))
+    crs = gf.crs.sub_crs_list[0] if gf.crs.is_compound else gf.crs
+    f = crs.axis_info[0].unit_conversion_factor or 1.0
+    return 1.0 / f, 1.0 / f
+
+
+def _polygon_area(p) -> float:
+    x, y = p[:, 0], p[:, 1]
+    return 0.5 * abs(float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)))
+
+
+# ---------------------------------------------------------------------------- one block
+def _exact_sources(terrain, grid: _Grid, jx, iy):
+    """Exact source coordinates of the map pixels (row iy[i], column jx[j]) of the grid.
+
+    Returns src (n, m, 2) — smooth everywhere: hidden ground and ground outside the image
+    keep their projections, pixels without a DEM height take the DEM's mean height — and
+    ``front`` (n, m): in front of the camera.
+    """
+    from .projection import project_work
+
+    pose = terrain.pose
+    cam = pose.camera
+    X = grid.x0 + (np.asarray(jx, dtype=float) + 0.5) * grid.rx
+    Y = grid.y1 - (np.asarray(iy, dtype=float) + 0.5) * grid.ry
+    u, v = _node_coords(terrain, X, Y)
+    z = terrain.dem.sample(u, v)
+    z = np.where(np.isfinite(z), z, grid.mean_height)
+    Wp = terrain.to_work(u, v, z)
+    pr = project_work(cam, pose.position, pose.rotation, Wp.reshape(-1, 3))
+    src = np.where(np.isfinite(pr.pixels), pr.pixels, pr.ideal)
+    src[:, 0] = np.clip(src[:, 0], -cam.width, 2.0 * cam.width)
+    src[:, 1] = np.clip(src[:, 1], -cam.height, 2.0 * cam.height)
+    return src.reshape(u.shape + (2,)), (pr.status != "behind_camera").reshape(u.shape)
+
+
+def _block_sources(terrain, grid: _Grid, bx, by, w, h):
+    """The geolocation lattice of one block and the class (0, SEEN, HIDDEN) of its pixels.
+
+    Source coordinates are exact on a lattice of every ``step``-th map pixel, the coarsest
+    step (8, 4, 2 or 1) at which bilinear interpolation between its nodes reproduces the exact
+    coordinates at the lattice cells' centres to :data:`_GEOLOC_TOL` pixel — GDAL's warper
+    interpolates the lattice the same way.  Returns (step, col, row, cls): col and row
+    (nh, nw) at the nodes, cls (h, w).
+    """
+    from .monoplot import intersect_rays
+
+    pose = terrain.pose
+    cam = pose.camera
+    for step in (8, 4, 2, 1):
+        nw, nh = -(-(w - 1) // step) + 1, -(-(h - 1) // step) + 1
+        jx, iy = bx + np.arange(nw) * step, by + np.arange(nh) * step
+        S, front = _exact_sources(terrain, grid, jx, iy)
+        if step == 1:
+            break
+        half = step // 2
+        M, mfront = _exact_sources(terrain, grid, jx[:-1] + half, iy[:-1] + half)
+        avg = 0.25 * (S[:-1, :-1] + S[1:, :-1] + S[:-1, 1:] + S[1:, 1:])
+        near = (mfront & front[:-1, :-1] & front[1:, :-1] & front[:-1, 1:] & front[1:, 1:]
+                & (M[..., 0] > -2) & (M[..., 0] < cam.width + 2)
+                & (M[..., 1] > -2) & (M[..., 1] < cam.height + 2))
+        err = np.abs(M - avg).max(axis=-1)[near]
+        if not err.size or float(err.max()) <= _GEOLOC_TOL:
+            break
+    # per pixel: the lattice interpolated (as GDAL will), the DEM's own height, the class
+    fx = (np.arange(w) % step) / step
+    fy = (np.arange(h) % step) / step
+    j0, i0 = np.arange(w) // step, np.arange(h) // step
+    allfront = front[:-1, :-1] & front[1:, :-1] & front[:-1, 1:] & front[1:, 1:] if step > 1 else front
+    col = _interp(S[..., 0], i0, j0, fy, fx, step)
+    row = _interp(S[..., 1], i0, j0, fy, fx, step)
+    ok = (col >= 0.5) & (col <= cam.width - 0.5) & (row >= 0.5) & (row <= cam.height - 0.5)
+    if step > 1:
+        ok &= allfront[np.minimum(i0, allfront.shape[0] - 1)][:, np.minimum(j0, allfront.shape[1] - 1)]
+    else:
+        ok &= front
+    X = grid.x0 + (bx + np.arange(w) + 0.5) * grid.rx
+    Y = grid.y1 - (by + np.arange(h) + 0.5) * grid.ry
+    u, v = _node_coords(terrain, X, Y)
+    z = terrain.dem.sample(u, v)
+    ok &= np.isfinite(z)
+    cls = np.zeros((h, w), dtype=np.uint8)
+    on = np.flatnonzero(ok.ravel())
+    if on.size:
+        Wp = terrain.to_work(u.ravel()[on], v.ravel()[on], z.ravel()[on])
+        d = Wp - pose.position
+        dist = np.linalg.norm(d, axis=1)
+        px = np.column_stack([col.ravel()[on], row.ravel()[on]])
+        seen = _visible(grid, px, dist)
+        amb = np.flatnonzero(seen < 0)
+        if amb.size:
+            hits = intersect_rays(terrain, pose.position, d[amb] / dist[amb, None], with_sigma=False)
+            t = np.where(np.isfinite(hits.distance), hits.distance, np.inf)
+            seen[amb] = t >= dist[amb] - grid.tol
+        cls.ravel()[on] = np.where(seen.astype(bool), SEEN, HIDDEN)
+    fin = np.all(np.isfinite(S), axis=-1)
+    if not fin.all():
+        S[~fin] = np.median(S[fin], axis=0) if fin.any() else 0.0  # behind the camera: masked anyway
+    return step, S[..., 0], S[..., 1], cls
+
+
+def _interp(V, i0, j0, fy, fx, step):
+    """Bilinear interpolation of lattice values V (nh, nw) at every pixel of the block."""
+    if step == 1:
+        return V[: len(i0), : len(j0)]
+    ia, ja = np.minimum(i0, V.shape[0] - 2), np.minimum(j0, V.shape[1] - 2)
+    fy = (i0 - ia + fy)[:, None]
+    fx = (j0 - ja + fx)[None, :]
+    v00, v01 = V[ia][:, ja], V[ia][:, ja + 1]
+    v10, v11 = V[ia + 1][:, ja], V[ia + 1][:, ja + 1]
+    return (v00 * (1 - fx) + v01 * fx) * (1 - fy) + (v10 * (1 - fx) + v11 * fx) * fy
+
+
+def _node_coords(terrain, X, Y):
+    """DEM node coordinates of the map pixels' centres (X (w,), Y (h,)): exact when the DEM is
+    in the control's CRS (an affine map), else exact on a lattice and bilinear between."""
+    if terrain._transform is None:
+        return terrain.dem.map_to_node(X[None, :], Y[:, None] + 0 * X[None, :])
+    w, h = len(X), len(Y)
+    jx = np.unique(np.r_[np.arange(0, w, _LATTICE), w - 1])
+    iy = np.unique(np.r_[np.arange(0, h, _LATTICE), h - 1])
+    XX, YY = np.meshgrid(X[jx], Y[iy])
+    uu, vv = terrain.control_to_node(XX, YY)
+    out = []
+    for a in (uu, vv):
+        # separable bilinear interpolation: along X, then along Y
+        along = np.stack([np.interp(np.arange(w), jx, r) for r in a])
+        out.append(np.stack([np.interp(np.arange(h), iy, c) for c in along.T], axis=1))
+    return out[0], out[1]
+
+
+def _visible(grid: _Grid, px, dist):
+    """1 seen, 0 hidden, −1 undecided, from the image's depth map (module docstring, step 2)."""
+    dm = grid.depth
+    D = dm.D
+    fx = px[:, 0] / dm.step
+    fy = px[:, 1] / dm.step
+    j = np.clip(np.floor(fx).astype(np.int64), 0, D.shape[1] - 2)
+    i = np.clip(np.floor(fy).astype(np.int64), 0, D.shape[0] - 2)
+    fx, fy = fx - j, fy - i
+    d00, d10, d01, d11 = D[i, j], D[i, j + 1], D[i + 1, j], D[i + 1, j + 1]
+    dmin = np.minimum(np.minimum(d00, d10), np.minimum(d01, d11))
+    dmax = np.maximum(np.maximum(d00, d10), np.maximum(d01, d11))
+    with np.errstate(invalid="ignore"):
+        dint = (d00 * (1 - fx) + d10 * fx) * (1 - fy) + (d01 * (1 - fx) + d11 * fx) * fy
+    tol = grid.tol + 1e-4 * dist
+    out = np.full(len(dist), -1, dtype=np.int8)
+    smooth = np.isfinite(dmax) & (dmax - dmin <= 4 * tol)
+    out[smooth & (np.abs(dist - dint) <= tol)] = 1
+    out[dist < dmin - tol] = 1
+    out[np.isfinite(dmax) & (dist > dmax + tol)] = 0
+    return out
+
+
+# ---------------------------------------------------------------------------- writing
+def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads):
+    pose = terrain.pose
+    nb = src.RasterCount
+    b1 = src.GetRasterBand(1)
+    dtype = b1.DataType
+    nodata = _nodata_for(gdal, dtype)
+    folder = os.path.dirname(os.path.abspath(out_path)) or "."
+    if not os.path.isdir(folder):
+        raise ResectError(f"{out_path}: the folder does not exist", path=out_path)
+    fd, tmp = tempfile.mkstemp(prefix=".resect-ortho-", suffix=".tif", dir=folder)
+    os.close(fd)
+    fd, tmp_cog = tempfile.mkstemp(prefix=".resect-cog-", suffix=".tif", dir=folder)
+    os.close(fd)
+    counts = {"outside": 0, "seen": 0, "hidden": 0}
+    gt = (grid.x0, grid.rx, 0.0, grid.y1, 0.0, -grid.ry)
+    wkt = None
+    if pose.crs is not None:
+        crs = pose.crs.sub_crs_list[0] if pose.crs.is_compound else pose.crs
+        wkt = crs.to_wkt()
+    try:
+        gt_opts = ["TILED=YES", f"BLOCKXSIZE={block}", f"BLOCKYSIZE={block}", "BIGTIFF=IF_SAFER",
+                   "COMPRESS=ZSTD", "ZSTD_LEVEL=1", "INTERLEAVE=PIXEL"]
+        out = gdal.GetDriverByName("GTiff").Create(tmp, grid.nx, grid.ny, nb + 1, dtype, options=gt_opts)
+        out.SetGeoTransform(gt)
+        if wkt is not None:
+            srs = osr.SpatialReference()
+            srs.ImportFromWkt(wkt)
+            srs.SetAxisMappingStrategy(osr.OAMS_TRADITIONAL_GIS_ORDER)
+            out.SetSpatialRef(srs)
+        for k in range(nb):
+            ob = out.GetRasterBand(k + 1)
+            ob.SetNoDataValue(nodata)
+            ci = src.GetRasterBand(k + 1).GetColorInterpretation()
+            ob.SetColorInterpretation(ci)
+        vb = out.GetRasterBand(nb + 1)
+        vb.SetNoDataValue(nodata)  # one no-data value for all the bands of a GeoTIFF
+        vb.SetDescription("visibility: 1 ground seen in the image, 2 ground hidden behind terrain")
+        out.SetMetadata({"RESECT_VISIBILITY_BAND": str(nb + 1), "RESECT_VISIBILITY_SEEN": str(SEEN),
+                         "RESECT_VISIBILITY_HIDDEN": str(HIDDEN),
+                         "RESECT_IMAGE": os.path.basename(src.GetDescription()),
+                         "RESECT_RESOLUTION_M": f"{grid.res_m:g}"})
+        jobs = [(bx, by, min(block, grid.nx - bx), min(block, grid.ny - by))
+                for by in range(0, grid.ny, block) for bx in range(0, grid.nx, block)]
+        lock = threading.Lock()
+        local = threading.local()  # a GDAL dataset is not to be shared between threads
+        image_name = src.GetDescription()
+
+        def run(job):
+            bx, by, w, h = job
+            step, col, row, cls = _block_sources(terrain, grid, bx, by, w, h)
+            if getattr(local, "src", None) is None:
+                local.src = gdal.Open(image_name, gdal.GA_ReadOnly)
+                # GDAL's geolocation backmap fills its holes in temporary files: in memory
+                gdal.SetThreadLocalConfigOption("CPL_TMPDIR", "/vsimem")
+                gdal.SetThreadLocalConfigOption("GDAL_GEOLOC_USE_TEMP_DATASETS", "NO")
+            data = _warp_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h)
+            with lock:
+                for k in range(nb):
+                    out.GetRasterBand(k + 1).WriteArray(data[k], bx, by)
+                marks = np.where(cls == 0, nodata, cls).astype(data.dtype)
+                out.GetRasterBand(nb + 1).WriteArray(marks, bx, by)
+                counts["seen"] += int(np.sum(cls == SEEN))
+                counts["hidden"] += int(np.sum(cls == HIDDEN))
+                counts["outside"] += int(np.sum(cls == 0))
+
+        workers = max(1, min(int(threads or os.cpu_count() or 1), len(jobs)))
+        if workers == 1:
+            for job in jobs:
+                run(job)
+        else:
+            with ThreadPoolExecutor(max_workers=workers) as pool:
+                for _ in pool.map(run, jobs):
+                    pass
+        out.FlushCache()
+        out = None
+        floats = dtype in (gdal.GDT_Float32, gdal.GDT_Float64)
+        predictor = "3" if floats else ("NO" if dtype in (gdal.GDT_CInt16, gdal.GDT_CInt32, gdal.GDT_CFloat32,
+                                                          gdal.GDT_CFloat64) else "2")
+        cog_opts = [f"COMPRESS={compress}", f"BLOCKSIZE={block}", "BIGTIFF=IF_SAFER", "RESAMPLING=AVERAGE",
+                    "NUM_THREADS=ALL_CPUS", "OVERVIEWS=AUTO"]
+        if compress.upper() in ("DEFLATE", "ZSTD", "LZW", "LZMA"):
+            cog_opts.append(f"PREDICTOR={predictor}")
+        gdal.Translate(tmp_cog, tmp, options=gdal.TranslateOptions(format="COG", creationOptions=cog_opts))
+        os.chmod(tmp_cog, 0o666 & ~_umask())
+        os.replace(tmp_cog, out_path)
+    except BaseException as exc:
+        for p in (tmp, tmp_cog):
+            try:
+                os.unlink(p)
+            except OSError:
+                pass
+        if isinstance(exc, RuntimeError):
+            reason = " ".join(str(exc).split())[:200]
+            raise ResectError(f"{out_path}: GDAL cannot write the orthophoto ({reason})",
+                              path=out_path) from None
+        raise
+    finally:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+    return Orthophoto(path=out_path, size=(grid.nx, grid.ny), geotransform=gt, resolution=(grid.rx, grid.ry),
+                      resolution_m=grid.res_m, counts=counts, crs=wkt, notes=terrain.notes)
+
+
+def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
+    """GDAL's bilinear resampling of the image through the block's geolocation lattice.
+
+    The warper reads from an in-memory copy of just the image window the seen pixels need:
+    it finds its source window by sampling the transformation, which can miss the extremes
+    of a lattice that folds (an oblique view, a hill); with the window made exactly, nothing is
+    missed and memory stays bounded by the window.
+    """
+    seen = cls == SEEN
+    np_type = _numpy_type(gdal, dtype)
+    if not seen.any():
+        return np.full((nb, h, w), nodata, dtype=np_type)
+    W, H = src.RasterXSize, src.RasterYSize
+    fx = (np.arange(w) % step) / step
+    fy = (np.arange(h) % step) / step
+    j0, i0 = np.arange(w) // step, np.arange(h) // step
+    pc = _interp(col, i0, j0, fy, fx, step)[seen]
+    pr = _interp(row, i0, j0, fy, fx, step)[seen]
+    x0 = max(0, int(math.floor(pc.min() - 0.5)) - 1)
+    y0 = max(0, int(math.floor(pr.min() - 0.5)) - 1)
+    x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
+    y1 = min(H, int(math.ceil(pr.max() + 0.5)) + 1)
+    win = gdal.GetDriverByName("MEM").Create("", x1 - x0, y1 - y0, nb, dtype)
+    win.WriteRaster(0, 0, x1 - x0, y1 - y0, src.ReadRaster(x0, y0, x1 - x0, y1 - y0))
+    tag = f"/vsimem/resect-geoloc-{threading.get_ident()}-{id(col)}"
+    paths = []
+    try:
+        for name, a in (("x", col - x0), ("y", row - y0)):
+            p = f"{tag}-{name}.tif"
+            d = gdal.GetDriverByName("GTiff").Create(p, a.shape[1], a.shape[0], 1, gdal.GDT_Float64)
+            d.GetRasterBand(1).WriteArray(a)
+            d = None
+            paths.append(p)
+        dst = gdal.GetDriverByName("MEM").Create("", w, h, nb, dtype)
+        # node k of the lattice is map pixel k·step's centre: pixel coordinate 0.5 + k·step
+        # (GDAL's PIXEL_CENTER convention would put it at the centre of a step × step cell)
+        dst.SetMetadata({"X_DATASET": paths[0], "X_BAND": "1", "Y_DATASET": paths[1], "Y_BAND": "1",
+                         "PIXEL_OFFSET": "0.5", "LINE_OFFSET": "0.5", "PIXEL_STEP": str(step),
+                         "LINE_STEP": str(step), "GEOREFERENCING_CONVENTION": "TOP_LEFT_CORNER"},
+                        "GEOLOCATION")
+        for k in range(nb):
+            dst.GetRasterBand(k + 1).Fill(nodata)
+        extra = max(x1 - x0, y1 - y0)  # the whole window, whatever GDAL's sampling finds
+        gdal.Warp(dst, win, options=gdal.WarpOptions(
+            resampleAlg="bilinear", errorThreshold=0, dstNodata=nodata, multithread=False,
+            transformerOptions=["SRC_METHOD=NO_GEOTRANSFORM", "DST_METHOD=GEOLOC_ARRAY"],
+            warpOptions=["INIT_DEST=NO_DATA", "XSCALE=1", "YSCALE=1", f"SOURCE_EXTRA={extra}"]))
+        out = dst.ReadAsArray().reshape(nb, h, w)
+        dst = None
+    finally:
+        for p in paths:
+            gdal.Unlink(p)
+    if np.issubdtype(out.dtype, np.integer):
+        # a seen pixel whose value equals the no-data value would vanish: move it by one step
+        bump = 1 if nodata == np.iinfo(out.dtype).min else -1
+        clash = (out == nodata) & seen[None]
+        out[clash] = out[clash] + bump
+    out[:, ~seen] = nodata
+    return out
+
+
+def _nodata_for(gdal, dtype):
+    if dtype in (gdal.GDT_Float32, gdal.GDT_Float64):
+        return float("nan")
+    if dtype in (gdal.GDT_Int16, gdal.GDT_Int32):
+        return -32768 if dtype == gdal.GDT_Int16 else -2147483648
+    return 0
+
+
+def _numpy_type(gdal, dtype):
+    from osgeo import gdal_array
+
+    return gdal_array.GDALTypeCodeToNumericTypeCode(dtype)
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+__all__ = ["BLOCK", "HIDDEN", "SEEN", "Orthophoto", "orthorectify"]
