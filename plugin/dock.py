@@ -5,7 +5,12 @@ The dock computes nothing and holds no state of its own; each responsibility has
 - :mod:`.dock_ui` lays the widgets and actions out;
 - :mod:`.picking` turns clicks on the two canvases into pairs (undoable), with the tools of
   :mod:`.map_tools` and the control layer of :mod:`.control_layer`;
-- :mod:`.markers` keeps the markers on both canvases in step with the pairs;
+- :mod:`.markers` keeps the markers on both canvases in step with the pairs, while the window
+  is open (closed, it leaves no marker, rubber band or map tool behind; reopened, they are back);
+- :mod:`.image_picks` keeps the pairs of every image apart: another image brings its own pairs;
+- :mod:`.picking_aids` shows the cursor's pixel and the magnifier, brings a selected pair into
+  view and walks the image's zoom history; :mod:`.shortcuts` registers the window's keys with
+  QGIS's shortcut manager and routes them from the plugin's canvases;
 - :mod:`.solver` solves on every change (the core's solve); :mod:`.outcome_view` turns the
   outcome into residuals in pixels, w-test flags and residual vectors;
 - :mod:`.outputs` copies and saves the report and writes the image's metadata;
@@ -22,17 +27,19 @@ from __future__ import annotations
 import os
 
 from qgis.core import QgsMessageLog, QgsProject
-from qgis.PyQt.QtCore import QItemSelectionModel, pyqtSignal
+from qgis.gui import QgsGui
+from qgis.PyQt.QtCore import QItemSelectionModel, QSize, pyqtSignal
 from qgis.PyQt.QtWidgets import QDockWidget, QFileDialog, QUndoStack
 
 from ..core import ResectError
-from . import persistence
+from . import persistence, shortcuts
 from .camera_actions import CameraActions
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
 from .control_layer import ControlChoice
 from .dock_ui import setup_ui
 from .exchange_actions import ExchangeActions
 from .i18n import tr
+from .image_picks import PicksByImage
 from .map_tools import PickingTools
 from .markers import MarkerSync
 from .outcome_view import bar_residual_px, view_of, with_proposed
@@ -40,6 +47,7 @@ from .outputs import ReportOutputs
 from .pair_model import PairTableModel
 from .pairs import CONTROL
 from .picking import PickController
+from .picking_aids import PickingAids
 from .result_widget import join_ids
 from .scale_bar import ResidualScaleBar
 from .solver import LOG_TAG, LiveSolver, NotReadyError, build_job
@@ -64,6 +72,8 @@ class ResectDock(QDockWidget):
         setup_ui(self, self.undo_stack, self.model)
 
         self._scale_note = None
+        self._sized = False
+        self._picking_when_closed = False
         self.control = ControlChoice(self.map_canvas)
         self.model.id_resolver = self.control.by_id
         self.project = persistence.ProjectSync(self)
@@ -81,6 +91,12 @@ class ResectDock(QDockWidget):
                                         lambda: self.inputs.camera(self.image_canvas.image_size()),
                                         self.image_path, self.push_message, self)
         self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
+        self.picks = PicksByImage()
+        self.aids = PickingAids(self)
+        self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
+        # the keys are the plugin's wherever the focus is on its canvases (the QGIS map: while picking)
+        self.router.watch(self.image_canvas, self.image_canvas.viewport(), self.table, self.table.viewport())
+        self._shortcuts = shortcuts.register(self.shortcut_actions(), QgsGui.shortcutsManager())
         self._connect()
         self._set_tools(False)
         self.project.restore()
@@ -112,6 +128,7 @@ class ResectDock(QDockWidget):
         self.model.pairs_changed.connect(self._pairs_changed)
         self.model.edit_rejected.connect(lambda msg: self.push_message(msg, MSG_WARNING))
         self.table.selectionModel().selectionChanged.connect(self.marker_sync.sync)
+        self.image_canvas.extentsChanged.connect(self.aids.magnifier.render_now)
         self.inputs.changed.connect(self._changed)
         self.inputs.camera_edited.connect(self.camera_actions.remember)
         self.inputs.image_layer_chosen.connect(self._image_layer_chosen)
@@ -127,7 +144,8 @@ class ResectDock(QDockWidget):
         self.control_tool.feature_picked.connect(picking.control_feature_picked)
         self.control_tool.missed.connect(picking.control_missed)
         self.control_tool.cancelled.connect(picking.cancel)
-        self.link_button.clicked.connect(lambda: picking.link(self.id_combo.currentData()))
+        self.link_action.triggered.connect(lambda: picking.link(self.id_combo.currentData()))
+        self.link_button.clicked.connect(self.link_action.trigger)
         picking.status.connect(self.pick_status.setText)
         picking.message.connect(self.push_message)
         picking.select.connect(self.select_pair)
@@ -145,6 +163,30 @@ class ResectDock(QDockWidget):
         self.result.save_json_requested.connect(self.outputs.ask_save_report)
         self.result.write_metadata_requested.connect(self.outputs.write_metadata)
 
+    # ------------------------------------------------------------------ size
+    IMAGE_WIDTH = 420  # the image canvas's share of the default width, screen pixels
+
+    def sizeHint(self):
+        """Wide enough for the image and the whole Inputs form (the window's first, docked size)."""
+        hint = super().sizeHint()
+        need = self.widget().minimumSizeHint()
+        width = need.width() - self.image_canvas.minimumWidth() + self.IMAGE_WIDTH
+        return QSize(max(hint.width(), width), max(hint.height(), need.height(), 640))
+
+    def showEvent(self, event):
+        super().showEvent(event)
+        if not self._sized:
+            self._sized = True
+            self.fit_panes()
+
+    def fit_panes(self):
+        """The panes' split: the right one as wide as the Inputs form needs, the image the rest."""
+        total = sum(self.splitter.sizes())
+        right = self.tabs.minimumSizeHint().width()
+        if total > right:
+            self.splitter.setSizes([total - right, right] if total - right < 1.5 * right
+                                   else [int(total * 0.6), total - int(total * 0.6)])
+
     def push_message(self, text, level=MSG_INFO, title=TITLE, duration=6):
         """The QGIS message bar (never a dialog, never a traceback)."""
         self.message_pushed.emit(title, text, int(level))
@@ -154,16 +196,34 @@ class ResectDock(QDockWidget):
             bar.pushMessage(title, text, level, duration)
 
     # ------------------------------------------------------------------ picking
+    def shortcut_actions(self):
+        """The actions with a keyboard shortcut (registered with QGIS's shortcut manager)."""
+        return [self.undo_action, self.redo_action, self.delete_action, self.pick_action, self.link_action,
+                self.zoom_action, self.zoom_previous_action, self.zoom_next_action, self.magnifier_action]
+
     def _set_tools(self, on):
         self.tools.set_active(on)
-        if not on:
+        if on:
+            self.router.watch(self.map_canvas, self.map_canvas.viewport())
+        else:
+            self.router.unwatch(self.map_canvas, self.map_canvas.viewport())
             self.picking.cancel()
         if self.pick_action.isChecked() != bool(on):
             self.pick_action.setChecked(bool(on))
 
     def _visibility_changed(self, visible):
-        if not visible and self.pick_action.isChecked():
-            self.pick_action.setChecked(False)  # a closed window leaves QGIS's map tool alone
+        """Closed, the window leaves QGIS as it was: its map tool, no marker, no rubber band, no
+        magnifier; opened again, its markers are back, and picking if it was on."""
+        if not visible:
+            self._picking_when_closed = self.pick_action.isChecked()
+            if self._picking_when_closed:
+                self.pick_action.setChecked(False)
+            self.picking.cancel()
+        self.marker_sync.set_shown(visible)
+        self.aids.set_shown(visible)
+        if visible and self._picking_when_closed:
+            self._picking_when_closed = False
+            self.pick_action.setChecked(True)
 
     def start_picking(self):
         self.pick_action.setChecked(True)
@@ -190,12 +250,14 @@ class ResectDock(QDockWidget):
         return [pairs[r].key for r in rows if r < len(pairs)]
 
     def select_pair(self, key):
+        """Select a pair in the table (a marker clicked, a pair added): the views stay where they are."""
         row = self.model.row_of(key)
         if row < 0:
             return
-        self.table.selectionModel().select(self.model.index(row, 0),
-                                           QItemSelectionModel.SelectionFlag.ClearAndSelect |
-                                           QItemSelectionModel.SelectionFlag.Rows)
+        with self.aids.no_pan():
+            self.table.selectionModel().select(self.model.index(row, 0),
+                                               QItemSelectionModel.SelectionFlag.ClearAndSelect |
+                                               QItemSelectionModel.SelectionFlag.Rows)
         self.table.scrollTo(self.model.index(row, 0))
 
     def markers(self):
@@ -226,13 +288,20 @@ class ResectDock(QDockWidget):
     def image_path(self):
         return self.image_canvas.image_path()
 
-    def set_image(self, path, camera=None, camera_source=None):
-        """Show the image; the camera is ``camera`` if given, else remembered, else EXIF."""
+    def set_image(self, path, camera=None, camera_source=None, switch_pairs=True):
+        """Show the image; the camera is ``camera`` if given, else remembered, else EXIF.
+
+        The pairs go with the image they were picked on: the table's are put away and the new
+        image's come back (``switch_pairs`` False: the caller sets them, as a project read does).
+        """
+        old = self.image_path()
         if path and not self.image_canvas.set_image(path):
             self.push_message(tr("Cannot open the image {0}").format(path), MSG_CRITICAL)
             path = ""
         elif not path:
             self.image_canvas.clear_image()
+        if switch_pairs and (path or old):
+            self._switch_pairs(old, path)
         self.inputs.show_image(path, self.image_canvas.image_size())
         if path:
             if camera is not None:
@@ -242,6 +311,19 @@ class ResectDock(QDockWidget):
         self.marker_sync.sync()
         self._update_scale_bar()
         self._changed()
+
+    def _switch_pairs(self, old, new):
+        pairs = self.picks.switch(old, self.model.pairs(), new)
+        if pairs == self.model.pairs():
+            return
+        self.cancel_pending()
+        self.model.set_pairs(pairs)
+        self.undo_stack.clear()  # an undo never brings back another image's pairs
+        self._no_solution(tr("Solving the pairs of this image…"))  # nothing of the other image stays
+        if new:
+            n = len(pairs)
+            self.pick_status.setText(tr("{0} pair(s) picked on this image before.").format(n) if n
+                                     else tr("No pairs on this image yet: pick them."))
 
     def load_camera(self, path):
         return self.camera_actions.load(path)
@@ -404,6 +486,7 @@ class ResectDock(QDockWidget):
         self.cancel_pending()
         self.inputs.set_control(None)
         self.control.clear()
+        self.picks.clear()
         self.model.set_pairs([])
         self.undo_stack.clear()
         self.image_canvas.clear_image()
@@ -415,10 +498,14 @@ class ResectDock(QDockWidget):
     def shutdown(self):
         """Remove every trace: tools, canvas items, connections, timers (the plugin's unload)."""
         self.solver.shutdown()
+        shortcuts.unregister(self._shortcuts, QgsGui.shortcutsManager())
+        self._shortcuts = []
+        self.router.shutdown()
         self.pick_action.blockSignals(True)
         self.tools.shutdown()
         self.cancel_pending()
         self.marker_sync.clear()
+        self.aids.magnifier.hide()
         for signal, slot in self._connections:
             try:
                 signal.disconnect(slot)

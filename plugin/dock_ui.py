@@ -9,7 +9,7 @@ from __future__ import annotations
 
 from qgis.core import QgsApplication
 from qgis.PyQt.QtCore import Qt
-from qgis.PyQt.QtGui import QIcon, QKeySequence
+from qgis.PyQt.QtGui import QIcon
 from qgis.PyQt.QtWidgets import (
     QAbstractItemView,
     QAction,
@@ -36,6 +36,19 @@ from .result_widget import ResultWidget
 from .scale_bar import ResidualScaleBar
 
 
+class FormScrollArea(QScrollArea):
+    """A form that scrolls up and down but is never narrower than the form itself: its width
+    is part of the window's minimum, so no field is cut off at the side."""
+
+    def minimumSizeHint(self):
+        hint = super().minimumSizeHint()
+        form = self.widget()
+        if form is not None:
+            hint.setWidth(form.minimumSizeHint().width() + self.verticalScrollBar().sizeHint().width()
+                          + 2 * self.frameWidth())
+        return hint
+
+
 def theme_icon(name):
     icon = QgsApplication.getThemeIcon(name)
     if icon.isNull():  # a theme without it: the plugin's own icon rather than a text button
@@ -54,39 +67,45 @@ def setup_ui(dock, undo_stack, model):
     dock.toolbar.setObjectName("ResectToolbar")
     layout.addWidget(dock.toolbar)
 
-    def action(icon, text, name, checkable=False, shortcut=None):
+    def action(icon, text, name, checkable=False, toolbar=True):
         act = QAction(theme_icon(icon), text, dock)
         act.setObjectName(name)
         act.setCheckable(checkable)
-        if shortcut is not None:
-            act.setShortcut(shortcut)
-            act.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-        dock.toolbar.addAction(act)
+        # the window's shortcuts work anywhere in it (the canvases also route them: .shortcuts)
+        act.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
+        dock.addAction(act)
+        if toolbar:
+            dock.toolbar.addAction(act)
         return act
 
     dock.open_action = action("/mActionAddRasterLayer.svg", tr("Open image…"), "ResectOpenImageAction")
     dock.pick_action = action("/mActionCapturePoint.svg", tr("Pick pairs (image, then map)"),
                               "ResectPickAction", checkable=True)
     dock.zoom_action = action("/mActionZoomFullExtent.svg", tr("Zoom to the whole image"), "ResectZoomFull")
+    dock.zoom_previous_action = action("/mActionZoomLast.svg", tr("Zoom the image to its previous view"),
+                                       "ResectZoomPrevious")
+    dock.zoom_next_action = action("/mActionZoomNext.svg", tr("Zoom the image to its next view"),
+                                   "ResectZoomNext")
+    dock.zoom_previous_action.setEnabled(False)
+    dock.zoom_next_action.setEnabled(False)
+    dock.magnifier_action = action("/mActionZoomIn.svg", tr("Magnifier of the image under the cursor"),
+                                   "ResectMagnifierAction", checkable=True)
     dock.toolbar.addSeparator()
-    dock.undo_action = undo_stack.createUndoAction(dock, tr("Undo"))
-    dock.undo_action.setIcon(theme_icon("/mActionUndo.svg"))
-    dock.undo_action.setObjectName("ResectUndo")
-    dock.undo_action.setShortcut(QKeySequence(QKeySequence.StandardKey.Undo))
-    dock.undo_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-    dock.redo_action = undo_stack.createRedoAction(dock, tr("Redo"))
-    dock.redo_action.setIcon(theme_icon("/mActionRedo.svg"))
-    dock.redo_action.setObjectName("ResectRedo")
-    dock.redo_action.setShortcut(QKeySequence(QKeySequence.StandardKey.Redo))
-    dock.redo_action.setShortcutContext(Qt.ShortcutContext.WidgetWithChildrenShortcut)
-    dock.toolbar.addAction(dock.undo_action)
-    dock.toolbar.addAction(dock.redo_action)
-    # Ctrl+Z / Ctrl+Y anywhere in the window (text fields keep their own undo: they take
-    # the shortcut first), never QGIS's own undo of layer edits
-    dock.addAction(dock.undo_action)
-    dock.addAction(dock.redo_action)
-    dock.delete_action = action("/mActionDeleteSelected.svg", tr("Delete the selected pairs"), "ResectDelete",
-                                shortcut=QKeySequence(QKeySequence.StandardKey.Delete))
+    # undo and redo of the pair edits: actions of their own (QUndoStack's would carry QGIS's
+    # own "Undo" text, which is how QGIS's shortcut manager tells actions apart)
+    dock.undo_action = action("/mActionUndo.svg", tr("Undo pair edit"), "ResectUndo")
+    dock.redo_action = action("/mActionRedo.svg", tr("Redo pair edit"), "ResectRedo")
+    dock.undo_action.setEnabled(False)
+    dock.redo_action.setEnabled(False)
+    dock.undo_action.triggered.connect(undo_stack.undo)
+    dock.redo_action.triggered.connect(undo_stack.redo)
+    undo_stack.canUndoChanged.connect(dock.undo_action.setEnabled)
+    undo_stack.canRedoChanged.connect(dock.redo_action.setEnabled)
+    undo_stack.undoTextChanged.connect(lambda text: dock.undo_action.setToolTip(
+        tr("Undo: {0}").format(text) if text else tr("Undo pair edit")))
+    undo_stack.redoTextChanged.connect(lambda text: dock.redo_action.setToolTip(
+        tr("Redo: {0}").format(text) if text else tr("Redo pair edit")))
+    dock.delete_action = action("/mActionDeleteSelected.svg", tr("Delete the selected pairs"), "ResectDelete")
     dock.toolbar.addSeparator()
     dock.import_points_action = action("/mActionFileOpen.svg", tr("Import a Georeferencer .points file…"),
                                        "ResectImportPoints")
@@ -98,6 +117,8 @@ def setup_ui(dock, undo_stack, model):
     dock.export_odm_action = action("/mActionSharingExport.svg", tr("Export an OpenDroneMap gcp_list.txt…"),
                                     "ResectExportOdm")
     dock.clear_action = action("/mActionDeleteTable.svg", tr("Clear all pairs"), "ResectClearPairs")
+    dock.link_action = action("/mActionLink.svg", tr("Link the image point to the chosen control point"),
+                              "ResectLinkAction", toolbar=False)
 
     split = QSplitter(Qt.Orientation.Horizontal)
     split.setObjectName("ResectSplitter")
@@ -106,10 +127,17 @@ def setup_ui(dock, undo_stack, model):
     lv = QVBoxLayout(left)
     lv.setContentsMargins(0, 0, 0, 0)
     dock.image_canvas = ImageCanvas()
-    dock.image_canvas.setMinimumSize(300, 300)
+    dock.image_canvas.setMinimumSize(240, 240)
     lv.addWidget(dock.image_canvas, 1)
+    under = QHBoxLayout()
     dock.scale_bar = ResidualScaleBar()
-    lv.addWidget(dock.scale_bar)
+    under.addWidget(dock.scale_bar, 1)
+    dock.cursor_label = QLabel("")
+    dock.cursor_label.setObjectName("ResectCursor")
+    dock.cursor_label.setToolTip(tr("The image pixel under the cursor (0 = the top-left corner of the first "
+                                    "pixel)"))
+    under.addWidget(dock.cursor_label)
+    lv.addLayout(under)
     dock.pick_status = QLabel(tr("Open the image and choose the control layer, then pick pairs."))
     dock.pick_status.setObjectName("ResectPickStatus")
     dock.pick_status.setWordWrap(True)
@@ -128,6 +156,7 @@ def setup_ui(dock, undo_stack, model):
     link.addWidget(dock.id_combo, 1)
     dock.link_button = QPushButton(tr("Link"))
     dock.link_button.setObjectName("ResectLink")
+    dock.link_button.setToolTip(dock.link_action.text())
     link.addWidget(dock.link_button)
     pv.addLayout(link)
     dock.table = QTableView()
@@ -139,7 +168,6 @@ def setup_ui(dock, undo_stack, model):
     dock.table.verticalHeader().setVisible(False)
     dock.table.horizontalHeader().setSectionResizeMode(QHeaderView.ResizeMode.ResizeToContents)
     dock.table.horizontalHeader().setStretchLastSection(True)
-    dock.table.addAction(dock.delete_action)
     pv.addWidget(dock.table, 1)
     right.addWidget(pairs_box)
 
@@ -147,9 +175,10 @@ def setup_ui(dock, undo_stack, model):
     dock.tabs.setObjectName("ResectTabs")
     dock.result = ResultWidget()
     dock.inputs = InputsWidget()
-    scroll = QScrollArea()
+    scroll = FormScrollArea()
     scroll.setObjectName("ResectInputsPage")
     scroll.setWidgetResizable(True)
+    scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
     scroll.setWidget(dock.inputs)
     dock.inputs_page = scroll
     dock.tabs.addTab(scroll, tr("Inputs"))

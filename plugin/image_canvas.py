@@ -80,6 +80,7 @@ class ImageCanvas(QgsMapCanvas):
         self.setDestinationCrs(layer.crs())
         self.setLayers([layer])
         self.zoom_full()
+        self.clearExtentHistory()  # zoom previous never goes back to another image's view
         return True
 
     def clear_image(self):
@@ -112,6 +113,11 @@ class ImageCanvas(QgsMapCanvas):
             extent.scale(1.02)
             self.setExtent(extent)
             self.refresh()
+
+    def centre_on(self, col, row):
+        """Pan (same zoom) so that (col, row) is in the middle."""
+        self.setCenter(self.to_map(col, row))
+        self.refresh()
 
     def zoom_to_pixel(self, col, row, pixels_per_screen_pixel=0.25):
         """Centre on (col, row) at the given zoom (image pixels per screen pixel)."""

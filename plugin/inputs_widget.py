@@ -12,7 +12,7 @@ from __future__ import annotations
 import math
 
 from qgis.gui import QgsFieldComboBox, QgsMapLayerComboBox
-from qgis.PyQt.QtCore import pyqtSignal
+from qgis.PyQt.QtCore import QSize, Qt, pyqtSignal
 from qgis.PyQt.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -50,8 +50,18 @@ INVALID_STYLE = "QLineEdit { border: 2px solid #d0021b; background: #fff0f0; }"
 
 def camera_labels() -> dict:
     """The labels the form shows, by field."""
-    return {"focal_length": tr("f (mm)"), "x0": tr("x0 (mm)"), "y0": tr("y0 (mm)"), "px": tr("pixel x (mm)"),
-            "py": tr("pixel y (mm)"), "k1": "k1", "k2": "k2", "k3": "k3", "p1": "p1", "p2": "p2"}
+    return {"focal_length": tr("f (mm)"), "x0": tr("x0 (mm)"), "y0": tr("y0 (mm)"), "px": tr("px (mm)"),
+            "py": tr("py (mm)"), "k1": "k1", "k2": "k2", "k3": "k3", "p1": "p1", "p2": "p2"}
+
+
+def camera_tooltips() -> dict:
+    return {"focal_length": tr("Focal length (principal distance) in mm"),
+            "x0": tr("Principal point x in mm, from the image centre (x right)"),
+            "y0": tr("Principal point y in mm, from the image centre (y up)"),
+            "px": tr("Pixel size along the image's x axis (columns), mm"),
+            "py": tr("Pixel size along the image's y axis (rows), mm"),
+            "k1": tr("Radial distortion k1, k2, k3 (Brown)"),
+            "p1": tr("Decentring distortion p1, p2 (Brown)")}
 
 
 def _core_reason(message: str, field: str) -> str:
@@ -61,6 +71,38 @@ def _core_reason(message: str, field: str) -> str:
         if text.startswith(prefix):
             text = text[len(prefix):]
     return text
+
+
+class ElidedLabel(QLabel):
+    """A one-line label that shortens its text in the middle to the width it gets (a long path
+    never widens the form); the whole text is its tooltip."""
+
+    def __init__(self, text="", parent=None):
+        super().__init__(parent)
+        self._full = ""
+        self.set_full_text(text)
+
+    def set_full_text(self, text, tooltip=None):
+        self._full = text or ""
+        self.setToolTip(self._full if tooltip is None else tooltip)
+        self._elide()
+
+    def full_text(self) -> str:
+        return self._full
+
+    def _elide(self):
+        width = max(self.contentsRect().width(), 40)
+        super().setText(self.fontMetrics().elidedText(self._full, Qt.TextElideMode.ElideMiddle, width))
+
+    def resizeEvent(self, event):
+        super().resizeEvent(event)
+        self._elide()
+
+    def sizeHint(self):
+        return QSize(self.fontMetrics().horizontalAdvance(self._full) + 8, super().sizeHint().height())
+
+    def minimumSizeHint(self):
+        return QSize(40, super().minimumSizeHint().height())
 
 
 def _number_edit(placeholder="", name=""):
@@ -100,9 +142,8 @@ class InputsWidget(QWidget):
         row.addWidget(self.image_layer, 1)
         row.addWidget(self.open_image)
         form.addRow(tr("Raster layer"), row)
-        self.image_path = QLabel(tr("(no image)"))
+        self.image_path = ElidedLabel(tr("(no image)"))
         self.image_path.setObjectName("ResectImagePath")
-        self.image_path.setWordWrap(True)
         form.addRow(tr("File"), self.image_path)
         layout.addWidget(box)
 
@@ -144,6 +185,10 @@ class InputsWidget(QWidget):
                 edit = _number_edit(placeholder, f"ResectCamera_{name}")
                 label = QLabel(labels[name])
                 label.setBuddy(edit)
+                tip = camera_tooltips().get(name)
+                if tip:
+                    label.setToolTip(tip)
+                    edit.setToolTip(tip)
                 self.camera_edits[name] = edit
                 self.camera_label_widgets[name] = label
                 grid.addWidget(label, r, 2 * k)
@@ -162,10 +207,12 @@ class InputsWidget(QWidget):
         self.camera_source.setWordWrap(True)
         grid.addWidget(self.camera_source, n + 1, 0, 1, width)
         row = QHBoxLayout()
-        self.load_camera = QPushButton(tr("Load camera JSON…"))
+        self.load_camera = QPushButton(tr("Load JSON…"))
         self.load_camera.setObjectName("ResectLoadCamera")
-        self.save_camera = QPushButton(tr("Save camera JSON…"))
+        self.load_camera.setToolTip(tr("Load the camera from a camera JSON file"))
+        self.save_camera = QPushButton(tr("Save JSON…"))
         self.save_camera.setObjectName("ResectSaveCamera")
+        self.save_camera.setToolTip(tr("Save the camera as a camera JSON file"))
         row.addWidget(self.load_camera)
         row.addWidget(self.save_camera)
         grid.addLayout(row, n + 2, 0, 1, width)
@@ -196,11 +243,12 @@ class InputsWidget(QWidget):
                                      tr("map grid"))):
             self.frame.addItem(label, f)
         form.addRow(tr("Frame"), self.frame)
-        self.robust = QCheckBox(tr("Robust (RANSAC): leave out points that disagree"))
+        self.robust = QCheckBox(tr("Robust solve (RANSAC)"))
         self.robust.setObjectName("ResectRobust")
-        self.robust.setToolTip(tr("Always solve robustly. Off, the robust solve still runs when there is no "
-                                  "consistent pose or the fit is poor, and its result is offered"))
-        form.addRow(tr("Outliers"), self.robust)
+        self.robust.setToolTip(tr("Always solve robustly: RANSAC leaves out the points that disagree. Off, "
+                                  "the robust solve still runs when there is no consistent pose or the fit "
+                                  "is poor, and its result is offered"))
+        form.addRow(self.robust)
         self.snoop = QComboBox()
         self.snoop.setObjectName("ResectSnoop")
         for mode, label in zip(SNOOP_MODES, (tr("flag the suspect"), tr("remove suspects one by one"),
@@ -218,6 +266,10 @@ class InputsWidget(QWidget):
         form.addRow(tr("Residual vectors ×"), self.exaggeration)
         layout.addWidget(box)
         layout.addStretch(1)
+        # long choices never widen the form: the combo boxes shrink to eight characters
+        for combo in self.findChildren(QComboBox):
+            combo.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToMinimumContentsLengthWithIcon)
+            combo.setMinimumContentsLength(8)
 
         self.open_image.clicked.connect(self.open_image_requested)
         self.load_camera.clicked.connect(self.load_camera_requested)
@@ -291,8 +343,7 @@ class InputsWidget(QWidget):
 
     # -- the image ----------------------------------------------------------------------
     def show_image(self, path, size):
-        self.image_path.setText(path or tr("(no image)"))
-        self.image_path.setToolTip(path or "")
+        self.image_path.set_full_text(path or tr("(no image)"), path or "")
         self.size_label.setText(f"{size[0]} × {size[1]} px" if size else "")
 
     # -- the control layer ----------------------------------------------------------------

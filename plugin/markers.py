@@ -62,12 +62,27 @@ class MarkerSync:
         self._pending = []  # (canvas, PairMarker)
         self.suspects = frozenset()
         self.exaggeration = 1
+        self.shown = False  # the window is open: only then are there markers on the canvases
 
     def markers(self) -> dict:
         return dict(self._markers)
 
+    def set_shown(self, shown):
+        """Markers on both canvases while the window is open, none at all while it is closed."""
+        self.shown = bool(shown)
+        if self.shown:
+            self.sync()
+        else:
+            self.clear()
+
+    def image_points(self):
+        """(map point on the image canvas, id) of every pair (for the magnifier)."""
+        return [(self.image_canvas.to_map(p.col, p.row), p.pid) for p in self._model.pairs()]
+
     def sync(self, *args):
         """Markers for exactly the model's pairs, at their places, in their styles, with their vectors."""
+        if not self.shown:
+            return
         pairs = {p.key: p for p in self._model.pairs()}
         for key in list(self._markers):
             if key not in pairs:
@@ -123,11 +138,15 @@ class MarkerSync:
     # -- a pending pick ------------------------------------------------------------------
     def show_pending_image(self, col, row):
         """The marker of an image point waiting for its control point."""
+        if not self.shown:
+            return
         point = self.image_canvas.to_map(col, row)
         self._pending.append((self.image_canvas, PairMarker(self.image_canvas, point, "?", PENDING)))
 
     def show_pending_control(self, feature):
         """The marker of a control point waiting for its image point."""
+        if not self.shown:
+            return
         point = self._ground_to_canvas(feature.X, feature.Y)
         self._pending.append((self.map_canvas, PairMarker(self.map_canvas, point, feature.pid, PENDING)))
 
@@ -136,9 +155,9 @@ class MarkerSync:
             remove_item(canvas, marker)
         self._pending = []
 
-    # -- unload --------------------------------------------------------------------------
+    # -- closing, unload --------------------------------------------------------------------
     def clear(self):
-        """Take every marker off both canvases."""
+        """Take every marker off both canvases (the window closed, the plugin unloaded)."""
         self.clear_pending()
         for key in list(self._markers):
             self._remove(key)

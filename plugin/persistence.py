@@ -2,11 +2,12 @@
 
 The project holds one JSON entry (scope ``resect``, key ``state``) written on every change
 through ``QgsProject.writeEntry`` (which marks the project dirty, so QGIS asks to save); the
-image path is stored relative to the project file when the project says so (its path
-resolver).  :class:`ProjectSync` builds that entry from the window and puts the window back
-from it when a project is read.  Cameras are remembered per image file in the user's
-QgsSettings, keyed by a hash of the absolute path, so the next project that opens the same
-image gets the same camera.
+image paths are stored relative to the project file when the project says so (its path
+resolver).  ``pairs`` are the pairs of the image shown, ``image_pairs`` those of every other
+image picked in the project, by image path (:mod:`.image_picks`).  :class:`ProjectSync`
+builds that entry from the window and puts the window back from it when a project is read.
+Cameras are remembered per image file in the user's QgsSettings, keyed by a hash of the
+absolute path, so the next project that opens the same image gets the same camera.
 """
 
 from __future__ import annotations
@@ -45,6 +46,8 @@ def write_state(state: dict, project: Optional[QgsProject] = None) -> None:
     image = state.get("image") or ""
     if image:
         state["image"] = project.writePath(image)
+    if state.get("image_pairs"):
+        state["image_pairs"] = {project.writePath(k): v for k, v in state["image_pairs"].items()}
     text = json.dumps(_finite_or_none(state), ensure_ascii=False, sort_keys=True, allow_nan=False)
     old, _ = project.readEntry(SCOPE, KEY, "")
     if old != text:  # writing an unchanged entry would still mark the project dirty
@@ -64,6 +67,8 @@ def read_state(project: Optional[QgsProject] = None) -> Optional[dict]:
         return None
     if state.get("image"):
         state["image"] = project.readPath(state["image"])
+    if isinstance(state.get("image_pairs"), dict):
+        state["image_pairs"] = {project.readPath(k): v for k, v in state["image_pairs"].items()}
     return state
 
 
@@ -87,7 +92,7 @@ class ProjectSync:
     """The window's state in the project entry: :meth:`save` on every change, :meth:`restore`
     when a project is read, :meth:`cleared` when it is closed.
 
-    ``window`` is the dock: its ``inputs``, ``model``, ``undo_stack``, ``solver``,
+    ``window`` is the dock: its ``inputs``, ``model``, ``picks``, ``undo_stack``, ``solver``,
     ``image_path()``, ``image_canvas``, ``set_image()``, ``refresh_control()``,
     ``cancel_pending()`` and ``reset()``.  While the window is being set from the project
     nothing is written back.
@@ -119,6 +124,7 @@ class ProjectSync:
             "camera_source": w.inputs.camera_source.text(),
             "options": w.inputs.options(),
             "pairs": [p.to_dict() for p in w.model.pairs()],
+            "image_pairs": w.picks.to_dict(),
         }
 
     def save(self):
@@ -141,8 +147,9 @@ class ProjectSync:
             image_layer = QgsProject.instance().mapLayer(state.get("image_layer") or "")
             with w.inputs.quiet():
                 w.inputs.image_layer.setLayer(image_layer)
+            w.picks.load(state.get("image_pairs"))
             w.set_image(state.get("image") or "", camera=state.get("camera") or {},
-                        camera_source=state.get("camera_source"))
+                        camera_source=state.get("camera_source"), switch_pairs=False)
             w.model.set_pairs(pairs_from_dicts(state.get("pairs")))
             w.undo_stack.clear()
         w.solver.solve_now()

@@ -1,9 +1,12 @@
-"""The QGIS plugin object: the Processing provider, the Raster menu/toolbar action, the dock.
+"""The QGIS plugin object: the Processing provider, the action that opens the window, the dock.
 
 ``classFactory(iface)`` builds it; QGIS then calls ``initGui()`` (desktop) or only
 ``initProcessing()`` (qgis_process, where iface is None): iface is touched in initGui
-and unload only.  ``unload()`` removes everything it added, so loading and unloading it
-any number of times leaves QGIS as it was.
+and unload only.  The action is an entry of its own directly in the Raster menu (no submenu
+of one item) and the button of the plugin's own toolbar, shown the first time QGIS runs with
+the plugin (QGIS remembers it from then on, as it does its own toolbars).  ``unload()``
+removes everything it added, so loading and unloading it any number of times leaves QGIS as
+it was.
 """
 
 from __future__ import annotations
@@ -24,9 +27,9 @@ class ResectPlugin:
         self.iface = iface
         self.provider = None
         self.action = None
+        self.toolbar = None
         self.dock = None
         self.translator = install_translator()
-        self._menu = tr("&Resect")
 
     # -- Processing (also under qgis_process) ---------------------------------------
     def initProcessing(self):
@@ -50,8 +53,11 @@ class ResectPlugin:
         self.action.setObjectName("ResectAction")
         self.action.setToolTip(tr("Exterior orientation of an image from ground control points"))
         self.action.setCheckable(True)
-        self.iface.addPluginToRasterMenu(self._menu, self.action)
-        self.iface.addRasterToolBarIcon(self.action)
+        self.iface.rasterMenu().addAction(self.action)
+        self.toolbar = self.iface.addToolBar(tr("Resect"))
+        self.toolbar.setObjectName("ResectToolBar")  # QGIS saves its place and visibility by this name
+        self.toolbar.setToolTip(tr("Resect toolbar"))
+        self.toolbar.addAction(self.action)
         self.dock = ResectDock(self.iface, main)
         self.iface.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.dock)
         self.dock.hide()
@@ -76,9 +82,13 @@ class ResectPlugin:
             self.dock.setParent(None)
             self.dock.deleteLater()
             self.dock = None
+        if self.toolbar is not None:
+            self.iface.mainWindow().removeToolBar(self.toolbar)
+            self.toolbar.setParent(None)
+            self.toolbar.deleteLater()
+            self.toolbar = None
         if self.action is not None:
-            self.iface.removePluginRasterMenu(self._menu, self.action)
-            self.iface.removeRasterToolBarIcon(self.action)
+            self.iface.rasterMenu().removeAction(self.action)
             self.action.setParent(None)
             self.action.deleteLater()
             self.action = None

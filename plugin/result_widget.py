@@ -47,24 +47,31 @@ class ElementsTable(QTableWidget):
     def __init__(self, parent=None):
         super().__init__(6, 3, parent)
         self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
 
     def _full_height(self):
         rows = sum(max(self.verticalHeader().sectionSizeHint(r), self.sizeHintForRow(r))
                    for r in range(self.rowCount()))
-        header = self.horizontalHeader().sizeHint().height()
-        bar = self.horizontalScrollBar()
-        scroll = bar.sizeHint().height() if bar.isVisible() else 0
-        return rows + header + scroll + 2 * self.frameWidth()
+        return rows + self.horizontalHeader().sizeHint().height() + 2 * self.frameWidth()
+
+    def _full_width(self):
+        """The width that shows every value whole (the window gives the tab at least that)."""
+        header = self.horizontalHeader()
+        columns = sum(max(header.sectionSizeHint(c), self.sizeHintForColumn(c))
+                      for c in range(self.columnCount()))
+        return self.verticalHeader().sizeHint().width() + columns + 2 * self.frameWidth()
 
     def sizeHint(self):
         hint = super().sizeHint()
         hint.setHeight(self._full_height())
+        hint.setWidth(max(hint.width(), self._full_width()))
         return hint
 
     def minimumSizeHint(self):
         hint = super().minimumSizeHint()
         hint.setHeight(self._full_height())
+        hint.setWidth(self._full_width())
         return hint
 
     def changeEvent(self, event):

@@ -59,169 +59,219 @@
             <translation>Delete pair(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="57" />
+            <location filename="../../plugin/dock.py" line="65" />
             <source>Resect — space resection</source>
             <translation>Resect — space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="214" />
+            <location filename="../../plugin/dock.py" line="276" />
             <source>Open the image</source>
             <translation>Open the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="215" />
+            <location filename="../../plugin/dock.py" line="277" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="308" />
+            <location filename="../../plugin/dock.py" line="322" />
+            <source>Solving the pairs of this image…</source>
+            <translation>Solving the pairs of this image…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="390" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="411" />
+            <location filename="../../plugin/dock.py" line="494" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="285" />
+            <location filename="../../plugin/dock.py" line="367" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="288" />
+            <location filename="../../plugin/dock.py" line="370" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>Next: choose the control point layer in the Inputs tab, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="292" />
+            <location filename="../../plugin/dock.py" line="326" />
+            <source>No pairs on this image yet: pick them.</source>
+            <translation>No pairs on this image yet: pick them.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="374" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>{0} control point(s) paired, {1} needed to solve</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="339" />
+            <location filename="../../plugin/dock.py" line="421" />
             <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
             <translation>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="349" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>Leave out point(s) {0}</source>
             <translation>Leave out point(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="232" />
+            <location filename="../../plugin/dock.py" line="299" />
             <source>Cannot open the image {0}</source>
             <translation>Cannot open the image {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="239" />
+            <location filename="../../plugin/dock.py" line="308" />
             <source>Camera: from the project</source>
             <translation>Camera: from the project</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="326" />
+            <location filename="../../plugin/dock.py" line="408" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="297" />
+            <location filename="../../plugin/dock.py" line="325" />
+            <source>{0} pair(s) picked on this image before.</source>
+            <translation>{0} pair(s) picked on this image before.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="379" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>Next: the camera ({0}); {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="67" />
+            <location filename="../../plugin/dock_ui.py" line="81" />
             <source>Open image…</source>
             <translation>Open image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="68" />
+            <location filename="../../plugin/dock_ui.py" line="82" />
             <source>Pick pairs (image, then map)</source>
             <translation>Pick pairs (image, then map)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="70" />
+            <location filename="../../plugin/dock_ui.py" line="84" />
             <source>Zoom to the whole image</source>
             <translation>Zoom to the whole image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="72" />
-            <source>Undo</source>
-            <translation>Undo</translation>
+            <location filename="../../plugin/dock_ui.py" line="85" />
+            <source>Zoom the image to its previous view</source>
+            <translation>Zoom the image to its previous view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="77" />
-            <source>Redo</source>
-            <translation>Redo</translation>
+            <location filename="../../plugin/dock_ui.py" line="87" />
+            <source>Zoom the image to its next view</source>
+            <translation>Zoom the image to its next view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="88" />
+            <location filename="../../plugin/dock_ui.py" line="91" />
+            <source>Magnifier of the image under the cursor</source>
+            <translation>Magnifier of the image under the cursor</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="96" />
+            <source>Undo pair edit</source>
+            <translation>Undo pair edit</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="97" />
+            <source>Redo pair edit</source>
+            <translation>Redo pair edit</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="108" />
             <source>Delete the selected pairs</source>
             <translation>Delete the selected pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="91" />
+            <location filename="../../plugin/dock_ui.py" line="110" />
             <source>Import a Georeferencer .points file…</source>
             <translation>Import a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="93" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Export a Georeferencer .points file…</source>
             <translation>Export a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="95" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Import a GCP CSV…</source>
             <translation>Import a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="97" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Export a GCP CSV…</source>
             <translation>Export a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="98" />
+            <location filename="../../plugin/dock_ui.py" line="117" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>Export an OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="100" />
+            <location filename="../../plugin/dock_ui.py" line="119" />
             <source>Clear all pairs</source>
             <translation>Clear all pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="113" />
+            <location filename="../../plugin/dock_ui.py" line="120" />
+            <source>Link the image point to the chosen control point</source>
+            <translation>Link the image point to the chosen control point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="137" />
+            <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
+            <translation>The image pixel under the cursor (0 = the top-left corner of the first pixel)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="141" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>Open the image and choose the control layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="127" />
+            <location filename="../../plugin/dock_ui.py" line="155" />
             <source>Link the image point just clicked to this control point</source>
             <translation>Link the image point just clicked to this control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="129" />
+            <location filename="../../plugin/dock_ui.py" line="157" />
             <source>Link</source>
             <translation>Link</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="155" />
+            <location filename="../../plugin/dock_ui.py" line="184" />
             <source>Inputs</source>
             <translation>Inputs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="156" />
+            <location filename="../../plugin/dock_ui.py" line="185" />
             <source>Result</source>
             <translation>Result</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="157" />
+            <location filename="../../plugin/dock_ui.py" line="186" />
             <source>Report</source>
             <translation>Report</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="124" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
             <source>Control point</source>
             <translation>Control point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="105" />
+            <source>Undo: {0}</source>
+            <translation>Undo: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="107" />
+            <source>Redo: {0}</source>
+            <translation>Redo: {0}</translation>
         </message>
         <message>
             <location filename="../../plugin/exchange_actions.py" line="52" />
@@ -310,258 +360,308 @@
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="53" />
-            <source>pixel x (mm)</source>
-            <translation>pixel x (mm)</translation>
+            <source>px (mm)</source>
+            <translation>px (mm)</translation>
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="54" />
-            <source>pixel y (mm)</source>
-            <translation>pixel y (mm)</translation>
+            <source>py (mm)</source>
+            <translation>py (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="90" />
+            <location filename="../../plugin/inputs_widget.py" line="58" />
+            <source>Focal length (principal distance) in mm</source>
+            <translation>Focal length (principal distance) in mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="59" />
+            <source>Principal point x in mm, from the image centre (x right)</source>
+            <translation>Principal point x in mm, from the image centre (x right)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="60" />
+            <source>Principal point y in mm, from the image centre (y up)</source>
+            <translation>Principal point y in mm, from the image centre (y up)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="61" />
+            <source>Pixel size along the image's x axis (columns), mm</source>
+            <translation>Pixel size along the image's x axis (columns), mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="62" />
+            <source>Pixel size along the image's y axis (rows), mm</source>
+            <translation>Pixel size along the image's y axis (rows), mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="63" />
+            <source>Radial distortion k1, k2, k3 (Brown)</source>
+            <translation>Radial distortion k1, k2, k3 (Brown)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="64" />
+            <source>Decentring distortion p1, p2 (Brown)</source>
+            <translation>Decentring distortion p1, p2 (Brown)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="132" />
             <source>Image</source>
             <translation>Image</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="98" />
+            <location filename="../../plugin/inputs_widget.py" line="140" />
             <source>Open…</source>
             <translation>Open…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="102" />
+            <location filename="../../plugin/inputs_widget.py" line="144" />
             <source>Raster layer</source>
             <translation>Raster layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="103" />
+            <location filename="../../plugin/inputs_widget.py" line="145" />
             <source>(no image)</source>
             <translation>(no image)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="106" />
+            <location filename="../../plugin/inputs_widget.py" line="147" />
             <source>File</source>
             <translation>File</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="110" />
+            <location filename="../../plugin/inputs_widget.py" line="151" />
             <source>Ground control</source>
             <translation>Ground control</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="117" />
+            <location filename="../../plugin/inputs_widget.py" line="158" />
             <source>Point layer</source>
             <translation>Point layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="121" />
+            <location filename="../../plugin/inputs_widget.py" line="162" />
             <source>Id field</source>
             <translation>Id field</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="126" />
+            <location filename="../../plugin/inputs_widget.py" line="167" />
             <source>Empty: the Z of the point geometry</source>
             <translation>Empty: the Z of the point geometry</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="127" />
+            <location filename="../../plugin/inputs_widget.py" line="168" />
             <source>Z field</source>
             <translation>Z field</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="131" />
+            <location filename="../../plugin/inputs_widget.py" line="172" />
             <source>CRS</source>
             <translation>CRS</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="135" />
+            <location filename="../../plugin/inputs_widget.py" line="176" />
             <source>Camera</source>
             <translation>Camera</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="165" />
-            <source>Load camera JSON…</source>
-            <translation>Load camera JSON…</translation>
+            <location filename="../../plugin/inputs_widget.py" line="210" />
+            <source>Load JSON…</source>
+            <translation>Load JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="167" />
-            <source>Save camera JSON…</source>
-            <translation>Save camera JSON…</translation>
+            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <source>Load the camera from a camera JSON file</source>
+            <translation>Load the camera from a camera JSON file</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="175" />
+            <location filename="../../plugin/inputs_widget.py" line="213" />
+            <source>Save JSON…</source>
+            <translation>Save JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="215" />
+            <source>Save the camera as a camera JSON file</source>
+            <translation>Save the camera as a camera JSON file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="222" />
             <source>Solution</source>
             <translation>Solution</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="182" />
+            <location filename="../../plugin/inputs_widget.py" line="229" />
             <source>Method</source>
             <translation>Method</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="185" />
+            <location filename="../../plugin/inputs_widget.py" line="232" />
             <source>φ-ω-κ (pok)</source>
             <translation>φ-ω-κ (pok)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="186" />
+            <location filename="../../plugin/inputs_widget.py" line="233" />
             <source>ω-φ-κ (opk)</source>
             <translation>ω-φ-κ (opk)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="187" />
+            <location filename="../../plugin/inputs_widget.py" line="234" />
             <source>Angles</source>
             <translation>Angles</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="192" />
+            <location filename="../../plugin/inputs_widget.py" line="239" />
             <source>Angle unit</source>
             <translation>Angle unit</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="198" />
+            <location filename="../../plugin/inputs_widget.py" line="245" />
             <source>Frame</source>
             <translation>Frame</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="199" />
-            <source>Robust (RANSAC): leave out points that disagree</source>
-            <translation>Robust (RANSAC): leave out points that disagree</translation>
+            <location filename="../../plugin/inputs_widget.py" line="246" />
+            <source>Robust solve (RANSAC)</source>
+            <translation>Robust solve (RANSAC)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="201" />
-            <source>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
-            <translation>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</translation>
+            <location filename="../../plugin/inputs_widget.py" line="248" />
+            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="203" />
-            <source>Outliers</source>
-            <translation>Outliers</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="209" />
+            <location filename="../../plugin/inputs_widget.py" line="257" />
             <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
             <translation>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <location filename="../../plugin/inputs_widget.py" line="260" />
             <source>Data snooping</source>
             <translation>Data snooping</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="216" />
+            <location filename="../../plugin/inputs_widget.py" line="264" />
             <source>automatic</source>
             <translation>automatic</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="217" />
+            <location filename="../../plugin/inputs_widget.py" line="265" />
             <source>How many times longer than they are the residual vectors are drawn</source>
             <translation>How many times longer than they are the residual vectors are drawn</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="218" />
+            <location filename="../../plugin/inputs_widget.py" line="266" />
             <source>Residual vectors ×</source>
             <translation>Residual vectors ×</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="158" />
+            <location filename="../../plugin/inputs_widget.py" line="203" />
             <source>Image size</source>
             <translation>Image size</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="179" />
+            <location filename="../../plugin/inputs_widget.py" line="226" />
             <source>pyramid + collinearity adjustment</source>
             <translation>pyramid + collinearity adjustment</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="179" />
+            <location filename="../../plugin/inputs_widget.py" line="226" />
             <source>pyramid method only</source>
             <translation>pyramid method only</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="180" />
+            <location filename="../../plugin/inputs_widget.py" line="227" />
             <source>collinearity adjustment only</source>
             <translation>collinearity adjustment only</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>degrees</source>
             <translation>degrees</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>radians</source>
             <translation>radians</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>gon</source>
             <translation>gon</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="195" />
+            <location filename="../../plugin/inputs_widget.py" line="242" />
             <source>cartesian (no CRS)</source>
             <translation>cartesian (no CRS)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="195" />
+            <location filename="../../plugin/inputs_widget.py" line="242" />
             <source>local ENU</source>
             <translation>local ENU</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="196" />
+            <location filename="../../plugin/inputs_widget.py" line="243" />
             <source>map grid</source>
             <translation>map grid</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <location filename="../../plugin/inputs_widget.py" line="254" />
             <source>flag the suspect</source>
             <translation>flag the suspect</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <location filename="../../plugin/inputs_widget.py" line="254" />
             <source>remove suspects one by one</source>
             <translation>remove suspects one by one</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="207" />
+            <location filename="../../plugin/inputs_widget.py" line="255" />
             <source>off</source>
             <translation>off</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="241" />
+            <location filename="../../plugin/inputs_widget.py" line="293" />
             <source>Camera: typed in</source>
             <translation>Camera: typed in</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="275" />
+            <location filename="../../plugin/inputs_widget.py" line="327" />
             <source>none (cartesian coordinates)</source>
             <translation>none (cartesian coordinates)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="356" />
+            <location filename="../../plugin/inputs_widget.py" line="407" />
             <source>camera</source>
             <translation>camera</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="351" />
+            <location filename="../../plugin/inputs_widget.py" line="402" />
             <source>{0}: enter the focal length</source>
             <translation>{0}: enter the focal length</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="354" />
+            <location filename="../../plugin/inputs_widget.py" line="405" />
             <source>{0}: enter the pixel size</source>
             <translation>{0}: enter the pixel size</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="348" />
+            <location filename="../../plugin/inputs_widget.py" line="399" />
             <source>{0}: not a number ({1})</source>
             <translation>{0}: not a number ({1})</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="362" />
+            <location filename="../../plugin/inputs_widget.py" line="413" />
             <source>{0}: {1}</source>
             <translation>{0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/magnifier.py" line="34" />
+            <source>Resect — magnifier</source>
+            <translation>Resect — magnifier</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/magnifier.py" line="120" />
+            <source>×{0}  col {1:.2f}, row {2:.2f}</source>
+            <translation>×{0}  col {1:.2f}, row {2:.2f}</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -904,6 +1004,16 @@
             <translation>Point {0} is already paired: drag its marker to move it</translation>
         </message>
         <message>
+            <location filename="../../plugin/picking_aids.py" line="49" />
+            <source>col {0:.2f}, row {1:.2f}</source>
+            <translation>col {0:.2f}, row {1:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking_aids.py" line="50" />
+            <source>col {0:.2f}, row {1:.2f} (outside the image)</source>
+            <translation>col {0:.2f}, row {1:.2f} (outside the image)</translation>
+        </message>
+        <message>
             <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</translation>
@@ -1009,7 +1119,7 @@
             <translation>original kept as {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/provider.py" line="32" />
+            <location filename="../../plugin/processing/provider.py" line="38" />
             <source>Resect — space resection {}</source>
             <translation>Resect — space resection {}</translation>
         </message>
@@ -1025,11 +1135,6 @@
         </message>
         <message>
             <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
-            <source>Point id field</source>
-            <translation>Point id field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Image x (mm) or col (px) field</source>
             <translation>Image x (mm) or col (px) field</translation>
         </message>
@@ -1037,21 +1142,6 @@
             <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
             <source>Image y (mm) or row (px) field</source>
             <translation>Image y (mm) or row (px) field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
-            <source>Ground X field (empty: point geometry)</source>
-            <translation>Ground X field (empty: point geometry)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
-            <source>Ground Y field (empty: point geometry)</source>
-            <translation>Ground Y field (empty: point geometry)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
-            <source>Ground Z field (empty: geometry Z or a Z field)</source>
-            <translation>Ground Z field (empty: geometry Z or a Z field)</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
@@ -1229,152 +1319,157 @@
             <translation>warning [{}]: {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="29" />
-            <source>&amp;Resect</source>
-            <translation>&amp;Resect</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/resect_plugin.py" line="49" />
+            <location filename="../../plugin/resect_plugin.py" line="52" />
             <source>Resect: space resection</source>
             <translation>Resect: space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="51" />
+            <location filename="../../plugin/resect_plugin.py" line="54" />
             <source>Exterior orientation of an image from ground control points</source>
             <translation>Exterior orientation of an image from ground control points</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="38" />
+            <location filename="../../plugin/resect_plugin.py" line="57" />
+            <source>Resect</source>
+            <translation>Resect</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/resect_plugin.py" line="59" />
+            <source>Resect toolbar</source>
+            <translation>Resect toolbar</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/resect_plugin.py" line="41" />
             <source>Could not register the Resect Processing provider</source>
             <translation>Could not register the Resect Processing provider</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="362" />
+            <location filename="../../plugin/result_widget.py" line="369" />
             <source>Keep it out</source>
             <translation>Keep it out</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="362" />
+            <location filename="../../plugin/result_widget.py" line="369" />
             <source>Keep them out</source>
             <translation>Keep them out</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="175" />
+            <location filename="../../plugin/result_widget.py" line="182" />
             <source>Warnings</source>
             <translation>Warnings</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="179" />
+            <location filename="../../plugin/result_widget.py" line="186" />
             <source>Metadata written</source>
             <translation>Metadata written</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="192" />
+            <location filename="../../plugin/result_widget.py" line="199" />
             <source>Save report JSON…</source>
             <translation>Save report JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="194" />
+            <location filename="../../plugin/result_widget.py" line="201" />
             <source>Write metadata</source>
             <translation>Write metadata</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="196" />
+            <location filename="../../plugin/result_widget.py" line="203" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>Write the orientation into the image's metadata (the pixels are never touched)</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="216" />
+            <location filename="../../plugin/result_widget.py" line="223" />
             <source>Copy report</source>
             <translation>Copy report</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="348" />
+            <location filename="../../plugin/result_widget.py" line="355" />
             <source>{0} and {1}</source>
             <translation>{0} and {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="357" />
+            <location filename="../../plugin/result_widget.py" line="364" />
             <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
             <translation>Pose found with points {0} left out (they disagree by {1} px); keep them out?</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="379" />
+            <location filename="../../plugin/result_widget.py" line="386" />
             <source>Removed by data snooping: {0}.</source>
             <translation>Removed by data snooping: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="380" />
+            <location filename="../../plugin/result_widget.py" line="387" />
             <source>Left out by the robust solve: {0}.</source>
             <translation>Left out by the robust solve: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="381" />
+            <location filename="../../plugin/result_widget.py" line="388" />
             <source>The robust solve disagrees with: {0}.</source>
             <translation>The robust solve disagrees with: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="382" />
+            <location filename="../../plugin/result_widget.py" line="389" />
             <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
             <translation>Above the critical value only because of the suspect (not flagged): {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>value</source>
             <translation>value</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>unit</source>
             <translation>unit</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="307" />
+            <location filename="../../plugin/result_widget.py" line="314" />
             <source>No warnings.</source>
             <translation>No warnings.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="317" />
+            <location filename="../../plugin/result_widget.py" line="324" />
             <source>Solved.</source>
             <translation>Solved.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="319" />
+            <location filename="../../plugin/result_widget.py" line="326" />
             <source>Not converged.</source>
             <translation>Not converged.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="354" />
+            <location filename="../../plugin/result_widget.py" line="361" />
             <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
             <translation>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="298" />
+            <location filename="../../plugin/result_widget.py" line="305" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="377" />
+            <location filename="../../plugin/result_widget.py" line="384" />
             <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
             <translation>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="306" />
+            <location filename="../../plugin/result_widget.py" line="313" />
             <source>Warnings ({0})</source>
             <translation>Warnings ({0})</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="311" />
+            <location filename="../../plugin/result_widget.py" line="318" />
             <source>point {0}: </source>
             <translation>point {0}: </translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="317" />
+            <location filename="../../plugin/result_widget.py" line="324" />
             <source>Solved in {0:.1f} ms.</source>
             <translation>Solved in {0:.1f} ms.</translation>
         </message>

@@ -59,169 +59,219 @@
             <translation>删除点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="57" />
+            <location filename="../../plugin/dock.py" line="65" />
             <source>Resect — space resection</source>
             <translation>Resect — 空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="214" />
+            <location filename="../../plugin/dock.py" line="276" />
             <source>Open the image</source>
             <translation>打开影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="215" />
+            <location filename="../../plugin/dock.py" line="277" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>影像 (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="308" />
+            <location filename="../../plugin/dock.py" line="322" />
+            <source>Solving the pairs of this image…</source>
+            <translation>正在解算此影像的点对…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="390" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="411" />
+            <location filename="../../plugin/dock.py" line="494" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="285" />
+            <location filename="../../plugin/dock.py" line="367" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>下一步：打开影像（工具栏或“输入”选项卡），选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="288" />
+            <location filename="../../plugin/dock.py" line="370" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>下一步：在“输入”选项卡中选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="292" />
+            <location filename="../../plugin/dock.py" line="326" />
+            <source>No pairs on this image yet: pick them.</source>
+            <translation>此影像尚无点对：请采集。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="374" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="339" />
+            <location filename="../../plugin/dock.py" line="421" />
             <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
             <translation>使用全部点无法得到一致的位姿（{0}）。显示的是稳健解算去掉点 {1} 后的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="349" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>Leave out point(s) {0}</source>
             <translation>剔除点 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="232" />
+            <location filename="../../plugin/dock.py" line="299" />
             <source>Cannot open the image {0}</source>
             <translation>无法打开影像 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="239" />
+            <location filename="../../plugin/dock.py" line="308" />
             <source>Camera: from the project</source>
             <translation>相机：来自工程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="326" />
+            <location filename="../../plugin/dock.py" line="408" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>拟合较差。稳健解算在去掉点 {0} 后得到一致的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="297" />
+            <location filename="../../plugin/dock.py" line="325" />
+            <source>{0} pair(s) picked on this image before.</source>
+            <translation>此影像之前已采集 {0} 个点对。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="379" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>下一步：相机（{0}）；{1}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="67" />
+            <location filename="../../plugin/dock_ui.py" line="81" />
             <source>Open image…</source>
             <translation>打开影像…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="68" />
+            <location filename="../../plugin/dock_ui.py" line="82" />
             <source>Pick pairs (image, then map)</source>
             <translation>采集点对（先影像，后地图）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="70" />
+            <location filename="../../plugin/dock_ui.py" line="84" />
             <source>Zoom to the whole image</source>
             <translation>缩放至整幅影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="72" />
-            <source>Undo</source>
-            <translation>撤销</translation>
+            <location filename="../../plugin/dock_ui.py" line="85" />
+            <source>Zoom the image to its previous view</source>
+            <translation>影像缩放至上一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="77" />
-            <source>Redo</source>
-            <translation>重做</translation>
+            <location filename="../../plugin/dock_ui.py" line="87" />
+            <source>Zoom the image to its next view</source>
+            <translation>影像缩放至下一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="88" />
+            <location filename="../../plugin/dock_ui.py" line="91" />
+            <source>Magnifier of the image under the cursor</source>
+            <translation>光标处影像的放大镜</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="96" />
+            <source>Undo pair edit</source>
+            <translation>撤销点对编辑</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="97" />
+            <source>Redo pair edit</source>
+            <translation>重做点对编辑</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="108" />
             <source>Delete the selected pairs</source>
             <translation>删除所选点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="91" />
+            <location filename="../../plugin/dock_ui.py" line="110" />
             <source>Import a Georeferencer .points file…</source>
             <translation>导入地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="93" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Export a Georeferencer .points file…</source>
             <translation>导出地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="95" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Import a GCP CSV…</source>
             <translation>导入控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="97" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Export a GCP CSV…</source>
             <translation>导出控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="98" />
+            <location filename="../../plugin/dock_ui.py" line="117" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>导出 OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="100" />
+            <location filename="../../plugin/dock_ui.py" line="119" />
             <source>Clear all pairs</source>
             <translation>清除所有点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="113" />
+            <location filename="../../plugin/dock_ui.py" line="120" />
+            <source>Link the image point to the chosen control point</source>
+            <translation>将影像点关联到所选控制点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="137" />
+            <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
+            <translation>光标下的影像像素（0 = 第一个像素的左上角）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="141" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>打开影像并选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="127" />
+            <location filename="../../plugin/dock_ui.py" line="155" />
             <source>Link the image point just clicked to this control point</source>
             <translation>将刚点击的像点与此控制点关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="129" />
+            <location filename="../../plugin/dock_ui.py" line="157" />
             <source>Link</source>
             <translation>关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="155" />
+            <location filename="../../plugin/dock_ui.py" line="184" />
             <source>Inputs</source>
             <translation>输入</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="156" />
+            <location filename="../../plugin/dock_ui.py" line="185" />
             <source>Result</source>
             <translation>结果</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="157" />
+            <location filename="../../plugin/dock_ui.py" line="186" />
             <source>Report</source>
             <translation>报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="124" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
             <source>Control point</source>
             <translation>控制点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="105" />
+            <source>Undo: {0}</source>
+            <translation>撤销：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="107" />
+            <source>Redo: {0}</source>
+            <translation>重做：{0}</translation>
         </message>
         <message>
             <location filename="../../plugin/exchange_actions.py" line="52" />
@@ -310,258 +360,308 @@
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="53" />
-            <source>pixel x (mm)</source>
+            <source>px (mm)</source>
             <translation>像元 x (mm)</translation>
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="54" />
-            <source>pixel y (mm)</source>
+            <source>py (mm)</source>
             <translation>像元 y (mm)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="90" />
+            <location filename="../../plugin/inputs_widget.py" line="58" />
+            <source>Focal length (principal distance) in mm</source>
+            <translation>焦距（主距），单位 mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="59" />
+            <source>Principal point x in mm, from the image centre (x right)</source>
+            <translation>像主点 x，单位 mm，自影像中心起算（x 向右）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="60" />
+            <source>Principal point y in mm, from the image centre (y up)</source>
+            <translation>像主点 y，单位 mm，自影像中心起算（y 向上）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="61" />
+            <source>Pixel size along the image's x axis (columns), mm</source>
+            <translation>沿影像 x 轴（列）的像元尺寸，mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="62" />
+            <source>Pixel size along the image's y axis (rows), mm</source>
+            <translation>沿影像 y 轴（行）的像元尺寸，mm</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="63" />
+            <source>Radial distortion k1, k2, k3 (Brown)</source>
+            <translation>径向畸变 k1, k2, k3（Brown 模型）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="64" />
+            <source>Decentring distortion p1, p2 (Brown)</source>
+            <translation>偏心畸变 p1, p2（Brown 模型）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="132" />
             <source>Image</source>
             <translation>影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="98" />
+            <location filename="../../plugin/inputs_widget.py" line="140" />
             <source>Open…</source>
             <translation>打开…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="102" />
+            <location filename="../../plugin/inputs_widget.py" line="144" />
             <source>Raster layer</source>
             <translation>栅格图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="103" />
+            <location filename="../../plugin/inputs_widget.py" line="145" />
             <source>(no image)</source>
             <translation>（无影像）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="106" />
+            <location filename="../../plugin/inputs_widget.py" line="147" />
             <source>File</source>
             <translation>文件</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="110" />
+            <location filename="../../plugin/inputs_widget.py" line="151" />
             <source>Ground control</source>
             <translation>地面控制</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="117" />
+            <location filename="../../plugin/inputs_widget.py" line="158" />
             <source>Point layer</source>
             <translation>点图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="121" />
+            <location filename="../../plugin/inputs_widget.py" line="162" />
             <source>Id field</source>
             <translation>编号字段</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="126" />
+            <location filename="../../plugin/inputs_widget.py" line="167" />
             <source>Empty: the Z of the point geometry</source>
             <translation>留空：使用点几何的 Z 值</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="127" />
+            <location filename="../../plugin/inputs_widget.py" line="168" />
             <source>Z field</source>
             <translation>Z 字段</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="131" />
+            <location filename="../../plugin/inputs_widget.py" line="172" />
             <source>CRS</source>
             <translation>坐标参考系</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="135" />
+            <location filename="../../plugin/inputs_widget.py" line="176" />
             <source>Camera</source>
             <translation>相机</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="165" />
-            <source>Load camera JSON…</source>
-            <translation>加载相机 JSON…</translation>
+            <location filename="../../plugin/inputs_widget.py" line="210" />
+            <source>Load JSON…</source>
+            <translation>加载 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="167" />
-            <source>Save camera JSON…</source>
-            <translation>保存相机 JSON…</translation>
+            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <source>Load the camera from a camera JSON file</source>
+            <translation>从相机 JSON 文件加载相机</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="175" />
+            <location filename="../../plugin/inputs_widget.py" line="213" />
+            <source>Save JSON…</source>
+            <translation>保存 JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="215" />
+            <source>Save the camera as a camera JSON file</source>
+            <translation>将相机保存为相机 JSON 文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="222" />
             <source>Solution</source>
             <translation>解算</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="182" />
+            <location filename="../../plugin/inputs_widget.py" line="229" />
             <source>Method</source>
             <translation>方法</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="185" />
+            <location filename="../../plugin/inputs_widget.py" line="232" />
             <source>φ-ω-κ (pok)</source>
             <translation>φ-ω-κ (pok)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="186" />
+            <location filename="../../plugin/inputs_widget.py" line="233" />
             <source>ω-φ-κ (opk)</source>
             <translation>ω-φ-κ (opk)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="187" />
+            <location filename="../../plugin/inputs_widget.py" line="234" />
             <source>Angles</source>
             <translation>转角系统</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="192" />
+            <location filename="../../plugin/inputs_widget.py" line="239" />
             <source>Angle unit</source>
             <translation>角度单位</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="198" />
+            <location filename="../../plugin/inputs_widget.py" line="245" />
             <source>Frame</source>
             <translation>解算坐标系</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="199" />
-            <source>Robust (RANSAC): leave out points that disagree</source>
-            <translation>稳健解算（RANSAC）：剔除不一致的点</translation>
+            <location filename="../../plugin/inputs_widget.py" line="246" />
+            <source>Robust solve (RANSAC)</source>
+            <translation>稳健解算（RANSAC）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="201" />
-            <source>Always solve robustly. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
-            <translation>始终进行稳健解算。关闭时，若无一致位姿或拟合较差，仍会运行稳健解算并提供其结果</translation>
+            <location filename="../../plugin/inputs_widget.py" line="248" />
+            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>始终进行稳健解算：RANSAC 剔除不一致的点。关闭时，若无一致位姿或拟合较差，仍会运行稳健解算并提供其结果</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="203" />
-            <source>Outliers</source>
-            <translation>粗差点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="209" />
+            <location filename="../../plugin/inputs_widget.py" line="257" />
             <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
             <translation>平差后的数据探测：标记检验统计量最大且超过临界值的点，或将其剔除后重新解算，直至没有此类点（至少保留 4 个点）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="212" />
+            <location filename="../../plugin/inputs_widget.py" line="260" />
             <source>Data snooping</source>
             <translation>数据探测</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="216" />
+            <location filename="../../plugin/inputs_widget.py" line="264" />
             <source>automatic</source>
             <translation>自动</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="217" />
+            <location filename="../../plugin/inputs_widget.py" line="265" />
             <source>How many times longer than they are the residual vectors are drawn</source>
             <translation>残差矢量绘制时的放大倍数</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="218" />
+            <location filename="../../plugin/inputs_widget.py" line="266" />
             <source>Residual vectors ×</source>
             <translation>残差矢量放大 ×</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="158" />
+            <location filename="../../plugin/inputs_widget.py" line="203" />
             <source>Image size</source>
             <translation>影像尺寸</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="179" />
+            <location filename="../../plugin/inputs_widget.py" line="226" />
             <source>pyramid + collinearity adjustment</source>
             <translation>金字塔法 + 共线方程平差</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="179" />
+            <location filename="../../plugin/inputs_widget.py" line="226" />
             <source>pyramid method only</source>
             <translation>仅金字塔法</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="180" />
+            <location filename="../../plugin/inputs_widget.py" line="227" />
             <source>collinearity adjustment only</source>
             <translation>仅共线方程平差</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>degrees</source>
             <translation>度</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>radians</source>
             <translation>弧度</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="190" />
+            <location filename="../../plugin/inputs_widget.py" line="237" />
             <source>gon</source>
             <translation>百分度 (gon)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="195" />
+            <location filename="../../plugin/inputs_widget.py" line="242" />
             <source>cartesian (no CRS)</source>
             <translation>笛卡尔坐标（不用坐标参考系）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="195" />
+            <location filename="../../plugin/inputs_widget.py" line="242" />
             <source>local ENU</source>
             <translation>局部东北天 (ENU)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="196" />
+            <location filename="../../plugin/inputs_widget.py" line="243" />
             <source>map grid</source>
             <translation>地图格网</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <location filename="../../plugin/inputs_widget.py" line="254" />
             <source>flag the suspect</source>
             <translation>标记可疑点</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="206" />
+            <location filename="../../plugin/inputs_widget.py" line="254" />
             <source>remove suspects one by one</source>
             <translation>逐个剔除可疑点</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="207" />
+            <location filename="../../plugin/inputs_widget.py" line="255" />
             <source>off</source>
             <translation>关闭</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="241" />
+            <location filename="../../plugin/inputs_widget.py" line="293" />
             <source>Camera: typed in</source>
             <translation>相机：手工输入</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="275" />
+            <location filename="../../plugin/inputs_widget.py" line="327" />
             <source>none (cartesian coordinates)</source>
             <translation>无（笛卡尔坐标）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="356" />
+            <location filename="../../plugin/inputs_widget.py" line="407" />
             <source>camera</source>
             <translation>相机</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="351" />
+            <location filename="../../plugin/inputs_widget.py" line="402" />
             <source>{0}: enter the focal length</source>
             <translation>{0}：请输入焦距</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="354" />
+            <location filename="../../plugin/inputs_widget.py" line="405" />
             <source>{0}: enter the pixel size</source>
             <translation>{0}：请输入像素尺寸</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="348" />
+            <location filename="../../plugin/inputs_widget.py" line="399" />
             <source>{0}: not a number ({1})</source>
             <translation>{0}：不是数字（{1}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="362" />
+            <location filename="../../plugin/inputs_widget.py" line="413" />
             <source>{0}: {1}</source>
             <translation>{0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/magnifier.py" line="34" />
+            <source>Resect — magnifier</source>
+            <translation>Resect — 放大镜</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/magnifier.py" line="120" />
+            <source>×{0}  col {1:.2f}, row {2:.2f}</source>
+            <translation>×{0}  列 {1:.2f}，行 {2:.2f}</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -904,6 +1004,16 @@
             <translation>点 {0} 已配对：拖动其标记即可移动</translation>
         </message>
         <message>
+            <location filename="../../plugin/picking_aids.py" line="49" />
+            <source>col {0:.2f}, row {1:.2f}</source>
+            <translation>列 {0:.2f}，行 {1:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking_aids.py" line="50" />
+            <source>col {0:.2f}, row {1:.2f} (outside the image)</source>
+            <translation>列 {0:.2f}，行 {1:.2f}（影像之外）</translation>
+        </message>
+        <message>
             <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;约定&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;像素坐标&lt;/b&gt; (col, row)：原点位于左上角像素的&lt;i&gt;左上角&lt;/i&gt;（GDAL 的约定；第一个像素的中心为 0.5, 0.5）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像片坐标&lt;/b&gt; (x, y)，单位 mm：&lt;i&gt;x 向右，y 向上&lt;/i&gt;，原点位于影像中心（数码影像）或框标中心（扫描胶片）；x = (col − W/2)·px，y = (H/2 − row)·py。像主点 (x0, y0) 也在该坐标系中给出。&lt;/li&gt;&lt;li&gt;点的像方向量为 (x − x0, y − y0, −f)：相机沿其 −z 轴方向摄影。&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;将像方向量变换为地面方向&lt;/i&gt;：(X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f)；地面点的相机坐标为 Rᵀ·(P − C)。&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt;（φ-ω-κ，教科书及金字塔法论文采用）：R = Rφ·Rω·Rκ，φ 绕 y 轴（Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]），ω 绕 x 轴，κ 绕 z 轴；tan φ = −a3/c3，sin ω = −b3，tan κ = b1/b2。&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt;（ω-φ-κ，PATB / Pix4D / OpenDroneMap 采用）：R = Rx(ω)·Ry(φ)·Rz(κ)，均为逆时针旋转；ω = atan2(−R23, R33)，φ = asin(R13)，κ = atan2(−R12, R11)。&lt;/li&gt;&lt;li&gt;残差 v = 观测值 − 计算值，像片坐标，单位 mm。地面坐标 X, Y, Z 按坐标参考系的东坐标/经度在前的顺序给出。&lt;/li&gt;&lt;/ul&gt;</translation>
@@ -1009,7 +1119,7 @@
             <translation>原文件保留为 {}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/provider.py" line="32" />
+            <location filename="../../plugin/processing/provider.py" line="38" />
             <source>Resect — space resection {}</source>
             <translation>Resect — 空间后方交会 {}</translation>
         </message>
@@ -1025,11 +1135,6 @@
         </message>
         <message>
             <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
-            <source>Point id field</source>
-            <translation>点编号字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="167" />
             <source>Image x (mm) or col (px) field</source>
             <translation>像点 x (mm) 或列 (像素) 字段</translation>
         </message>
@@ -1037,21 +1142,6 @@
             <location filename="../../plugin/processing/resection_algorithm.py" line="168" />
             <source>Image y (mm) or row (px) field</source>
             <translation>像点 y (mm) 或行 (像素) 字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="169" />
-            <source>Ground X field (empty: point geometry)</source>
-            <translation>地面 X 字段（留空：点几何）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="170" />
-            <source>Ground Y field (empty: point geometry)</source>
-            <translation>地面 Y 字段（留空：点几何）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/resection_algorithm.py" line="171" />
-            <source>Ground Z field (empty: geometry Z or a Z field)</source>
-            <translation>地面 Z 字段（留空：几何 Z 或 Z 字段）</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/resection_algorithm.py" line="172" />
@@ -1229,152 +1319,157 @@
             <translation>警告 [{}]：{}</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="29" />
-            <source>&amp;Resect</source>
-            <translation>&amp;Resect</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/resect_plugin.py" line="49" />
+            <location filename="../../plugin/resect_plugin.py" line="52" />
             <source>Resect: space resection</source>
             <translation>Resect：空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="51" />
+            <location filename="../../plugin/resect_plugin.py" line="54" />
             <source>Exterior orientation of an image from ground control points</source>
             <translation>由地面控制点求解影像的外方位元素</translation>
         </message>
         <message>
-            <location filename="../../plugin/resect_plugin.py" line="38" />
+            <location filename="../../plugin/resect_plugin.py" line="57" />
+            <source>Resect</source>
+            <translation>Resect</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/resect_plugin.py" line="59" />
+            <source>Resect toolbar</source>
+            <translation>Resect 工具栏</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/resect_plugin.py" line="41" />
             <source>Could not register the Resect Processing provider</source>
             <translation>无法注册 Resect 处理工具提供者</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="362" />
+            <location filename="../../plugin/result_widget.py" line="369" />
             <source>Keep it out</source>
             <translation>剔除该点</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="362" />
+            <location filename="../../plugin/result_widget.py" line="369" />
             <source>Keep them out</source>
             <translation>剔除这些点</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="175" />
+            <location filename="../../plugin/result_widget.py" line="182" />
             <source>Warnings</source>
             <translation>警告</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="179" />
+            <location filename="../../plugin/result_widget.py" line="186" />
             <source>Metadata written</source>
             <translation>已写入的元数据</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="192" />
+            <location filename="../../plugin/result_widget.py" line="199" />
             <source>Save report JSON…</source>
             <translation>保存报告 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="194" />
+            <location filename="../../plugin/result_widget.py" line="201" />
             <source>Write metadata</source>
             <translation>写入元数据</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="196" />
+            <location filename="../../plugin/result_widget.py" line="203" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>将外方位元素写入影像元数据（绝不改动像素）</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="216" />
+            <location filename="../../plugin/result_widget.py" line="223" />
             <source>Copy report</source>
             <translation>复制报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="348" />
+            <location filename="../../plugin/result_widget.py" line="355" />
             <source>{0} and {1}</source>
             <translation>{0} 和 {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="357" />
+            <location filename="../../plugin/result_widget.py" line="364" />
             <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
             <translation>去掉点 {0} 后得到位姿（它们相差 {1} 像素）；是否剔除它们？</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="379" />
+            <location filename="../../plugin/result_widget.py" line="386" />
             <source>Removed by data snooping: {0}.</source>
             <translation>被数据探测移除：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="380" />
+            <location filename="../../plugin/result_widget.py" line="387" />
             <source>Left out by the robust solve: {0}.</source>
             <translation>被稳健解算剔除：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="381" />
+            <location filename="../../plugin/result_widget.py" line="388" />
             <source>The robust solve disagrees with: {0}.</source>
             <translation>与稳健解算不一致：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="382" />
+            <location filename="../../plugin/result_widget.py" line="389" />
             <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
             <translation>仅因可疑点而超过临界值（不予标记）：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>value</source>
             <translation>值</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="146" />
+            <location filename="../../plugin/result_widget.py" line="153" />
             <source>unit</source>
             <translation>单位</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="307" />
+            <location filename="../../plugin/result_widget.py" line="314" />
             <source>No warnings.</source>
             <translation>无警告。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="317" />
+            <location filename="../../plugin/result_widget.py" line="324" />
             <source>Solved.</source>
             <translation>已解算。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="319" />
+            <location filename="../../plugin/result_widget.py" line="326" />
             <source>Not converged.</source>
             <translation>未收敛。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="354" />
+            <location filename="../../plugin/result_widget.py" line="361" />
             <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
             <translation>去掉点 {0} 后得到位姿（它相差 {1} 像素）；是否剔除该点？</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="298" />
+            <location filename="../../plugin/result_widget.py" line="305" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · 使用 {3} 个点中的 {2} 个 · {4}，迭代 {5} 次 · 转角 {6} · 坐标系 {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="377" />
+            <location filename="../../plugin/result_widget.py" line="384" />
             <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
             <translation>点 {0} 是可疑粗差{1}：请检查其编号、影像点及地面坐标。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="306" />
+            <location filename="../../plugin/result_widget.py" line="313" />
             <source>Warnings ({0})</source>
             <translation>警告（{0}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="311" />
+            <location filename="../../plugin/result_widget.py" line="318" />
             <source>point {0}: </source>
             <translation>点 {0}：</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="317" />
+            <location filename="../../plugin/result_widget.py" line="324" />
             <source>Solved in {0:.1f} ms.</source>
             <translation>解算用时 {0:.1f} 毫秒。</translation>
         </message>

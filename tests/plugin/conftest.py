@@ -1,24 +1,29 @@
 """Plugin tests: a real QGIS (pytest-qgis 2.1.0) offscreen, driven by pytest-qt's qtbot.
 
-pytest-qgis's iface stub is thin (no addPluginToRasterMenu, removePluginRasterMenu,
-removeDockWidget, addRasterToolBarIcon; a message bar without popWidget), so the plugin
-gets :class:`FullIface`: the same canvas and main window, with real menus, a real Raster
-toolbar, real dock handling and a real QgsMessageBar.
+pytest-qgis's iface stub is thin (no rasterMenu, addPluginToRasterMenu, removeDockWidget,
+addRasterToolBarIcon; an addToolBar that never puts the toolbar on the window; a message bar
+without popWidget; a main window without QGIS's own actions), so the plugin gets
+:class:`FullIface`: the same canvas, as the main window's central widget as in QGIS, with
+real menus, real toolbars on the window, real dock handling, a real QgsMessageBar, and QGIS's
+undo, redo and zoom-full actions on their usual keys (window shortcuts, as QgisApp has them).
 """
 
 from __future__ import annotations
 
 import shutil
+import sys
 from pathlib import Path
 
 import pytest
 from qgis.core import QgsApplication, QgsProject, QgsVectorLayer
 from qgis.gui import QgsMessageBar
-from qgis.PyQt.QtCore import QCoreApplication, QEvent
-from qgis.PyQt.QtWidgets import QMenu, QToolBar
+from qgis.PyQt.QtCore import QCoreApplication, QEvent, Qt
+from qgis.PyQt.QtGui import QKeySequence
+from qgis.PyQt.QtWidgets import QAction, QMenu, QToolBar
 
 ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "resources" / "examples" / "textbook"
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # the tests' helper modules (textbook_picks)
 
 
 class FullIface:
@@ -40,6 +45,24 @@ class FullIface:
         if self._bar is None:
             self._bar = QgsMessageBar(self._main)
             self._bar.setObjectName("mInfoBar")
+        if self._main.centralWidget() is None:
+            self._main.setCentralWidget(stub.mapCanvas())
+        # QGIS's own actions on the keys the plugin also uses: they count what they were asked to do
+        self.qgis_triggered = []
+        self.edit_menu = self._main.menuBar().findChild(QMenu, "mEditMenu")
+        if self.edit_menu is None:
+            self.edit_menu = self._main.menuBar().addMenu("&Edit")
+            self.edit_menu.setObjectName("mEditMenu")
+            for name, text, key in (("mActionUndo", "&Undo", "Ctrl+Z"),
+                                    ("mActionRedo", "&Redo", "Ctrl+Shift+Z"),
+                                    ("mActionZoomFullExtent", "Zoom &Full", "Ctrl+Shift+F")):
+                action = QAction(text, self._main)
+                action.setObjectName(name)
+                action.setShortcut(QKeySequence(key))
+                action.setShortcutContext(Qt.ShortcutContext.WindowShortcut)
+                action.triggered.connect(lambda _=False, name=name: self.qgis_triggered.append(name))
+                self.edit_menu.addAction(action)
+                self._main.addAction(action)
 
     def messages(self):
         """(title, text, level) of every message now in the bar."""
@@ -63,6 +86,19 @@ class FullIface:
             if menu is not None and action.text() == name:
                 return menu
         return self.raster_menu.addMenu(name) if create else None
+
+    def rasterMenu(self):
+        return self.raster_menu
+
+    def addToolBar(self, toolbar):
+        """A toolbar on the main window (QgisInterface.addToolBar: a name, or a QToolBar)."""
+        if isinstance(toolbar, str):
+            toolbar = QToolBar(toolbar, self._main)
+        self._main.addToolBar(toolbar)
+        return toolbar
+
+    def toolbars(self):
+        return self._main.findChildren(QToolBar)
 
     def addPluginToRasterMenu(self, name, action):
         self._submenu(name, True).addAction(action)
@@ -150,6 +186,15 @@ def dock(plugin, qgis_parent, qtbot):
     QCoreApplication.processEvents()
     yield d
     qgis_parent.hide()
+
+
+@pytest.fixture()
+def picked(dock, example, control_layer, qtbot):
+    """The four textbook points picked by clicks on both canvases, solved: (dock, points, camera,
+    their pixels)."""
+    from textbook_picks import pick_all
+
+    return pick_all(dock, example, control_layer, qtbot)
 
 
 @pytest.fixture(scope="module")

@@ -155,7 +155,7 @@ def test_every_plugin_string_has_a_chinese_translation_in_the_shipped_qm():
 
 
 SAME_IN_CHINESE = {"JSON (*.json)", "CSV (*.csv)", "x0 (mm)", "y0 (mm)", "φ-ω-κ (pok)", "ω-φ-κ (opk)", "σ",
-                   "&Resect", "σ0 (mm)"}
+                   "Resect", "σ0 (mm)"}
 
 
 def test_the_qgis_locale_chooses_the_translation(full_iface, qgis_new_project, flush):

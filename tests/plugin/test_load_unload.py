@@ -8,9 +8,9 @@ from unittest import mock
 import pytest
 import resect
 from qgis.core import QgsApplication, QgsProject
-from qgis.gui import QgsMapCanvasItem
+from qgis.gui import QgsGui, QgsMapCanvasItem
 from qgis.PyQt.QtCore import QCoreApplication
-from qgis.PyQt.QtWidgets import QAction, QDockWidget
+from qgis.PyQt.QtWidgets import QAction, QDockWidget, QToolBar
 
 ROOT = resect.__file__.rsplit("/", 1)[0]
 
@@ -22,6 +22,8 @@ def _snapshot(iface):
     return {
         "raster_menu": [a.text() for a in iface.raster_menu.actions()],
         "raster_toolbar": [a.text() for a in iface.raster_toolbar.actions()],
+        "toolbars": sorted(t.objectName() for t in main.findChildren(QToolBar) if t.parent() is main),
+        "shortcuts": sorted(a.objectName() for a in QgsGui.shortcutsManager().listActions()),
         "docks": sorted(d.objectName() for d in main.findChildren(QDockWidget)),
         "actions": sorted(a.objectName() for a in main.findChildren(QAction)
                           if a.objectName().startswith("Resect")),
@@ -67,7 +69,9 @@ def test_load_unload_ten_times_leaves_no_trace(full_iface, qgis_new_project, flu
                 # while loaded: the action is in the Raster menu and toolbar, the dock exists
                 loaded = _snapshot(full_iface)
                 assert "ResectDock" in loaded["docks"]
-                assert any(full_iface.raster_toolbar.actions())
+                assert plug.action in full_iface.raster_menu.actions()
+                assert "ResectToolBar" in loaded["toolbars"]
+                assert "ResectUndo" in loaded["shortcuts"]
                 assert "resect" in loaded["providers"]
                 plug.show()
                 plug.dock.start_picking()  # the map tool is ours while picking
@@ -82,13 +86,24 @@ def test_load_unload_ten_times_leaves_no_trace(full_iface, qgis_new_project, flu
     assert [m for m in messages if m[1] >= 1] == []  # no warning or critical in the QGIS log
 
 
-def test_raster_menu_and_toolbar_carry_the_action(plugin, full_iface):
-    menu_actions = [a for a in full_iface.raster_menu.actions() if a.menu() is not None]
-    submenu = [m.menu() for m in menu_actions if "Resect" in m.text()][0]
-    assert plugin.action in submenu.actions()
-    assert plugin.action in full_iface.raster_toolbar.actions()
-    plugin.action.trigger()
-    assert plugin.dock.isVisible() or plugin.action.isChecked()
+def test_the_raster_menu_and_the_plugins_own_toolbar_carry_the_action(plugin, full_iface, qgis_parent):
+    # an entry directly under Raster, not a submenu of one item
+    assert plugin.action in full_iface.raster_menu.actions()
+    assert not [a for a in full_iface.raster_menu.actions() if a.menu() is not None and "Resect" in a.text()]
+    # the plugin's own toolbar on the main window (not the Raster toolbar QGIS hides by default)
+    toolbar = qgis_parent.findChild(QToolBar, "ResectToolBar")
+    assert toolbar is plugin.toolbar and toolbar.parent() is qgis_parent
+    assert plugin.action in toolbar.actions() and plugin.action not in full_iface.raster_toolbar.actions()
+    qgis_parent.show()
+    try:
+        assert toolbar.isVisible()  # shown on the first run
+        assert qgis_parent.toolBarArea(toolbar) != 0
+        plugin.action.trigger()
+        assert plugin.dock.isVisible() and plugin.action.isChecked()
+        plugin.action.trigger()
+        assert not plugin.dock.isVisible()
+    finally:
+        qgis_parent.hide()
 
 
 @pytest.fixture()

@@ -10,65 +10,15 @@ import json
 
 import numpy as np
 import pytest
-from qgis.core import QgsPointXY, QgsProject, QgsRectangle
-from qgis.PyQt.QtCore import QCoreApplication, QPoint, Qt
+from qgis.core import QgsPointXY, QgsProject
+from qgis.PyQt.QtCore import QPoint, Qt
 from resect.core import solve
-from resect.core.camera import Camera
 from resect.core.control import ControlPoints, read_csv
 from resect.core.errors import ResectError
 from resect.core.points_file import read_points
 from resect.plugin.pair_model import COL
 from resect.plugin.pairs import CHECK, CONTROL
-
-LEFT = Qt.MouseButton.LeftButton
-
-
-def textbook(example):
-    pts = read_csv(example / "gcps.csv")
-    cam = Camera.from_json(example / "photo.camera.json")
-    return pts, cam, cam.photo_to_pixel(pts.image)
-
-
-def screen(canvas, point):
-    p = canvas.getCoordinateTransform().transform(point)
-    return QPoint(int(round(p.x())), int(round(p.y())))
-
-
-def click(qtbot, canvas, pos, button=LEFT):
-    qtbot.mouseClick(canvas.viewport(), button, Qt.KeyboardModifier.NoModifier, pos)
-    QCoreApplication.processEvents()
-
-
-def set_up(dock, example, layer):
-    dock.set_image(str(example / "photo.png"))
-    assert dock.load_camera(str(example / "photo.camera.json"))
-    dock.set_control_layer(layer, "pid", "")  # Z from the PointZ geometry
-    canvas = dock.map_canvas
-    canvas.setDestinationCrs(layer.crs())
-    extent = QgsRectangle(layer.extent())
-    extent.scale(1.3)
-    canvas.setExtent(extent)
-    canvas.refresh()
-    dock.start_picking()
-
-
-def pick(qtbot, dock, col, row, feature_xy, map_offset=(3, -2)):
-    """Zoom the image on (col, row), click it, then click near the control point on the map."""
-    image = dock.image_canvas
-    image.zoom_to_pixel(col, row, pixels_per_screen_pixel=0.02)
-    click(qtbot, image, screen(image, image.to_map(col, row)))
-    pos = screen(dock.map_canvas, QgsPointXY(*feature_xy))
-    click(qtbot, dock.map_canvas, pos + QPoint(*map_offset))  # off by a few pixels: it snaps
-
-
-@pytest.fixture()
-def picked(dock, example, control_layer, qtbot):
-    pts, cam, colrow = textbook(example)
-    set_up(dock, example, control_layer)
-    for k in range(len(pts)):
-        pick(qtbot, dock, *colrow[k], pts.ground[k, :2])
-    dock.solve_now()
-    return dock, pts, cam, colrow
+from textbook_picks import LEFT, click, pick, screen, set_up, textbook
 
 
 def table_values(model, column):
@@ -386,7 +336,7 @@ def test_build_job_refuses_missing_pixel_size(picked):
     dock.inputs.camera_edits["py"].setText("")
     with pytest.raises(ResectError, match="pixel size") as err:
         dock._build_job()
-    assert err.value.field == "px" and str(err.value).startswith("pixel x (mm): ")
+    assert err.value.field == "px" and str(err.value).startswith("px (mm): ")
 
 
 def test_control_in_a_projected_crs_with_a_z_field_picked_on_a_web_mercator_map(dock, example, qtbot,
