@@ -2,6 +2,13 @@
 
 Every user-visible string goes through :func:`tr` with a literal first argument, so that
 resources/i18n/update_translations.py finds them all and writes resources/i18n/resect_<locale>.ts.
+
+The locale comes as QGIS or the system spells it, and Chinese is spelled many ways: QGIS ships
+its own Simplified Chinese as ``zh-Hans`` (its language list, its ``locale/userLocale``), the
+system says ``zh_CN`` (or ``zh_SG``, ``zh_CN.UTF-8``), others write ``zh-CN``, ``zh_Hans`` or
+``zh-Hans-CN``.  :func:`translation_name` maps every one of them to the one Simplified Chinese
+translation, ``zh_CN``; Traditional Chinese (``zh-Hant``, ``zh_TW``, ``zh_HK``, ``zh_MO``) has
+no translation of its own and stays English rather than showing Simplified characters.
 """
 
 from __future__ import annotations
@@ -31,11 +38,29 @@ def qgis_locale() -> str:
     return name or QLocale.system().name()
 
 
+SIMPLIFIED_CHINESE = "zh_CN"
+_TRADITIONAL = ("hant", "tw", "hk", "mo")
+
+
+def translation_name(locale: str) -> str:
+    """The translation a locale code asks for: ``zh_CN`` for every spelling of Simplified
+    Chinese, '' for Traditional Chinese, else the code with ``_`` (``pt-BR`` → ``pt_BR``)."""
+    code = (locale or "").split(".")[0].split("@")[0].strip().replace("-", "_")
+    parts = [p for p in code.split("_") if p]
+    if not parts:
+        return ""
+    language, rest = parts[0].lower(), [p.lower() for p in parts[1:]]
+    if language == "zh":
+        return "" if any(p in _TRADITIONAL for p in rest) else SIMPLIFIED_CHINESE
+    return "_".join([language] + [p.upper() if len(p) == 2 else p.capitalize() for p in rest])
+
+
 def qm_path(locale: str) -> Optional[str]:
-    """The .qm file for ``locale`` (zh_CN, then zh), or None (English needs none)."""
-    for name in (locale, locale.split("_")[0]):
-        path = os.path.join(I18N_DIR, f"resect_{name}.qm")
-        if name and os.path.exists(path):
+    """The .qm file for ``locale`` (the whole name, then its language: pt_BR, then pt), or None."""
+    name = translation_name(locale)
+    for candidate in (name, name.split("_")[0]):
+        path = os.path.join(I18N_DIR, f"resect_{candidate}.qm")
+        if candidate and os.path.exists(path):
             return path
     return None
 

@@ -1,0 +1,90 @@
+"""The Chinese translation found for every code QGIS and the systems use for Simplified Chinese
+(QGIS's own ``zh-Hans`` first), none forced on Traditional Chinese, and the Processing
+algorithms' help texts translated in the shipped .qm."""
+
+import re
+
+import pytest
+from qgis.core import QgsSettings
+from qgis.PyQt.QtCore import QCoreApplication, QTranslator
+from resect.plugin import i18n
+
+CJK = re.compile(r"[\u4e00-\u9fff]")
+
+
+@pytest.mark.parametrize("code", ["zh-Hans", "zh_Hans", "zh-CN", "zh_CN", "zh", "zh_SG", "zh-Hans-CN",
+                                  "zh_Hans_CN", "zh_CN.UTF-8", "ZH-hans"])
+def test_every_spelling_of_simplified_chinese_finds_the_translation(code):
+    assert i18n.translation_name(code) == "zh_CN"
+    assert i18n.qm_path(code).endswith("resect_zh_CN.qm")
+
+
+@pytest.mark.parametrize("code", ["zh-Hant", "zh_TW", "zh_HK", "zh_MO", "zh_Hant_TW"])
+def test_traditional_chinese_is_not_given_simplified_characters(code):
+    assert i18n.qm_path(code) is None
+
+
+@pytest.mark.parametrize("code, name", [("en_US", "en_US"), ("pt-BR", "pt_BR"), ("de_DE", "de_DE"),
+                                        ("sr@latin", "sr"), ("", "")])
+def test_other_codes(code, name):
+    assert i18n.translation_name(code) == name
+    assert i18n.qm_path("de_DE") is None and i18n.qm_path("en_US").endswith("resect_en.qm")
+
+
+@pytest.fixture()
+def user_locale():
+    settings = QgsSettings()
+    old = (settings.value("locale/overrideFlag", False, type=bool), settings.value("locale/userLocale", ""))
+
+    def choose(code):
+        settings.setValue("locale/overrideFlag", True)
+        settings.setValue("locale/userLocale", code)
+
+    yield choose
+    settings.setValue("locale/overrideFlag", old[0])
+    settings.setValue("locale/userLocale", old[1])
+
+
+@pytest.mark.parametrize("code", ["zh-Hans", "zh_CN", "zh-CN", "zh_Hans"])
+def test_the_plugin_is_chinese_with_qgis_s_chinese(code, user_locale, full_iface, qgis_new_project, flush):
+    import resect
+
+    user_locale(code)
+    assert i18n.qgis_locale() == code
+    plug = resect.classFactory(full_iface)
+    plug.initGui()
+    try:
+        assert plug.action.text() == "Resect：空间后方交会"
+        assert plug.dock.pick_action.text() == "采集点对（先影像，后地图）"
+        assert plug.dock.result.offer_button.text() == "剔除这些点"
+    finally:
+        plug.unload()
+        flush()
+    assert QCoreApplication.translate("Resect", "Write metadata") == "Write metadata"  # removed again
+
+
+def test_the_processing_help_texts_are_translated():
+    from resect.plugin.processing.base import conventions_help
+    from resect.plugin.processing.export_algorithm import ExportOrientationsAlgorithm
+    from resect.plugin.processing.metadata_algorithm import WriteMetadataAlgorithm
+    from resect.plugin.processing.resection_algorithm import ResectionAlgorithm
+
+    texts = {"conventions": conventions_help}
+    for cls in (ResectionAlgorithm, WriteMetadataAlgorithm, ExportOrientationsAlgorithm):
+        texts[cls.__name__] = cls().shortHelpString
+    english = {name: f() for name, f in texts.items()}
+    translator = QTranslator()
+    assert translator.load(i18n.qm_path("zh-Hans"))
+    QCoreApplication.installTranslator(translator)
+    try:
+        chinese = {name: f() for name, f in texts.items()}
+    finally:
+        QCoreApplication.removeTranslator(translator)
+    def words(text):  # English words (formulas, units and names are short or kept as they are)
+        return re.findall(r"[A-Za-z]{5,}", re.sub(r"<[^>]+>", "", text))
+
+    for name in texts:
+        assert chinese[name] != english[name], name
+        # Chinese throughout, not one translated heading over English paragraphs
+        assert len(CJK.findall(chinese[name])) > 100, name
+        assert len(words(chinese[name])) < 0.25 * len(words(english[name])), (name, words(chinese[name]))
