@@ -152,7 +152,7 @@ class PairTableModel(QAbstractTableModel):
         name = COLUMNS[section]
         if role == Qt.ItemDataRole.DisplayRole:
             return {"id": tr("id"), "col": tr("col"), "row": tr("row"), "use": tr("use"), "vx": tr("vx px"),
-                    "vy": tr("vy px"), "v": tr("|v| px"), "w": tr("w-test")}.get(name, name)
+                    "vy": tr("vy px"), "v": tr("|v| px"), "w": tr("w / τ")}.get(name, name)
         if role == Qt.ItemDataRole.ToolTipRole:
             return {"id": tr("Control point id (edit to link another control point)"),
                     "col": tr("Image column in pixels (0 = left edge of the first pixel)"),

@@ -870,8 +870,8 @@
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="155" />
-            <source>w-test</source>
-            <translation>w-test</translation>
+            <source>w / τ</source>
+            <translation>w / τ</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="157" />

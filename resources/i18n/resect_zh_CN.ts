@@ -870,8 +870,8 @@
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="155" />
-            <source>w-test</source>
-            <translation>w 检验</translation>
+            <source>w / τ</source>
+            <translation>w / τ 检验</translation>
         </message>
         <message>
             <location filename="../../plugin/pair_model.py" line="157" />

@@ -1,7 +1,7 @@
 """``make screenshot``: the plugin window with the textbook example loaded and solved, offscreen.
 
 Builds a small QGIS main window (the map canvas with the control GeoPackage, the Raster
-menu and toolbar), loads the plugin through ``classFactory`` as QGIS does, opens the
+menu, room for toolbars), loads the plugin through ``classFactory`` as QGIS does, opens the
 example photo and its camera, links the four textbook points (at their exact pixel
 positions) to the control layer, lets the core solve, and saves the window to
 build/screenshot.png (``--out`` to change it).  Needs no display: QT_QPA_PLATFORM=offscreen.
@@ -27,12 +27,9 @@ class ScreenshotIface:
 
     def __init__(self, main, canvas):
         from qgis.gui import QgsMessageBar
-        from qgis.PyQt.QtWidgets import QToolBar
 
         self._main, self._canvas = main, canvas
         self._raster_menu = main.menuBar().addMenu("&Raster")
-        self._toolbar = QToolBar("Raster", main)
-        main.addToolBar(self._toolbar)
         self._bar = QgsMessageBar(main)
 
     def mainWindow(self):
@@ -44,19 +41,15 @@ class ScreenshotIface:
     def messageBar(self):
         return self._bar
 
-    def addPluginToRasterMenu(self, name, action):
-        self._raster_menu.addMenu(name).addAction(action)
+    def rasterMenu(self):
+        return self._raster_menu
 
-    def removePluginRasterMenu(self, name, action):
-        for a in self._raster_menu.actions():
-            if a.menu() is not None and a.text() == name:
-                self._raster_menu.removeAction(a)
+    def addToolBar(self, name):
+        from qgis.PyQt.QtWidgets import QToolBar
 
-    def addRasterToolBarIcon(self, action):
-        self._toolbar.addAction(action)
-
-    def removeRasterToolBarIcon(self, action):
-        self._toolbar.removeAction(action)
+        toolbar = QToolBar(name, self._main)
+        self._main.addToolBar(toolbar)
+        return toolbar
 
     def addDockWidget(self, area, dock):
         self._main.addDockWidget(area, dock)
