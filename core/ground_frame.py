@@ -150,8 +150,9 @@ class GroundFrame:
             An unknown frame; no points; coordinates the CRS cannot hold (a latitude beyond
             ±90°, metres declared degrees, degrees declared a map grid: :func:`~.crs.check_ranges`);
             a CRS that is not geographic, projected, compound or geocentric, or has no datum;
-            heights PROJ cannot convert here (a missing geoid grid, no known transformation); a point PROJ cannot transform; ``grid`` with a CRS
-            that is not a map grid in metres with right-handed axes.
+            heights PROJ cannot convert here (a missing geoid grid, no known transformation); a
+            point PROJ cannot transform; ``grid`` with a CRS that is not a map grid in metres with
+            right-handed axes.
 
         Examples
         --------
