@@ -89,7 +89,8 @@ def test_control_on_the_critical_curve_is_never_a_silent_answer(n):
     rng = np.random.default_rng(n)
     R, C, G = critical_curve(n)
     for _ in range(4):
-        r = solve(points(photograph(R, C, G, rng, 0.003), G), CAM)
+        # the image σ is given (as the noise it was made with), so a misfit is tested against it
+        r = solve(points(photograph(R, C, G, rng, 0.003), G), CAM, image_sigma=0.003)
         # tens to thousands of metres off: always said, by the cylinder note and the condition
         # number, or — when the noise pushed the adjustment to another minimum — by the misfit
         assert "imprecise" in codes(r)
