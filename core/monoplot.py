@@ -13,8 +13,8 @@ the ray to stay on the surface; a change δZ of the DEM's heights moves the surf
 
 and Σ_X = J_pose·Σ_pose·J_poseᵀ + σ_Z²·(d/(n·d))(d/(n·d))ᵀ, with Σ_pose the pose's 6×6
 covariance over [C, θ] (:class:`~.results.Resection`) and σ_Z the DEM's stated accuracy.  A
-grazing ray (n·d → 0) gets the large σ it deserves.  σ are given along East, North, Up at the
-point (for a ``grid`` or cartesian pose: along the control's own axes).
+grazing ray (n·d → 0) gets the large σ it deserves.  σ are given along East, North, Up (at
+the hits' centroid; for a ``grid`` or cartesian pose: along the control's own axes).
 """
 
 from __future__ import annotations
@@ -120,55 +120,93 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     cov = np.full((n, 3, 3), np.nan)
     h = np.flatnonzero(hit)
     if h.size:
-        u, v, z = node[h, 0], node[h, 1], node[h, 2]
+        u, v = node[h, 0], node[h, 1]
+        z, zu, zv = terrain.dem.sample_with_gradient(u, v)
+        z = np.where(np.isfinite(z), z, node[h, 2])
         xyz[h] = terrain.to_control(u, v, z)
         work[h] = terrain.to_work(u, v, z)
         if with_sigma:
-            cov[h] = _covariance(terrain, np.asarray(origin, dtype=float), d[h], u, v, z, work[h])
+            cov[h] = _covariance_enu(terrain, np.asarray(origin, dtype=float), d[h], u, v, z, work[h], zu, zv)
     sigma = np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)))
     return GroundPoints(xyz=xyz, status=status, sigma=sigma, covariance=cov, distance=t, work=work,
                         notes=terrain.notes)
 
 
-def _covariance(terrain, C, d, u, v, z, X) -> np.ndarray:
-    """Σ_X (m, 3, 3) along East, North, Up at each point (module docstring)."""
+def _covariance_enu(terrain, C, d, u, v, z, X, zu, zv) -> np.ndarray:
+    """Σ_X (m, 3, 3): in W (compiled or numpy), then along East, North, Up — for a local pose at
+    the hits' centroid: over a DEM's extent the axes turn by a few hundredths of a degree, far
+    below what changes a σ."""
+    from . import ray_engine
+
     pose = terrain.pose
-    _, zu, zv = terrain.dem.sample_with_gradient(u, v)
-    J = terrain.jacobian(u, v, z)  # ∂W/∂(u, v, z), columns j1 j2 j3
-    j1, j2, j3 = J[..., 0], J[..., 1], J[..., 2]
-    # n = J⁻ᵀ·(−Z_u, −Z_v, 1): the columns of J⁻ᵀ are (j2 × j3, j3 × j1, j1 × j2)/det J
-    det = np.einsum("ij,ij->i", j1, np.cross(j2, j3))
-    nrm = (-zu[:, None] * np.cross(j2, j3) - zv[:, None] * np.cross(j3, j1) + np.cross(j1, j2)) / det[:, None]
-    nd = np.einsum("ij,ij->i", nrm, d)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        slide = np.eye(3) - d[:, :, None] * nrm[:, None, :] / nd[:, None, None]  # I − d nᵀ/(n·d)
-        jz = d / nd[:, None]
-    a = X - C
-    # δp = [I | −[a]×]·(δC, δθ); J = slide·[I | −[a]×] = [slide | slide·(−[a]×)]
-    neg_ax = np.zeros((len(d), 3, 3))
-    neg_ax[:, 0, 1], neg_ax[:, 0, 2] = a[:, 2], -a[:, 1]
-    neg_ax[:, 1, 0], neg_ax[:, 1, 2] = -a[:, 2], a[:, 0]
-    neg_ax[:, 2, 0], neg_ax[:, 2, 1] = a[:, 1], -a[:, 0]
-    if pose.frame == "local":  # straight to East, North, Up at the point
-        E = pose.enu_rotation(X)
-        slide = _bmm(E, slide)
-        jz = _bmm(E, jz[:, :, None])[:, :, 0]
-    Jx = np.concatenate([slide, _bmm(slide, neg_ax)], axis=2)  # (m, 3, 6)
     S = np.asarray(pose.covariance, dtype=float)
-    JS = (Jx.reshape(-1, 6) @ S).reshape(Jx.shape)
-    cov = _bmm(JS, np.swapaxes(Jx, 1, 2))
-    sz = float(terrain.dem.sigma)
-    if sz > 0:
-        cov = cov + sz * sz * jz[:, :, None] * jz[:, None, :]
+    kernels = ray_engine.kernels(terrain.engine, len(d))
+    if kernels is not None:
+        cov = ray_engine.sigma(terrain, kernels[1], C, d, np.column_stack([u, v, z]), X, S, terrain.dem.sigma)
+    else:
+        cov = _covariance(terrain, C, d, u, v, z, X, zu, zv)
+    if pose.frame == "local":
+        E = pose.enu_rotation(X.mean(axis=0)[None])[0]
+        cov = np.tensordot(np.tensordot(cov, E, axes=([2], [1])), E, axes=([1], [1])).transpose(0, 2, 1)
     return cov
 
 
-def _bmm(A, B):
-    """Batched small matrix products (m, p, q)·(m, q, r) as q broadcast multiply-adds (numpy's
-    batched matmul and einsum are slow for 3 × 3 blocks)."""
-    out = A[:, :, 0, None] * B[:, None, 0, :]
-    for k in range(1, A.shape[2]):
-        out += A[:, :, k, None] * B[:, None, k, :]
+def _covariance(terrain, C, d, u, v, z, X, zu, zv) -> np.ndarray:
+    """Σ_X (m, 3, 3) in W, numpy (module docstring).
+
+    Per-point 3 × 3 algebra on arrays laid out (3, 3, m) — each entry one contiguous row of
+    m values — so every step is a handful of whole-array operations.  With A = −[X − C]×
+    (A·θ = θ × (X − C)), the moved ray's covariance is Cp = S_CC + A·S_θC + (A·S_θC)ᵀ +
+    A·S_θθ·Aᵀ; sliding onto the surface, (I − d·mᵀ)·Cp·(I − d·mᵀ)ᵀ with m = n/(n·d).
+    """
+    pose = terrain.pose
+    S = np.asarray(pose.covariance, dtype=float)
+    n = _normals(terrain, u, v, z, zu, zv)  # (3, m)
+    dT = d.T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        nd = (n * dT).sum(0)
+        mvec = n / nd
+        jz = dT / nd
+    a = (X - C).T
+    A = np.zeros((3, 3) + a.shape[1:])
+    A[0, 1], A[0, 2] = a[2], -a[1]
+    A[1, 0], A[1, 2] = -a[2], a[0]
+    A[2, 0], A[2, 1] = a[1], -a[0]
+    Q = _mm(A, S[3:, :3])  # A·S_θC
+    T = _mm(A, S[3:, 3:])
+    Cp = S[:3, :3, None] + Q + Q.transpose(1, 0, 2) + _mm(T, A.transpose(1, 0, 2))
+    r = (Cp * mvec[None]).sum(1)  # Cp·m
+    sm = (mvec * r).sum(0)  # mᵀ·Cp·m
+    cov = Cp - dT[:, None] * r[None] - r[:, None] * dT[None] + dT[:, None] * dT[None] * sm
+    sz = float(terrain.dem.sigma)
+    if sz > 0:
+        cov = cov + sz * sz * jz[:, None] * jz[None]
+    return np.moveaxis(cov, -1, 0)
+
+
+def _normals(terrain, u, v, z, zu, zv):
+    """∇g of the surface g = z − Z(u, v) in W, (3, m): J⁻ᵀ·(−Z_u, −Z_v, 1), J = ∂W/∂(u, v, z),
+    whose inverse transpose has the columns (j2 × j3, j3 × j1, j1 × j2)/det J."""
+    J = terrain.jacobian(u, v, z)
+    if terrain.affine:
+        j1, j2, j3 = J.reshape(-1, 3, 3)[0].T
+        c23, c31, c12 = np.cross(j2, j3), np.cross(j3, j1), np.cross(j1, j2)
+        det = float(j1 @ c23)
+        return (-np.outer(c23, zu) - np.outer(c31, zv) + c12[:, None]) / det
+    j1, j2, j3 = J[..., 0], J[..., 1], J[..., 2]
+    c23, c31, c12 = np.cross(j2, j3), np.cross(j3, j1), np.cross(j1, j2)
+    det = (j1 * c23).sum(1)
+    return ((-zu[:, None] * c23 - zv[:, None] * c31 + c12) / det[:, None]).T
+
+
+def _mm(A, B):
+    """Per-point 3 × 3 products of (3, 3, m) arrays (either may be a plain (3, 3) matrix)."""
+    A3 = A if A.ndim == 3 else A[:, :, None]
+    B3 = B if B.ndim == 3 else B[:, :, None]
+    out = np.empty((3, 3, max(A3.shape[2], B3.shape[2])))
+    for i in range(3):
+        for j in range(3):
+            out[i, j] = A3[i, 0] * B3[0, j] + A3[i, 1] * B3[1, j] + A3[i, 2] * B3[2, j]
     return out
 
 

@@ -113,141 +113,155 @@ def _kernel(engine, n=None):
                                   field="engine") from None
             _KERNEL = False
         else:
-            jit = numba.njit(cache=True, nogil=True)
-            # compiled code resolves the helpers it calls as module globals when it compiles
-            g = globals()
-            for name in ("_first_root", "_cell_root", "_cell"):
-                g[name] = jit(g[name])
-            _KERNEL = jit(_march_kernel)
+            _KERNEL = compile_helpers(numba)(_march_kernel)
     return _KERNEL or None
 
 
+_HELPERS = ("_first_root", "_cell_root", "_cell", "_march_ray")
+
+
+def compile_helpers(numba):
+    """Compile the scalar helpers in place (compiled code resolves the functions it calls as
+    its module's globals, when it is compiled) and return the jit decorator used."""
+    jit = numba.njit(cache=True, nogil=True)
+    g = globals()
+    for name in _HELPERS:
+        if not hasattr(g[name], "py_func"):  # not compiled yet
+            g[name] = jit(g[name])
+    return jit
+
+
 # ---------------------------------------------------------------------------- scalar kernel
-def _march_kernel(knots, nseg, Z, pyr, offs, wid, hei, out_seg, out_s, out_code):  # noqa: C901
+def _march_kernel(knots, nseg, Z, pyr, offs, wid, hei, out_seg, out_s, out_code):
     """The compiled engine: plain loops over one chunk of rays (numba compiles this).
 
     ``wid``/``hei``: cells a side per level, level 0 (the DEM's own cells) included.
     """
+    for i in range(knots.shape[0]):
+        code, seg, s = _march_ray(knots[i], nseg[i], Z, pyr, offs, wid, hei)
+        out_code[i] = code
+        out_seg[i] = seg
+        out_s[i] = s
+
+
+def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
+    """One ray, its knots ``kn`` (K + 1, 3), ``nseg`` segments: (code, segment, s)."""
     ny, nx = Z.shape
     top = offs.shape[0] - 1
-    for i in range(knots.shape[0]):
-        out_seg[i] = -1
-        out_s[i] = np.nan
-        out_code[i] = MISS
-        for k in range(nseg[i]):
-            p0u, p0v, p0z = knots[i, k, 0], knots[i, k, 1], knots[i, k, 2]
-            du, dv, dz = knots[i, k + 1, 0] - p0u, knots[i, k + 1, 1] - p0v, knots[i, k + 1, 2] - p0z
-            if not (np.isfinite(p0u) and np.isfinite(du) and np.isfinite(p0v) and np.isfinite(dv)
-                    and np.isfinite(p0z) and np.isfinite(dz)):
-                break
-            # clip the segment to the posts' box
-            sa, sb = 0.0, 1.0
-            empty = False
-            for ax in range(2):
-                p = p0u if ax == 0 else p0v
-                d = du if ax == 0 else dv
-                hi = (nx - 1.0) if ax == 0 else (ny - 1.0)
-                if d != 0.0:
-                    s1, s2 = (0.0 - p) / d, (hi - p) / d
-                    if s1 > s2:
-                        s1, s2 = s2, s1
-                    sa, sb = max(sa, s1), min(sb, s2)
-                elif p < 0.0 or p > hi:
-                    empty = True
-            if empty or sa >= sb:
-                continue
-            clipped = sa > 0.0
-            first = (k == 0) or clipped
-            iu = 1.0 / du if du != 0.0 else np.inf
-            iv = 1.0 / dv if dv != 0.0 else np.inf
-            L = top
-            s = sa
+    hit_s = np.nan
+    for k in range(nseg):
+        p0u, p0v, p0z = kn[k, 0], kn[k, 1], kn[k, 2]
+        du, dv, dz = kn[k + 1, 0] - p0u, kn[k + 1, 1] - p0v, kn[k + 1, 2] - p0z
+        if not (np.isfinite(p0u) and np.isfinite(du) and np.isfinite(p0v) and np.isfinite(dv)
+                and np.isfinite(p0z) and np.isfinite(dz)):
+            break
+        # clip the segment to the posts' box
+        sa, sb = 0.0, 1.0
+        empty = False
+        for ax in range(2):
+            p = p0u if ax == 0 else p0v
+            d = du if ax == 0 else dv
+            hi = (nx - 1.0) if ax == 0 else (ny - 1.0)
+            if d != 0.0:
+                s1, s2 = (0.0 - p) / d, (hi - p) / d
+                if s1 > s2:
+                    s1, s2 = s2, s1
+                sa, sb = max(sa, s1), min(sb, s2)
+            elif p < 0.0 or p > hi:
+                empty = True
+        if empty or sa >= sb:
+            continue
+        clipped = sa > 0.0
+        first = (k == 0) or clipped
+        iu = 1.0 / du if du != 0.0 else np.inf
+        iv = 1.0 / dv if dv != 0.0 else np.inf
+        L = top
+        s = sa
+        size = float(1 << L)
+        a = _cell(p0u + s * du, du, size, wid[L])
+        b = _cell(p0v + s * dv, dv, size, hei[L])
+        result = MISS
+        guard = 4 * (nx + ny) * (top + 2) + 64
+        while guard > 0:
+            guard -= 1
             size = float(1 << L)
-            a = _cell(p0u + s * du, du, size, wid[L])
-            b = _cell(p0v + s * dv, dv, size, hei[L])
-            result = MISS
-            guard = 4 * (nx + ny) * (top + 2) + 64
-            while guard > 0:
-                guard -= 1
-                size = float(1 << L)
-                su = ((a + 1) * size - p0u) * iu if du > 0 else ((a * size - p0u) * iu if du < 0 else np.inf)
-                sv = ((b + 1) * size - p0v) * iv if dv > 0 else ((b * size - p0v) * iv if dv < 0 else np.inf)
-                se = min(su, sv)
-                last = se >= sb
-                if last:
-                    se = sb
-                if se < s:
-                    se = s
-                zlo = p0z + (se if dz < 0 else s) * dz
-                skip = True
-                if L > 0:
-                    if zlo <= pyr[offs[L] + b * wid[L] + a]:
-                        # descend into the child block that holds the ray at s
-                        skip = False
-                        L -= 1
-                        half = 0.5 * size
-                        mid = (2 * a + 1) * half
-                        pu = p0u + s * du
-                        a = 2 * a + (1 if (pu > mid or (pu == mid and du >= 0)) else 0)
-                        mid = (2 * b + 1) * half
-                        pv = p0v + s * dv
-                        b = 2 * b + (1 if (pv > mid or (pv == mid and dv >= 0)) else 0)
-                        a = min(a, wid[L] - 1)
-                        b = min(b, hei[L] - 1)
-                else:
-                    z00, z10 = Z[b, a], Z[b, a + 1]
-                    z01, z11 = Z[b + 1, a], Z[b + 1, a + 1]
-                    if np.isfinite(z00) and np.isfinite(z10) and np.isfinite(z01) and np.isfinite(z11):
-                        r = _cell_root(p0u + s * du - a, p0v + s * dv - b, p0z + s * dz, du, dv, dz,
-                                       float(z00), float(z10), float(z01), float(z11), se - s)
-                        if r == -2.0:  # under the surface where the cell begins
-                            if first and s == sa:
-                                result = ENTERS_BELOW if clipped else BELOW
-                            else:
-                                result = HIT
-                            out_s[i] = s
-                            skip = False
-                            guard = -1
-                        elif r >= 0.0:
+            su = ((a + 1) * size - p0u) * iu if du > 0 else ((a * size - p0u) * iu if du < 0 else np.inf)
+            sv = ((b + 1) * size - p0v) * iv if dv > 0 else ((b * size - p0v) * iv if dv < 0 else np.inf)
+            se = min(su, sv)
+            last = se >= sb
+            if last:
+                se = sb
+            if se < s:
+                se = s
+            zlo = p0z + (se if dz < 0 else s) * dz
+            skip = True
+            if L > 0:
+                if zlo <= pyr[offs[L] + b * wid[L] + a]:
+                    # descend into the child block that holds the ray at s
+                    skip = False
+                    L -= 1
+                    half = 0.5 * size
+                    mid = (2 * a + 1) * half
+                    pu = p0u + s * du
+                    a = 2 * a + (1 if (pu > mid or (pu == mid and du >= 0)) else 0)
+                    mid = (2 * b + 1) * half
+                    pv = p0v + s * dv
+                    b = 2 * b + (1 if (pv > mid or (pv == mid and dv >= 0)) else 0)
+                    a = min(a, wid[L] - 1)
+                    b = min(b, hei[L] - 1)
+            else:
+                z00, z10 = Z[b, a], Z[b, a + 1]
+                z01, z11 = Z[b + 1, a], Z[b + 1, a + 1]
+                if np.isfinite(z00) and np.isfinite(z10) and np.isfinite(z01) and np.isfinite(z11):
+                    r = _cell_root(p0u + s * du - a, p0v + s * dv - b, p0z + s * dz, du, dv, dz,
+                                   float(z00), float(z10), float(z01), float(z11), se - s)
+                    if r == -2.0:  # under the surface where the cell begins
+                        if first and s == sa:
+                            result = ENTERS_BELOW if clipped else BELOW
+                        else:
                             result = HIT
-                            out_s[i] = s + r
-                            skip = False
-                            guard = -1
-                    else:
-                        # a no-data cell: transparent, unless the ray passes below a post of its rim
-                        mx = -np.inf
-                        for zc in (z00, z10, z01, z11):
-                            if np.isfinite(zc) and zc > mx:
-                                mx = zc
-                        if zlo <= mx:
-                            result = NO_DATA
-                            out_s[i] = s
-                            skip = False
-                            guard = -1
-                if skip:
-                    if last:
+                        hit_s = s
+                        skip = False
+                        guard = -1
+                    elif r >= 0.0:
+                        result = HIT
+                        hit_s = s + r
+                        skip = False
+                        guard = -1
+                else:
+                    # a no-data cell: transparent, unless the ray passes below a post of its rim
+                    mx = -np.inf
+                    for zc in (z00, z10, z01, z11):
+                        if np.isfinite(zc) and zc > mx:
+                            mx = zc
+                    if zlo <= mx:
+                        result = NO_DATA
+                        hit_s = s
+                        skip = False
+                        guard = -1
+            if skip:
+                if last:
+                    break
+                if su <= sv:
+                    na = a + (1 if du > 0 else -1)
+                    if na < 0 or na >= wid[L]:
                         break
-                    if su <= sv:
-                        na = a + (1 if du > 0 else -1)
-                        if na < 0 or na >= wid[L]:
-                            break
-                        up = (na >> 1) != (a >> 1)
-                        a = na
-                    else:
-                        nb = b + (1 if dv > 0 else -1)
-                        if nb < 0 or nb >= hei[L]:
-                            break
-                        up = (nb >> 1) != (b >> 1)
-                        b = nb
-                    s = se
-                    if up and L < top:
-                        L += 1
-                        a >>= 1
-                        b >>= 1
-            if result != MISS:
-                out_code[i] = result
-                out_seg[i] = k
-                break
+                    up = (na >> 1) != (a >> 1)
+                    a = na
+                else:
+                    nb = b + (1 if dv > 0 else -1)
+                    if nb < 0 or nb >= hei[L]:
+                        break
+                    up = (nb >> 1) != (b >> 1)
+                    b = nb
+                s = se
+                if up and L < top:
+                    L += 1
+                    a >>= 1
+                    b >>= 1
+        if result != MISS:
+            return result, k, hit_s
+    return MISS, -1, np.nan
 
 
 def _cell(p, d, size, w):

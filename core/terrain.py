@@ -115,12 +115,17 @@ class Terrain:
         return self.pose.to_work(self.to_control(u, v, z).reshape(-1, 3)).reshape(np.shape(u) + (3,))
 
     def _build_lattice(self):
+        """Ψ exact on a lattice over the DEM, then the cheapest representation that reproduces
+        exact values at the lattice cells' centres to :data:`_LATTICE_TOL`: affine (the DEM in
+        the control's coordinates), a polynomial (the earth's curvature and the map projection
+        over a DEM's extent are smooth), or the lattice itself, refined."""
         nx, ny = self.dem.nodes
         zlo, zhi = self._zlo, self._zhi
         # Ψ is exactly affine when the DEM is in the control's CRS and the pose works in the
         # control's coordinates: two lattice nodes a side reproduce it
         self.affine = self._transform is None and self.pose.frame != "local"
-        n = 2 if self.affine else 9
+        self._poly = None
+        n = 2 if self.affine else 17
         while True:
             nu, nv = min(n, max(2, nx)), min(n, max(2, ny))
             su, sv = (nx - 1) / (nu - 1), (ny - 1) / (nv - 1)
@@ -129,14 +134,26 @@ class Terrain:
             hi = self._exact_work(uu, vv, np.full(uu.shape, zhi))
             B = (hi - lo) / (zhi - zlo)
             self._set_lattice(np.concatenate([lo - zlo * B, B], -1), su, sv)
+            if n == 2 or self.affine:
+                self._fit_affine(uu, vv, lo, hi)
             if self.affine:
                 err = 0.0
                 break
             # check at the cells' centres, at mid height
             cu, cv = np.meshgrid((np.arange(nu - 1) + 0.5) * su, (np.arange(nv - 1) + 0.5) * sv)
             zm = np.full(cu.shape, 0.5 * (zlo + zhi))
-            miss = self.to_work(cu, cv, zm) - self._exact_work(cu, cv, zm)
-            err = float(np.max(np.linalg.norm(miss, axis=-1)))
+            exact = self._exact_work(cu, cv, zm)
+            if n == 17:
+                self._fit_affine(uu, vv, lo, hi)
+                for deg in (3, 4, 5):
+                    self._poly = _Poly.fit(uu, vv, zlo, zhi, lo, hi, deg, nx, ny)
+                    err = float(np.max(np.linalg.norm(self.to_work(cu, cv, zm) - exact, axis=-1)))
+                    if err <= _LATTICE_TOL:
+                        break
+                    self._poly = None
+                if self._poly is not None:
+                    break
+            err = float(np.max(np.linalg.norm(self.to_work(cu, cv, zm) - exact, axis=-1)))
             if err <= _LATTICE_TOL or (nu >= min(nx, _MAX_LATTICE) and nv >= min(ny, _MAX_LATTICE)):
                 break
             n = 2 * n - 1
@@ -145,8 +162,11 @@ class Terrain:
             self.notes += (("dem_lattice", f"the DEM's map to the pose's frame is interpolated to "
                             f"{err:.3g} m (more than {_LATTICE_TOL} m): crop the DEM to the area of "
                             "interest"),)
-        # the best affine fit of Ψ, its inverse (the fixed-point iteration's Jacobian) and how
-        # far Ψ strays from it over the DEM (for the rays' chords); centred for conditioning
+
+    def _fit_affine(self, uu, vv, lo, hi):
+        """The best affine fit of Ψ, its inverse (the fixed-point iteration's Jacobian) and how
+        far Ψ strays from it over the DEM (for the rays' chords); centred for conditioning."""
+        zlo, zhi = self._zlo, self._zhi
         m = uu.size
         G = np.stack([np.tile(uu.ravel(), 2), np.tile(vv.ravel(), 2), np.repeat([zlo, zhi], m)], -1)
         Wn = np.concatenate([lo.reshape(-1, 3), hi.reshape(-1, 3)])
@@ -180,13 +200,22 @@ class Terrain:
         return c, (lu - j)[..., None], (lv - i)[..., None]
 
     def to_work(self, u, v, z) -> np.ndarray:
-        """Ψ: grid space → W, interpolated on the lattice (linear beyond the DEM's edges)."""
+        """Ψ: grid space → W (affine, polynomial or lattice; linear beyond the DEM's edges)."""
+        if self.affine:
+            g = np.stack(np.broadcast_arrays(*(np.asarray(c, dtype=float) for c in (u, v, z))), -1)
+            return (g - self._g0) @ self._M.T + self._w0
+        if self._poly is not None:
+            return self._poly.value(u, v, z)
         c, fx, fy = self._lattice_at(u, v)
         val = c[..., 0, :] + c[..., 1, :] * fx + (c[..., 2, :] + c[..., 3, :] * fx) * fy
         return val[..., :3] + np.asarray(z, dtype=float)[..., None] * val[..., 3:]
 
     def jacobian(self, u, v, z) -> np.ndarray:
-        """(…, 3, 3) ∂W/∂(u, v, z) of the interpolated Ψ (columns: ∂/∂u, ∂/∂v, ∂/∂z)."""
+        """(…, 3, 3) ∂W/∂(u, v, z) of Ψ (columns: ∂/∂u, ∂/∂v, ∂/∂z)."""
+        if self.affine:
+            return np.broadcast_to(self._M, np.shape(u) + (3, 3))
+        if self._poly is not None:
+            return self._poly.jacobian(u, v, z)
         c, fx, fy = self._lattice_at(u, v)
         z = np.asarray(z, dtype=float)[..., None]
         d_u = (c[..., 1, :] + c[..., 3, :] * fy) / self._su
@@ -203,7 +232,7 @@ class Terrain:
         for _ in range(iterations):
             step = (w - self.to_work(g[..., 0], g[..., 1], g[..., 2])) @ self._Minv.T
             g += step
-            if not np.any(np.abs(step) > 1e-9):
+            if not np.any(np.abs(step) > 1e-7):  # cells and metres: 0.1 µm on a 1 m grid
                 break
         return g
 
@@ -212,17 +241,24 @@ class Terrain:
         """First intersections of rays (W) with the DEM.
 
         Returns (t, node, code): distance along each ray (NaN without a hit), the hit in
-        grid space (u, v, z on the surface), and the march's code per ray
+        grid space (u, v; z on the ray, within the refinement's 1 mm of the surface's), and the
+        march's code per ray
         (:data:`.raycast.HIT` …; ``MISS`` also for rays that never reach the DEM), plus
         ``rising`` (n,) bool: whether the ray climbs in the DEM's heights where it ends.
         """
+        from . import ray_engine
+
         d = np.atleast_2d(np.asarray(directions, dtype=float))
         n = len(d)
+        C = np.asarray(origin, dtype=float)
+        kernels = ray_engine.kernels(self.engine, n)
+        if kernels is not None:
+            lo, hi = self._box()
+            return ray_engine.cast(self, kernels[0], C, d, lo, hi, self._chord_length(), _MAX_CHORDS)
         t = np.full(n, np.nan)
         node = np.full((n, 3), np.nan)
         code = np.full(n, 1, dtype=np.int8)
         rising = np.zeros(n, dtype=bool)
-        C = np.asarray(origin, dtype=float)
         for s in range(0, n, _RAY_CHUNK):
             e = min(n, s + _RAY_CHUNK)
             t[s:e], node[s:e], code[s:e], rising[s:e] = self._cast_chunk(C, d[s:e])
@@ -235,11 +271,7 @@ class Terrain:
         nx, ny = self.dem.nodes
         gC = (C - self._w0) @ self._Minv.T + self._g0
         gd = d @ self._Minv.T
-        # the part of each ray inside the DEM's box in G, from the affine map widened by how
-        # far Ψ strays from it
-        pad = self.deviation * 1.5 + np.array([1.0, 1.0, 0.01])
-        lo = np.array([0.0, 0.0, self._zlo]) - pad
-        hi = np.array([nx - 1.0, ny - 1.0, self._zhi]) + pad
+        lo, hi = self._box()
         with np.errstate(divide="ignore", invalid="ignore"):
             t1 = (lo - gC) / gd
             t2 = (hi - gC) / gd
@@ -279,9 +311,15 @@ class Terrain:
             if not self.affine:
                 th, g = self._refine(C, d[h], th, g)
             t[h] = th
-            z = self.dem.sample(g[:, 0], g[:, 1])
-            node[h] = np.stack([g[:, 0], g[:, 1], np.where(np.isfinite(z), z, g[:, 2])], -1)
+            node[h] = g  # (u, v) of the hit; its height is the surface's there
         return t, node, code, rising
+
+    def _box(self):
+        """The DEM's box in G, widened by how far Ψ strays from its affine fit: the part of each
+        ray the march needs lies in it, found with the affine map."""
+        nx, ny = self.dem.nodes
+        pad = self.deviation * 1.5 + np.array([1.0, 1.0, 0.01])
+        return np.array([0.0, 0.0, self._zlo]) - pad, np.array([nx - 1.0, ny - 1.0, self._zhi]) + pad
 
     def _chord_length(self) -> float:
         """The longest chord (m along the ray) whose sag stays below :data:`_CHORD_SAG`.
@@ -297,31 +335,102 @@ class Terrain:
         return math.sqrt(8.0 * _CHORD_SAG / kappa) if kappa > 0 else np.inf
 
     def _refine(self, C, d, t, g):
-        """Secant steps on h(t) = z(t) − Z(u(t), v(t)) along the exact image of the ray, each
-        inverse map warm-started from the last (``g``: the chord's hit in grid space)."""
-        eps = 0.25 * self.cell_size
-        state = {"g": g}
-
-        def height_above(tt):
-            state["g"] = self.from_work(C + tt[:, None] * d, start=state["g"])
-            gg = state["g"]
-            return gg[:, 2] - self.dem.sample(gg[:, 0], gg[:, 1])
-
-        t1 = t
-        h1 = height_above(t1)
-        t0 = t - eps
-        h0 = height_above(t0)
+        """The chord's hit carried onto the exact curve (Φ, warm-started from the chord point
+        ``g``), then Newton steps on h(t) = z(t) − Z(u(t), v(t)) along the curve's tangent —
+        straight to 1e-9 m over the steps (the curve bends by about 1e-7 per metre) — with
+        h'(t) = (−Z_u, −Z_v, 1)·Φ'·d, Φ' ≈ the affine fit's inverse."""
+        gd = d @ self._Minv.T  # dG/dt
+        t0, g0 = t, g
+        gg = self.from_work(C + t[:, None] * d, start=g)
         for _ in range(4):
+            z, zu, zv = self.dem.sample_with_gradient(gg[:, 0], gg[:, 1])
+            slope = gd[:, 2] - zu * gd[:, 0] - zv * gd[:, 1]
             with np.errstate(divide="ignore", invalid="ignore"):
-                tn = t0 - h0 * (t0 - t1) / (h0 - h1)
-            tn = np.where(np.isfinite(tn) & (np.abs(tn - t) < 4 * eps + 1.0), tn, t0)
-            t1, h1 = t0, h0
-            t0 = tn
-            h0 = height_above(t0)
-            if not np.any(np.abs(t0 - t1) > 1e-6):
+                dt = -(gg[:, 2] - z) / slope
+            dt = np.where(np.isfinite(dt) & (np.abs(dt) < 4.0 * self.cell_size + 1.0), dt, 0.0)
+            t = t + dt
+            gg = gg + dt[:, None] * gd
+            if not np.any(np.abs(dt) > 1e-7):
                 break
-        good = np.isfinite(h0) & (np.abs(h0) < 1e-3)
-        return np.where(good, t0, t), np.where(good[:, None], state["g"], g)
+        z = self.dem.sample(gg[:, 0], gg[:, 1])
+        good = np.isfinite(z) & (np.abs(gg[:, 2] - z) < 1e-3)
+        return np.where(good, t, t0), np.where(good[:, None], gg, g0)
+
+
+class _Poly:
+    """Ψ(u, v, z) = A(u, v) + z·B(u, v) with A of total degree ``deg`` and B of ``deg`` − 1 in
+    the DEM's grid coordinates scaled to [−1, 1]: a least-squares fit to Ψ's exact values on a
+    lattice, evaluated with one matrix product per batch of points (no gathers)."""
+
+    def __init__(self, deg, centre, scale, coef):
+        self.deg, self.centre, self.scale, self.coef = deg, centre, scale, coef
+        self.na = (deg + 1) * (deg + 2) // 2
+
+    @classmethod
+    def fit(cls, uu, vv, zlo, zhi, lo, hi, deg, nx, ny):
+        centre = np.array([0.5 * (nx - 1), 0.5 * (ny - 1)])
+        scale = np.maximum(centre, 0.5)
+        m = uu.size
+        u = np.tile(uu.ravel(), 2)
+        v = np.tile(vv.ravel(), 2)
+        z = np.repeat([zlo, zhi], m)
+        proto = cls(deg, centre, scale, None)
+        T = proto._terms(u, v, z)
+        W = np.concatenate([lo.reshape(-1, 3), hi.reshape(-1, 3)])
+        coef, *_ = np.linalg.lstsq(T, W, rcond=None)
+        return cls(deg, centre, scale, coef)
+
+    def _powers(self, u, v):
+        a = (np.asarray(u, dtype=float) - self.centre[0]) / self.scale[0]
+        b = (np.asarray(v, dtype=float) - self.centre[1]) / self.scale[1]
+        pa, pb = [np.ones_like(a)], [np.ones_like(b)]
+        for _ in range(self.deg):
+            pa.append(pa[-1] * a)
+            pb.append(pb[-1] * b)
+        return pa, pb
+
+    def _monomials(self, pa, pb, deg):
+        return [pa[i] * pb[j] for t in range(deg + 1) for i, j in ((t - k, k) for k in range(t + 1))]
+
+    def _terms(self, u, v, z):
+        pa, pb = self._powers(u, v)
+        z = np.asarray(z, dtype=float)
+        mono = self._monomials(pa, pb, self.deg)
+        return np.stack(mono + [z * m for m in mono[: self.deg * (self.deg + 1) // 2]], -1)
+
+    def value(self, u, v, z):
+        """Ψ at the points: the terms accumulated one by one (no (n, terms) array)."""
+        pa, pb = self._powers(u, v)
+        z = np.asarray(z, dtype=float)
+        c = self.coef
+        nb = self.deg * (self.deg + 1) // 2
+        out = np.empty(np.shape(pa[0]) + (3,))
+        a_part = [None] * 3
+        b_part = [None] * 3
+        for k, (i, j) in enumerate((t - q, q) for t in range(self.deg + 1) for q in range(t + 1)):
+            m = pa[i] * pb[j] if i and j else (pa[i] if j == 0 else pb[j])
+            for ax in range(3):
+                a_part[ax] = m * c[k, ax] if a_part[ax] is None else a_part[ax] + m * c[k, ax]
+                if k < nb:
+                    cb = c[self.na + k, ax]
+                    b_part[ax] = m * cb if b_part[ax] is None else b_part[ax] + m * cb
+        for ax in range(3):
+            out[..., ax] = a_part[ax] + z * b_part[ax]
+        return out
+
+    def jacobian(self, u, v, z):
+        pa, pb = self._powers(u, v)
+        z = np.asarray(z, dtype=float)
+        zero = np.zeros_like(pa[0])
+        ia = [(t - k, k) for t in range(self.deg + 1) for k in range(t + 1)]
+        nb = self.deg * (self.deg + 1) // 2
+        du = [i * pa[i - 1] * pb[j] if i else zero for i, j in ia]
+        dv = [j * pa[i] * pb[j - 1] if j else zero for i, j in ia]
+        mono_b = self._monomials(pa, pb, self.deg)[:nb]
+        Tu = np.stack(du + [z * m for m in du[:nb]], -1) / self.scale[0]
+        Tv = np.stack(dv + [z * m for m in dv[:nb]], -1) / self.scale[1]
+        Tz = np.stack([zero] * len(ia) + mono_b, -1)
+        return np.stack([Tu @ self.coef, Tv @ self.coef, Tz @ self.coef], -1)
 
 
 # ---------------------------------------------------------------------------- heights

@@ -185,6 +185,7 @@ def test_a_no_data_hole_stops_the_rays_that_go_into_it():
 
 
 def test_the_engines_agree(world):
+    """numpy and the compiled engine (march, chords, refinement, σ) give the same answers."""
     rep, ter = world
     px = grid_pixels(30, 20)
     rays = ray(rep, px)
@@ -203,7 +204,15 @@ def test_the_engines_agree(world):
     c = ter_nb.cast(rays.origin, rays.directions)
     for x, y in ((a, b), (b, c)):
         assert np.array_equal(x[2], y[2])
-        assert np.allclose(x[0], y[0], equal_nan=True, atol=1e-7)
+        assert np.allclose(x[0], y[0], equal_nan=True, atol=1e-6)
+    # the whole of intersect, σ included, in the frame with curvature too
+    local = dict(_local_world(), covariance=rep["covariance"])
+    for pose in (rep, local):
+        p = intersect(pose, px, ter.dem, engine="numpy")
+        q = intersect(pose, px, ter.dem, engine="numba")
+        assert np.array_equal(p.status, q.status)
+        assert np.nanmax(np.abs(p.xyz - q.xyz)) < 1e-4
+        assert np.nanmax(np.abs(p.sigma - q.sigma) / p.sigma) < 1e-6
 
 
 # ---------------------------------------------------------------------------- precision

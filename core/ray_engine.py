@@ -1,0 +1,407 @@
+"""The compiled engine of :func:`~.monoplot.intersect` (numba, the optional ``fast`` extra).
+
+The numpy path (:meth:`.terrain.Terrain.cast` and :func:`.monoplot._covariance`) works array
+by array: cheap per operation, but a ray passes through a few hundred of them.  Here one
+compiled loop per chunk of rays takes each ray from its direction to its hit — the part of it
+inside the DEM's box, its chords in the DEM's grid space (Φ by the same fixed-point iteration
+on the same map: affine, polynomial or lattice), the march (:func:`.raycast._march_ray`, the
+very code of the numba march), the Newton refinement on the exact curve — and each hit to its
+covariance (the same first-order propagation).  Chunks run on worker threads (no GIL).  The
+answers are the numpy path's, to rounding; ``engine="numpy"`` keeps the numpy path, the tested
+reference.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from . import raycast
+from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the compiled one replaces it
+
+AFFINE, POLY, LATTICE = 0, 1, 2
+_CHUNK = 8192
+_KERNELS = None
+
+
+def kernels(engine: str, n: int):
+    """(cast, sigma) compiled kernels, or None for the numpy path (the rules of
+    :func:`.raycast._kernel`: ``auto`` compiles for many rays, or once loaded)."""
+    global _KERNELS
+    if raycast._kernel(engine, n) is None:
+        return None
+    if _KERNELS is None:
+        import numba
+
+        jit = raycast.compile_helpers(numba)
+        # the small helpers inlined: a call that passes a dozen arrays costs more (reference
+        # counting) than the helper's arithmetic
+        inline = numba.njit(cache=True, nogil=True, inline="always")
+        g = globals()
+        g["_march_ray"] = raycast._march_ray
+        for name in ("_k_psi", "_k_phi", "_k_jac", "_k_dem"):
+            if not hasattr(g[name], "py_func"):
+                g[name] = inline(g[name])
+        _KERNELS = (jit(_k_cast), jit(_k_sigma))
+    return _KERNELS
+
+
+def map_params(terrain):
+    """Ψ's representation as plain arrays for the kernels (unused parts are small dummies)."""
+    kind = AFFINE if terrain.affine else LATTICE
+    coef, exps, na, nb = np.zeros((1, 3)), np.zeros((1, 2), np.int64), 0, 0
+    centre, scale = np.zeros(2), np.ones(2)
+    if not terrain.affine and terrain._poly is not None:
+        p = terrain._poly
+        kind, coef = POLY, np.ascontiguousarray(p.coef)
+        exps = np.array([(t - k, k) for t in range(p.deg + 1) for k in range(t + 1)], dtype=np.int64)
+        na, nb = p.na, p.deg * (p.deg + 1) // 2
+        centre, scale = np.asarray(p.centre, float), np.asarray(p.scale, float)
+    return (kind, np.ascontiguousarray(terrain._M), np.ascontiguousarray(terrain._Minv),
+            np.asarray(terrain._g0, float), np.asarray(terrain._w0, float), coef, exps, na, nb, centre, scale,
+            terrain._cells, float(terrain._su), float(terrain._sv), int(terrain._nu), int(terrain._nv))
+
+
+def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None):
+    """Run the compiled cast over chunks of rays: (t, node, code, rising) like Terrain.cast."""
+    n = len(d)
+    t = np.full(n, np.nan)
+    node = np.full((n, 3), np.nan)
+    code = np.full(n, raycast.MISS, dtype=np.int8)
+    rising = np.zeros(n, dtype=np.bool_)
+    dem = terrain.dem
+    pyr = dem.pyramid
+    wid, hei = raycast._level_sizes(dem, pyr)
+    mp = map_params(terrain)
+    d = np.ascontiguousarray(d, dtype=np.float64)
+    C = np.asarray(C, dtype=np.float64)
+    lm = float(lmax) if math.isfinite(lmax) else 1e300
+
+    def run(b):
+        i, j = b
+        kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
+               bool(terrain.affine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j], rising[i:j])
+
+    _run_chunks(run, n, threads)
+    return t, node, code, rising
+
+
+def sigma(terrain, kernel, C, d, g, X, S, sz, threads=None):
+    """The compiled covariances (m, 3, 3) in W of hits ``g`` (u, v, z) at ``X`` (W)."""
+    m = len(d)
+    out = np.full((m, 3, 3), np.nan)
+    mp = map_params(terrain)
+    d = np.ascontiguousarray(d, dtype=np.float64)
+    g = np.ascontiguousarray(g, dtype=np.float64)
+    X = np.ascontiguousarray(X, dtype=np.float64)
+    S = np.ascontiguousarray(S, dtype=np.float64)
+
+    def run(b):
+        i, j = b
+        kernel(np.asarray(C, dtype=np.float64), d[i:j], g[i:j], X[i:j], *mp, terrain.dem.heights, S,
+               float(sz), out[i:j])
+
+    _run_chunks(run, m, threads)
+    return out
+
+
+def _run_chunks(run, n, threads):
+    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
+    workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
+    if workers == 1:
+        for b in bounds:
+            run(b)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(run, bounds))
+
+
+# ---------------------------------------------------------------------------- scalar kernels
+def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, out, sc):
+    """Ψ(u, v, z) → out (3,): terrain.Terrain.to_work, one point (``sc``: (2, 8) scratch)."""
+    if kind == 0:
+        a, b, c = u - g0[0], v - g0[1], z - g0[2]
+        for ax in range(3):
+            out[ax] = w0[ax] + M[ax, 0] * a + M[ax, 1] * b + M[ax, 2] * c
+    elif kind == 1 and na == 10:  # degree 3, written out (the usual fit)
+        a = (u - centre[0]) / scale[0]
+        b = (v - centre[1]) / scale[1]
+        a2, b2, ab = a * a, b * b, a * b
+        a3, a2b, ab2, b3 = a2 * a, a2 * b, a * b2, b2 * b
+        for ax in range(3):
+            c = coef
+            quad = c[0, ax] + a * c[1, ax] + b * c[2, ax] + a2 * c[3, ax] + ab * c[4, ax] + b2 * c[5, ax]
+            cub = a3 * c[6, ax] + a2b * c[7, ax] + ab2 * c[8, ax] + b3 * c[9, ax]
+            zb = (c[10, ax] + a * c[11, ax] + b * c[12, ax] + a2 * c[13, ax] + ab * c[14, ax]
+                  + b2 * c[15, ax])
+            out[ax] = quad + cub + z * zb
+    elif kind == 1:
+        a = (u - centre[0]) / scale[0]
+        b = (v - centre[1]) / scale[1]
+        pa, pb = sc[0], sc[1]
+        pa[0] = pb[0] = 1.0
+        for q in range(1, 8):  # powers by products (pow() would dominate the kernel)
+            pa[q] = pa[q - 1] * a
+            pb[q] = pb[q - 1] * b
+        o0 = o1 = o2 = 0.0
+        for k in range(na):
+            m = pa[exps[k, 0]] * pb[exps[k, 1]]
+            o0 += m * coef[k, 0]
+            o1 += m * coef[k, 1]
+            o2 += m * coef[k, 2]
+            if k < nb:
+                mz = z * m
+                o0 += mz * coef[na + k, 0]
+                o1 += mz * coef[na + k, 1]
+                o2 += mz * coef[na + k, 2]
+        out[0], out[1], out[2] = o0, o1, o2
+    else:
+        lu, lv = u / su, v / sv
+        j = min(max(int(np.floor(lu)), 0), nu - 2) if np.isfinite(lu) else 0
+        i = min(max(int(np.floor(lv)), 0), nv - 2) if np.isfinite(lv) else 0
+        fx, fy = lu - j, lv - i
+        c0 = i * (nu - 1) + j
+        for ax in range(3):
+            va = cells[c0, 0, ax] + cells[c0, 1, ax] * fx + (cells[c0, 2, ax] + cells[c0, 3, ax] * fx) * fy
+            vb = (cells[c0, 0, 3 + ax] + cells[c0, 1, 3 + ax] * fx
+                  + (cells[c0, 2, 3 + ax] + cells[c0, 3, 3 + ax] * fx) * fy)
+            out[ax] = va + z * vb
+
+
+def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
+           out, tmp, sc):
+    """Φ = Ψ⁻¹: W point ``w`` → out (u, v, z), fixed-point steps with the affine fit's inverse."""
+    if warm and kind != 0:
+        for ax in range(3):
+            out[ax] = start[ax]
+    else:
+        for ax in range(3):
+            out[ax] = (g0[ax] + Minv[ax, 0] * (w[0] - w0[0]) + Minv[ax, 1] * (w[1] - w0[1])
+                       + Minv[ax, 2] * (w[2] - w0[2]))
+    if kind == 0:
+        return
+    for _ in range(8):
+        _k_psi(out[0], out[1], out[2], kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
+               su, sv, nu, nv, tmp, sc)
+        r0, r1, r2 = w[0] - tmp[0], w[1] - tmp[1], w[2] - tmp[2]
+        big = 0.0
+        for ax in range(3):
+            st = Minv[ax, 0] * r0 + Minv[ax, 1] * r1 + Minv[ax, 2] * r2
+            out[ax] += st
+            big = max(big, abs(st))
+        if not big > 1e-6:  # cells and metres: a micrometre on a 1 m grid
+            break
+
+
+def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, J, sc):
+    """∂W/∂(u, v, z) (3, 3), columns ∂/∂u, ∂/∂v, ∂/∂z: terrain.Terrain.jacobian, one point."""
+    if kind == 0:
+        for r in range(3):
+            for c in range(3):
+                J[r, c] = M[r, c]
+    elif kind == 1:
+        a = (u - centre[0]) / scale[0]
+        b = (v - centre[1]) / scale[1]
+        pa, pb = sc[0], sc[1]
+        pa[0] = pb[0] = 1.0
+        for q in range(1, 8):
+            pa[q] = pa[q - 1] * a
+            pb[q] = pb[q - 1] * b
+        for r in range(3):
+            for c in range(3):
+                J[r, c] = 0.0
+        for k in range(na):
+            i, j = exps[k, 0], exps[k, 1]
+            m = pa[i] * pb[j]
+            mu = i * pa[i - 1] * pb[j] / scale[0] if i > 0 else 0.0
+            mv = j * pa[i] * pb[j - 1] / scale[1] if j > 0 else 0.0
+            for ax in range(3):
+                J[ax, 0] += mu * coef[k, ax]
+                J[ax, 1] += mv * coef[k, ax]
+                if k < nb:
+                    cb = coef[na + k, ax]
+                    J[ax, 0] += z * mu * cb
+                    J[ax, 1] += z * mv * cb
+                    J[ax, 2] += m * cb
+    else:
+        lu, lv = u / su, v / sv
+        j = min(max(int(np.floor(lu)), 0), nu - 2)
+        i = min(max(int(np.floor(lv)), 0), nv - 2)
+        fx, fy = lu - j, lv - i
+        c0 = i * (nu - 1) + j
+        for ax in range(3):
+            au = (cells[c0, 1, ax] + cells[c0, 3, ax] * fy) / su
+            av = (cells[c0, 2, ax] + cells[c0, 3, ax] * fx) / sv
+            bu = (cells[c0, 1, 3 + ax] + cells[c0, 3, 3 + ax] * fy) / su
+            bv = (cells[c0, 2, 3 + ax] + cells[c0, 3, 3 + ax] * fx) / sv
+            J[ax, 0] = au + z * bu
+            J[ax, 1] = av + z * bv
+            J[ax, 2] = (cells[c0, 0, 3 + ax] + cells[c0, 1, 3 + ax] * fx
+                        + (cells[c0, 2, 3 + ax] + cells[c0, 3, 3 + ax] * fx) * fy)
+
+
+def _k_dem(Z, u, v):
+    """(z, ∂z/∂u, ∂z/∂v) of the bilinear surface; NaN off the grid: dem.DEM.sample_with_gradient."""
+    ny, nx = Z.shape
+    if not (u >= 0.0 and u <= nx - 1.0 and v >= 0.0 and v <= ny - 1.0):
+        return np.nan, np.nan, np.nan
+    j = min(int(u), nx - 2)
+    i = min(int(v), ny - 2)
+    fx, fy = u - j, v - i
+    z00, z10 = float(Z[i, j]), float(Z[i, j + 1])
+    z01, z11 = float(Z[i + 1, j]), float(Z[i + 1, j + 1])
+    e, g, q = z10 - z00, z01 - z00, z00 - z10 - z01 + z11
+    return z00 + e * fx + g * fy + q * fx * fy, e + q * fy, g + q * fx
+
+
+def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,  # noqa: C901
+            Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, affine, cell_size, out_t, out_g, out_code,
+            out_rising):
+    """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass."""
+    kn = np.empty((max_chords + 1, 3))
+    tk = np.empty(max_chords + 1)
+    sc = np.empty((2, 8))
+    tmp = np.empty(3)
+    w = np.empty(3)
+    g = np.empty(3)
+    gs = np.empty(3)
+    gd = np.empty(3)
+    gC = np.empty(3)
+    for ax in range(3):
+        gC[ax] = (g0[ax] + Minv[ax, 0] * (C[0] - w0[0]) + Minv[ax, 1] * (C[1] - w0[1])
+                  + Minv[ax, 2] * (C[2] - w0[2]))
+    for i in range(D.shape[0]):
+        out_code[i] = 1  # MISS
+        out_t[i] = np.nan
+        for ax in range(3):
+            out_g[i, ax] = np.nan
+        d0, d1, d2 = D[i, 0], D[i, 1], D[i, 2]
+        if not (np.isfinite(d0) and np.isfinite(d1) and np.isfinite(d2)):
+            out_rising[i] = False
+            continue
+        for ax in range(3):
+            gd[ax] = Minv[ax, 0] * d0 + Minv[ax, 1] * d1 + Minv[ax, 2] * d2
+        out_rising[i] = gd[2] > 0
+        t_in, t_out = 0.0, np.inf
+        empty = False
+        for ax in range(3):
+            if gd[ax] == 0.0:
+                if gC[ax] < lo[ax] or gC[ax] > hi[ax]:
+                    empty = True
+            else:
+                t1, t2 = (lo[ax] - gC[ax]) / gd[ax], (hi[ax] - gC[ax]) / gd[ax]
+                if t1 > t2:
+                    t1, t2 = t2, t1
+                t_in, t_out = max(t_in, t1), min(t_out, t2)
+        if empty or not t_out > t_in:
+            continue
+        length = t_out - t_in
+        K = min(max(int(np.ceil(length / lmax)), 1), max_chords)
+        for k in range(K + 1):
+            tk[k] = t_in + length * k / K
+            w[0], w[1], w[2] = C[0] + tk[k] * d0, C[1] + tk[k] * d1, C[2] + tk[k] * d2
+            if k == 0:
+                _k_phi(w, False, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
+                       nu, nv, g, tmp, sc)
+            else:
+                for ax in range(3):
+                    gs[ax] = kn[k - 1, ax] + (tk[k] - tk[k - 1]) * gd[ax]
+                _k_phi(w, True, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
+                       nu, nv, g, tmp, sc)
+            for ax in range(3):
+                kn[k, ax] = g[ax]
+        code, seg, s = _march_ray(kn, K, Z, pyr, offs, wid, hei)
+        out_rising[i] = kn[K, 2] - kn[K - 1, 2] > 0
+        out_code[i] = code
+        if code != 0:  # not a HIT
+            continue
+        th = tk[seg] + s * (tk[seg + 1] - tk[seg])
+        for ax in range(3):
+            g[ax] = kn[seg, ax] + s * (kn[seg + 1, ax] - kn[seg, ax])
+        if not affine:
+            # on the exact curve at the chord's hit, then Newton on h(t) = z(t) − Z(u(t), v(t))
+            # along its tangent (straight to 1e-9 m over the steps: the curve bends by ~1e-7/m),
+            # h' = (−Z_u, −Z_v, 1)·Φ'·d with Φ' ≈ the affine fit's inverse
+            t0 = th
+            for ax in range(3):
+                gs[ax] = g[ax]
+            w[0], w[1], w[2] = C[0] + th * d0, C[1] + th * d1, C[2] + th * d2
+            _k_phi(w, True, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
+                   nu, nv, g, tmp, sc)
+            for _ in range(4):
+                z, zu, zv = _k_dem(Z, g[0], g[1])
+                slope = gd[2] - zu * gd[0] - zv * gd[1]
+                dt = -(g[2] - z) / slope if slope != 0.0 else 0.0
+                if not (np.isfinite(dt) and abs(dt) < 4.0 * cell_size + 1.0):
+                    dt = 0.0
+                th += dt
+                for ax in range(3):
+                    g[ax] += dt * gd[ax]
+                if not abs(dt) > 1e-7:
+                    break
+            z, _, _ = _k_dem(Z, g[0], g[1])
+            if not (np.isfinite(z) and abs(g[2] - z) < 1e-3):  # keep the chord's answer
+                th = t0
+                for ax in range(3):
+                    g[ax] = kn[seg, ax] + s * (kn[seg + 1, ax] - kn[seg, ax])
+        out_t[i] = th
+        for ax in range(3):
+            out_g[i, ax] = g[ax]
+
+
+def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
+             Z, S, sz, out):
+    """monoplot._covariance for one chunk of hits (in W; the caller turns it to E, N, U)."""
+    J = np.empty((3, 3))
+    sc = np.empty((2, 8))
+    K = np.empty((3, 6))
+    KS = np.empty((3, 6))
+    for i in range(D.shape[0]):
+        u, v, z = G[i, 0], G[i, 1], G[i, 2]
+        _, zu, zv = _k_dem(Z, u, v)
+        _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
+               J, sc)
+        # n = J⁻ᵀ·(−Z_u, −Z_v, 1): columns of J⁻ᵀ are (j2 × j3, j3 × j1, j1 × j2)/det J
+        c23 = (J[1, 1] * J[2, 2] - J[2, 1] * J[1, 2], J[2, 1] * J[0, 2] - J[0, 1] * J[2, 2],
+               J[0, 1] * J[1, 2] - J[1, 1] * J[0, 2])
+        c31 = (J[1, 2] * J[2, 0] - J[2, 2] * J[1, 0], J[2, 2] * J[0, 0] - J[0, 2] * J[2, 0],
+               J[0, 2] * J[1, 0] - J[1, 2] * J[0, 0])
+        c12 = (J[1, 0] * J[2, 1] - J[2, 0] * J[1, 1], J[2, 0] * J[0, 1] - J[0, 0] * J[2, 1],
+               J[0, 0] * J[1, 1] - J[1, 0] * J[0, 1])
+        det = J[0, 0] * c23[0] + J[1, 0] * c23[1] + J[2, 0] * c23[2]
+        n0 = (-zu * c23[0] - zv * c31[0] + c12[0]) / det
+        n1 = (-zu * c23[1] - zv * c31[1] + c12[1]) / det
+        n2 = (-zu * c23[2] - zv * c31[2] + c12[2]) / det
+        d0, d1, d2 = D[i, 0], D[i, 1], D[i, 2]
+        nd = n0 * d0 + n1 * d1 + n2 * d2
+        m0, m1, m2 = n0 / nd, n1 / nd, n2 / nd
+        a0, a1, a2 = X[i, 0] - C[0], X[i, 1] - C[1], X[i, 2] - C[2]
+        for r in range(3):
+            # row r of the slide I − d·mᵀ, then (s_r, a × s_r)
+            dr = d0 if r == 0 else (d1 if r == 1 else d2)
+            s0 = (1.0 if r == 0 else 0.0) - dr * m0
+            s1 = (1.0 if r == 1 else 0.0) - dr * m1
+            s2 = (1.0 if r == 2 else 0.0) - dr * m2
+            K[r, 0], K[r, 1], K[r, 2] = s0, s1, s2
+            K[r, 3], K[r, 4], K[r, 5] = a1 * s2 - a2 * s1, a2 * s0 - a0 * s2, a0 * s1 - a1 * s0
+        for r in range(3):
+            for c in range(6):
+                acc = 0.0
+                for k in range(6):
+                    acc += K[r, k] * S[k, c]
+                KS[r, c] = acc
+        q = sz * sz / (nd * nd)
+        for r in range(3):
+            dr = d0 if r == 0 else (d1 if r == 1 else d2)
+            for c in range(3):
+                dc = d0 if c == 0 else (d1 if c == 1 else d2)
+                acc = 0.0
+                for k in range(6):
+                    acc += KS[r, k] * K[c, k]
+                out[i, r, c] = acc + q * dr * dc
+
+
+__all__ = ["cast", "kernels", "map_params", "sigma"]
