@@ -22,7 +22,7 @@ import warnings
 from ..atomic import check_writable, refuse_overwrite
 from ..errors import ResectError
 from ..version import __version__
-from . import batch_command, exchange_commands, metadata_commands, solve_command
+from . import batch_command, exchange_commands, metadata_commands, pose_use_commands, solve_command
 from .options import input_paths
 
 # in the order ``resect --help`` lists them
@@ -31,6 +31,7 @@ COMMAND_GROUPS = (
     exchange_commands,  # import photomodeler|dbat, odm split|write|solve
     metadata_commands,  # write-metadata, read-metadata, export
     batch_command,  # solve-batch
+    pose_use_commands,  # project, monoplot, footprint, ortho
 )
 
 

@@ -1,0 +1,259 @@
+"""``resect project``, ``monoplot``, ``footprint`` and ``ortho``: a solved pose put to use.
+
+Each reads a report JSON (``resect solve --format json``); coordinates are in the report's
+CRS (easting/longitude first), heights in its height system.  Outputs are written atomically;
+bad input exits 2 with one line and leaves nothing behind.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import sys
+
+from ..atomic import write_text_atomic
+from ..errors import ResectError
+from ..textfile import read_text
+
+TABLE_FORMATS = """\
+GROUND.csv (project): id,X,Y,Z in the report's CRS (also E/N/H, easting/northing/height).
+IMAGE_POINTS.csv (monoplot): id,col,row (pixels of the raw image) or id,x,y (photo mm).
+UTF-8; comma, semicolon or tab; '#' starts a comment; extra columns are ignored.
+"""
+
+
+def register(subparsers) -> None:
+    """Add ``project``, ``monoplot``, ``footprint`` and ``ortho`` to the ``resect`` parser.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        The top parser's subcommands.
+    """
+    import argparse
+    import textwrap
+
+    fmt = argparse.RawDescriptionHelpFormatter
+
+    def para(text):
+        return textwrap.fill(" ".join(text.split()), 88)
+    p = subparsers.add_parser("project", help="ground points to pixels of the raw image through a pose",
+                              description=para("Project ground points into the raw image (lens distortion "
+                              "applied): id,X,Y,Z -> id,col,row,status (ok, behind_camera, outside_image)."),
+                              epilog=TABLE_FORMATS, formatter_class=fmt)
+    p.add_argument("report", metavar="REPORT.json", help="the pose: resect solve --format json")
+    p.add_argument("ground", metavar="GROUND.csv", help="id,X,Y,Z in the report's CRS")
+    p.add_argument("-o", "--output", metavar="FILE", help="CSV to write (atomically); default stdout")
+    p.set_defaults(handler=_project_command)
+
+    p = subparsers.add_parser("monoplot", help="image points to ground points on a DEM",
+                              description=para("Intersect the rays of image points with a DEM: "
+                              "id,col,row (or id,x,y in mm) -> id,X,Y,Z,status,sX,sY,sZ.  X, Y, Z in the "
+                              "report's CRS; "
+                              "sX, sY, sZ the 1σ (m, along east, north, up) from the pose's covariance and "
+                              "--dem-sigma.  status: ok, above_horizon, off_dem, no_data, below_dem, "
+                              "invalid."), epilog=TABLE_FORMATS, formatter_class=fmt)
+    p.add_argument("report", metavar="REPORT.json", help="the pose: resect solve --format json")
+    p.add_argument("points", metavar="IMAGE_POINTS.csv", help="id,col,row (pixels) or id,x,y (mm)")
+    _dem_options(p, required=True)
+    p.add_argument("-o", "--output", metavar="FILE", help="CSV to write (atomically); default stdout")
+    p.set_defaults(handler=_monoplot_command)
+
+    p = subparsers.add_parser("footprint", help="the image's footprint on a DEM or a level surface (GeoJSON)",
+                              description=para("The polygon where the image border's rays meet the DEM (or, "
+                              "without --dem, the surface of the control's mean height or --height), and "
+                              "the camera point: a GeoJSON FeatureCollection in the report's CRS."),
+                              formatter_class=fmt)
+    p.add_argument("report", metavar="REPORT.json", help="the pose: resect solve --format json")
+    _dem_options(p, required=False)
+    p.add_argument("--height", type=float, metavar="Z", help="without --dem: the ground's height (report's "
+                   "CRS); default the control's mean height, from the report")
+    p.add_argument("--samples", type=int, default=16, metavar="N", help="border points per side (default 16)")
+    p.add_argument("--max-distance", type=float, metavar="M", help="without --dem: cut rays that do not come "
+                   "down to the surface at this distance (default 50 × the camera's height above it)")
+    p.add_argument("-o", "--output", metavar="FILE", help="GeoJSON to write (atomically); default standard "
+                   "output")
+    p.set_defaults(handler=_footprint_command)
+
+    p = subparsers.add_parser("ortho", help="orthorectify the image onto a DEM (Cloud-Optimised GeoTIFF)",
+                              description=para("Resample the raw image onto a map grid of the report's CRS "
+                              "through the DEM: the image's bands plus a last band, 1 = ground seen, 2 = "
+                              "ground hidden behind terrain, no data elsewhere.  Tiled, compressed, with "
+                              "overviews."), formatter_class=fmt)
+    p.add_argument("image", metavar="IMAGE", help="the raw image the report's pose belongs to")
+    p.add_argument("report", metavar="REPORT.json", help="the pose: resect solve --format json")
+    _dem_options(p, required=True)
+    p.add_argument("--resolution", type=float, metavar="M", help="ground pixel in metres (default: the "
+                   "image's median ground sampling distance, coarser if the map would exceed twice the "
+                   "image's pixel count)")
+    p.add_argument("--compress", default="DEFLATE", metavar="NAME",
+                   help="GeoTIFF compression: DEFLATE (default), ZSTD, LZW, …")
+    p.add_argument("-o", "--output", metavar="ortho.tif", required=True, help="the GeoTIFF to write")
+    p.set_defaults(handler=_ortho_command)
+
+
+def _dem_options(p, required):
+    p.add_argument("--dem", metavar="DEM.tif", required=required,
+                   help="the DEM: a GeoTIFF or any raster GDAL reads, in any CRS (heights converted to the "
+                        "report's height system through PROJ when its CRS says which they are)")
+    p.add_argument("--dem-sigma", type=float, metavar="M", help="the DEM's vertical accuracy (1σ, m), "
+                   "propagated into sX, sY, sZ (default 0: not stated)")
+    p.add_argument("--dem-crs", metavar="CRS", help="the DEM's CRS, overriding the file's (a compound "
+                   "CRS such as EPSG:32632+5773 states that its heights are above the EGM96 geoid)")
+
+
+# ---------------------------------------------------------------------------- handlers
+def _project_command(args) -> int:
+    from ..pose import Pose
+    from ..projection import project
+
+    pose = Pose.from_report(args.report)
+    ids, values = _read_table(args.ground, (("X", "Y", "Z"),), "ground points")
+    pr = project(pose, values[0])
+    rows = [[pid, _num(c), _num(r), st] for pid, (c, r), st in zip(ids, pr.pixels, pr.status)]
+    _emit(args.output, _csv(["id", "col", "row", "status"], rows))
+    return 0
+
+
+def _monoplot_command(args) -> int:
+    from ..monoplot import intersect
+    from ..pose import Pose
+
+    pose = Pose.from_report(args.report)
+    ids, (kind, xy) = _read_image_points(args.points)
+    dem = _read_dem(args)
+    g = intersect(pose, xy if kind == "px" else None, dem, photo=xy if kind == "mm" else None)
+    rows = [[pid, *(_num(v) for v in p), st, *(_num(v) for v in s)]
+            for pid, p, st, s in zip(ids, g.xyz, g.status, g.sigma)]
+    _emit(args.output, _csv(["id", "X", "Y", "Z", "status", "sX", "sY", "sZ"], rows))
+    return 0
+
+
+def _footprint_command(args) -> int:
+    from ..footprint import footprint, geojson_text
+    from ..pose import Pose
+
+    if args.samples < 1:
+        raise ResectError(f"--samples: must be at least 1, got {args.samples}", field="samples")
+    if args.dem is not None and args.height is not None:
+        raise ResectError("footprint: give --dem or --height, not both", field="height")
+    pose = Pose.from_report(args.report)
+    dem = _read_dem(args) if args.dem is not None else None
+    fp = footprint(pose, dem, height=args.height, samples=args.samples, max_distance=args.max_distance)
+    _emit(args.output, geojson_text(fp))
+    return 0
+
+
+def _ortho_command(args) -> int:
+    from ..ortho import orthorectify
+    from ..pose import Pose
+
+    pose = Pose.from_report(args.report)
+    dem = _read_dem(args)
+    res = orthorectify(args.image, pose, dem, args.resolution, args.output, compress=args.compress)
+    c = res.counts
+    print(f"resect: wrote {res.path}: {res.size[0]} × {res.size[1]} pixels of {res.resolution_m:g} m, "
+          f"{c['seen']} seen, {c['hidden']} hidden behind terrain", file=sys.stderr)
+    return 0
+
+
+# ---------------------------------------------------------------------------- helpers
+def _read_dem(args):
+    from ..dem import read_dem
+
+    sigma = args.dem_sigma
+    if sigma is not None and not (math.isfinite(sigma) and sigma >= 0):
+        raise ResectError(f"--dem-sigma: must be a number ≥ 0, got {sigma!r}", field="dem_sigma")
+    return read_dem(args.dem, sigma=sigma, crs=args.dem_crs)
+
+
+def _read_image_points(path):
+    ids, values = _read_table(path, (("col", "row"), ("x", "y")), "image points")
+    kind = "px" if values[0] is not None else "mm"
+    return ids, (kind, values[0] if kind == "px" else values[1])
+
+
+_ALIASES = {"e": "X", "east": "X", "easting": "X", "n": "Y", "north": "Y", "northing": "Y",
+            "h": "Z", "height": "Z", "elevation": "Z", "column": "col", "name": "id", "point": "id"}
+
+
+def _read_table(path, groups, what):
+    """(ids, [array (n, k) or None per column group]) from a CSV with an ``id`` column; one of
+    the groups must be complete.  x, y (photo mm) and X, Y (ground) are told apart by case."""
+    import numpy as np
+
+    text = read_text(path, f"the {what}")
+    lines = [(k + 1, ln) for k, ln in enumerate(text.splitlines())
+             if ln.strip() and not ln.lstrip().startswith("#")]
+    if not lines:
+        raise ResectError(f"{path}: the file is empty (no header, no points)", path=str(path))
+    delimiter = max([",", ";", "\t"], key=lines[0][1].count)
+    rows = list(csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delimiter))
+    header = [h.strip() for h in rows[0]]
+    wanted = {c for g in groups for c in g}
+    index = {}
+    for k, h in enumerate(header):
+        low = h.lower()
+        name = h if h in wanted else _ALIASES.get(low, low if low in ("id", "col", "row") else None)
+        if name is None and h in ("x", "y", "z") and "x" not in wanted:
+            name = h.upper()  # a ground file with lower-case x, y, z
+        if name is None:
+            continue
+        if name in index:
+            raise ResectError(f"{path}: column {h!r} appears twice", path=str(path), field=h)
+        index[name] = k
+    complete = [g for g in groups if all(c in index for c in g)]
+    if "id" not in index or not complete:
+        need = " or ".join("id," + ",".join(g) for g in groups)
+        raise ResectError(f"{path}: the header must name {need} (header: {', '.join(header)})",
+                          path=str(path), field="id")
+    ids, seen, cols = [], set(), {c: [] for g in complete for c in g}
+    for (lineno, _), row in zip(lines[1:], rows[1:]):
+        if len(row) < len(header):
+            raise ResectError(f"{path}, line {lineno}: {len(row)} fields, the header has {len(header)}",
+                              path=str(path))
+        pid = row[index["id"]].strip()
+        if not pid:
+            raise ResectError(f"{path}, line {lineno}: empty id", path=str(path), field="id")
+        if pid in seen:
+            raise ResectError(f"{path}, line {lineno}: point {pid} appears twice", path=str(path), point=pid)
+        seen.add(pid)
+        ids.append(pid)
+        for c in cols:
+            cell = row[index[c]].strip()
+            try:
+                v = float(cell)
+            except ValueError:
+                raise ResectError(f"{path}, line {lineno}, point {pid}: {c} is not a number ({cell!r})",
+                                  path=str(path), point=pid, field=c) from None
+            if not math.isfinite(v):
+                raise ResectError(f"{path}, line {lineno}, point {pid}: {c} is not finite ({cell!r})",
+                                  path=str(path), point=pid, field=c)
+            cols[c].append(v)
+    if not ids:
+        raise ResectError(f"{path}: no points after the header", path=str(path))
+    out = [np.column_stack([cols[c] for c in g]) if g in complete else None for g in groups]
+    return ids, out
+
+
+def _num(v) -> str:
+    return "" if not math.isfinite(float(v)) else repr(float(v))
+
+
+def _csv(header, rows) -> str:
+    out = io.StringIO()
+    w = csv.writer(out, lineterminator="\n")
+    w.writerow(header)
+    w.writerows(rows)
+    return out.getvalue()
+
+
+def _emit(output, text: str) -> None:
+    if output:
+        write_text_atomic(output, text)
+    else:
+        sys.stdout.write(text)
+
+
+__all__ = ["register"]

@@ -1,0 +1,190 @@
+"""``resect project``, ``monoplot``, ``footprint`` and ``ortho``: the command-line contract.
+
+The names and shapes of the commands, their outputs against the Python API, and bad input:
+exit 2, one line ``resect: error: …``, nothing written.  Without GDAL (the headless-core venv)
+the commands that read a DEM must say so in that one line.
+"""
+
+import csv
+import io
+import json
+import os
+
+import numpy as np
+import pytest
+from pyproj import CRS
+from resect.core.camera import Camera, Distortion
+from resect.core.cli.app import main
+from resect.core.dem import DEM
+from resect.core.monoplot import intersect
+from resect.core.projection import project
+from resect.core.rotation import angles_from_matrix, rot_x, rot_z
+
+try:
+    from osgeo import gdal, osr
+
+    gdal.UseExceptions()
+except ImportError:
+    gdal = None
+
+CAM = Camera(8.0, pixel_size=(0.01, 0.01), width=300, height=200, distortion=Distortion(k1=-5e-4))
+X0, Y0, CELL, N = 500000.0, 5001000.0, 5.0, 200
+C = np.array([500500.0, 5000000.0, 900.0])
+R = rot_z(0.1) @ rot_x(np.radians(40))
+
+
+def heights():
+    jj, ii = np.meshgrid(np.arange(N), np.arange(N))
+    X, Y = X0 + (jj + 0.5) * CELL, Y0 - (ii + 0.5) * CELL
+    return 300 + 100 * np.exp(-((X - 500500) ** 2 + (Y - 5000500) ** 2) / (2 * 150.0**2))
+
+
+@pytest.fixture()
+def files(tmp_path):
+    ang = np.degrees(angles_from_matrix(R, "pok"))
+    rep = {"resect_version": "0", "method": "collinearity", "converged": True, "iterations": 3,
+           "n_points": 8, "n_used": 8, "position": C.tolist(), "rotation_matrix": R.tolist(),
+           "angles": {"convention": "pok", "unit": "deg", "phi": ang[0], "omega": ang[1], "kappa": ang[2]},
+           "camera": CAM.to_dict(), "crs": {"wkt": CRS("EPSG:32632").to_wkt(), "epsg": 32632, "name": "UTM"},
+           "frame": "grid", "parameters": ["Xs", "Ys", "Zs", "phi", "omega", "kappa"],
+           "covariance": (np.diag([0.1, 0.1, 0.1, 0.01, 0.01, 0.01]) ** 2).tolist()}
+    (tmp_path / "report.json").write_text(json.dumps(rep))
+    (tmp_path / "ground.csv").write_text("# ground points\nid;X;Y;Z\n"
+                                         "a;500500;5000500;400\nb;500400;5000600;330\nc;500500;4990000;0\n")
+    (tmp_path / "pixels.csv").write_text("id,col,row\np1,150,100\np2,40.5,180.25\nsky,150,-1500\n")
+    (tmp_path / "photo.csv").write_text("id,x,y\nq1,0,0\n")
+    dem = None
+    if gdal is not None:
+        ds = gdal.GetDriverByName("GTiff").Create(str(tmp_path / "dem.tif"), N, N, 1, gdal.GDT_Float32)
+        ds.SetGeoTransform((X0, CELL, 0, Y0, 0, -CELL))
+        srs = osr.SpatialReference()
+        srs.ImportFromEPSG(32632)
+        ds.SetProjection(srs.ExportToWkt())
+        ds.GetRasterBand(1).WriteArray(heights())
+        ds = None
+        dem = tmp_path / "dem.tif"
+    return tmp_path, rep, dem
+
+
+def run(args, capsys):
+    code = main([str(a) for a in args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def rows(path):
+    return list(csv.DictReader(io.StringIO(path.read_text())))
+
+
+def test_project(files, capsys):
+    tmp, rep, _ = files
+    code, _, err = run(["project", tmp / "report.json", tmp / "ground.csv", "-o", tmp / "image.csv"], capsys)
+    assert code == 0 and err == ""
+    got = rows(tmp / "image.csv")
+    assert [r["id"] for r in got] == ["a", "b", "c"] and list(got[0]) == ["id", "col", "row", "status"]
+    api = project(rep, [[500500, 5000500, 400], [500400, 5000600, 330], [500500, 4990000, 0]])
+    for r, px, st in zip(got, api.pixels, api.status):
+        assert r["status"] == st
+        if st != "behind_camera":
+            assert float(r["col"]) == px[0] and float(r["row"]) == px[1]
+        else:
+            assert r["col"] == "" and r["row"] == ""
+    assert got[2]["status"] == "behind_camera"
+    # to standard output without -o
+    code, out, _ = run(["project", tmp / "report.json", tmp / "ground.csv"], capsys)
+    assert code == 0 and out.splitlines()[0] == "id,col,row,status"
+
+
+def test_monoplot(files, capsys):
+    tmp, rep, dem = files
+    args = ["monoplot", tmp / "report.json", tmp / "pixels.csv", "--dem", tmp / "dem.tif",
+            "--dem-sigma", "0.5", "-o", tmp / "ground_out.csv"]
+    code, _, err = run(args, capsys)
+    if gdal is None:  # the headless core: one line saying why, nothing written
+        assert code == 2 and err.startswith("resect: error:") and "GDAL" in err and err.count("\n") == 1
+        assert not (tmp / "ground_out.csv").exists()
+        return
+    assert code == 0, err
+    got = rows(tmp / "ground_out.csv")
+    assert list(got[0]) == ["id", "X", "Y", "Z", "status", "sX", "sY", "sZ"]
+    dem_obj = DEM.from_array(heights(), (X0, CELL, 0, Y0, 0, -CELL), crs="EPSG:32632", sigma=0.5)
+    api = intersect(rep, [[150, 100], [40.5, 180.25], [150, -1500]], dem_obj)
+    assert [r["status"] for r in got] == list(api.status) == ["ok", "ok", "above_horizon"]
+    for r, p, s in zip(got[:2], api.xyz, api.sigma):
+        assert np.allclose([float(r[k]) for k in "XYZ"], p, atol=1e-6)
+        assert np.allclose([float(r[k]) for k in ("sX", "sY", "sZ")], s, rtol=1e-6)
+    assert got[2]["X"] == "" and got[2]["sZ"] == ""
+    # photo coordinates in mm
+    code, out, err = run(["monoplot", tmp / "report.json", tmp / "photo.csv", "--dem", tmp / "dem.tif"],
+                         capsys)
+    assert code == 0, err
+    q1 = list(csv.DictReader(io.StringIO(out)))[0]
+    centre = intersect(rep, [[150.0, 100.0]], dem_obj)
+    assert np.allclose([float(q1[k]) for k in "XYZ"], centre.xyz[0], atol=1e-6)
+
+
+def test_footprint(files, capsys):
+    tmp, rep, dem = files
+    code, _, err = run(["footprint", tmp / "report.json", "--height", "300", "--samples", "4",
+                        "-o", tmp / "fp.geojson"], capsys)
+    assert code == 0, err
+    gj = json.loads((tmp / "fp.geojson").read_text())
+    poly, cam = gj["features"]
+    assert poly["geometry"]["type"] == "Polygon" and len(poly["geometry"]["coordinates"][0]) == 17
+    assert np.allclose(np.array(poly["geometry"]["coordinates"][0])[:, 2], 300.0)
+    assert cam["geometry"]["coordinates"] == C.tolist()
+    assert gj["crs"]["properties"]["name"].endswith("32632")
+    if gdal is not None:
+        code, out, err = run(["footprint", tmp / "report.json", "--dem", tmp / "dem.tif"], capsys)
+        assert code == 0, err
+        assert json.loads(out)["features"][0]["properties"]["surface"].startswith("the DEM")
+
+
+def test_ortho(files, capsys):
+    tmp, rep, dem = files
+    if gdal is None:
+        code, _, err = run(["ortho", tmp / "photo.tif", tmp / "report.json", "--dem", tmp / "dem.tif",
+                            "-o", tmp / "o.tif"], capsys)
+        assert code == 2 and "GDAL" in err and not (tmp / "o.tif").exists()
+        return
+    img = gdal.GetDriverByName("GTiff").Create(str(tmp / "photo.tif"), CAM.width, CAM.height, 1,
+                                               gdal.GDT_Byte)
+    stripes = np.arange(CAM.width)[None, :] % 200 + np.zeros((CAM.height, 1))
+    img.GetRasterBand(1).WriteArray(stripes.astype(np.uint8))
+    img = None
+    code, _, err = run(["ortho", tmp / "photo.tif", tmp / "report.json", "--dem", tmp / "dem.tif",
+                        "--resolution", "5", "-o", tmp / "o.tif"], capsys)
+    assert code == 0, err
+    assert err.startswith("resect: wrote") and "seen" in err
+    ds = gdal.Open(str(tmp / "o.tif"))
+    assert ds.RasterCount == 2 and ds.GetGeoTransform()[1] == 5.0
+
+
+@pytest.mark.parametrize("case", ["no_column", "not_a_number", "bad_report", "samples", "missing_folder",
+                                  "no_dem", "height_and_dem", "duplicate"])
+def test_bad_input_is_one_line_exit_2_and_nothing_written(files, capsys, case):
+    tmp, rep, dem = files
+    out = tmp / "out.csv"
+    (tmp / "nocol.csv").write_text("id,X,Y\n1,2,3\n")
+    (tmp / "nan.csv").write_text("id,X,Y,Z\n1,2,three,4\n")
+    (tmp / "dup.csv").write_text("id,X,Y,Z\n1,2,3,4\n1,2,3,4\n")
+    bad = dict(rep)
+    del bad["camera"]
+    (tmp / "bad.json").write_text(json.dumps(bad))
+    rj = tmp / "report.json"
+    args = {
+        "no_column": (["project", rj, tmp / "nocol.csv", "-o", out], "header must name id,X,Y,Z"),
+        "not_a_number": (["project", rj, tmp / "nan.csv", "-o", out], "line 2, point 1: Y"),
+        "bad_report": (["project", tmp / "bad.json", tmp / "ground.csv", "-o", out], "camera"),
+        "samples": (["footprint", rj, "--height", "1", "--samples", "0", "-o", out], "--samples"),
+        "missing_folder": (["project", rj, tmp / "ground.csv", "-o", tmp / "no" / "x.csv"], "does not exist"),
+        "no_dem": (["monoplot", rj, tmp / "pixels.csv", "--dem", tmp / "missing.tif", "-o", out],
+                   "missing.tif" if gdal is not None else "GDAL"),
+        "height_and_dem": (["footprint", rj, "--height", "1", "--dem", tmp / "x.tif", "-o", out], "not both"),
+        "duplicate": (["project", rj, tmp / "dup.csv", "-o", out], "appears twice"),
+    }[case]
+    before = sorted(os.listdir(tmp))
+    code, stdout, err = run(args[0], capsys)
+    assert code == 2
+    assert err.startswith("resect: error:") and err.count("\n") == 1 and args[1] in err
+    assert sorted(os.listdir(tmp)) == before and stdout == ""
