@@ -418,8 +418,7 @@ class ResectDock(QDockWidget):
         size, factor = self.image_canvas.image_size(), self.inputs.options()["exaggeration"]
         self._show_view(view_of(outcome, size, factor))
         self.result.set_report(outcome.report, outcome.text, outcome.seconds, preview=True)
-        self.result.set_status(tr("No consistent pose with every point ({0}). Shown: the robust solve's pose "
-                                  "without point(s) {1}.").format(offer.failure, join_ids(offer.ids)),
+        self.result.set_status(tr("No consistent pose with every point: {0}").format(offer.failure),
                                error=True)
         self.result.set_offer(offer.ids, offer.disagreement_px)
 
@@ -432,8 +431,12 @@ class ResectDock(QDockWidget):
         self.solver.solve_now()
 
     def _failed(self, message, field=None):
+        """The core refused: the reason in the result panel, and a field of the form highlighted
+        (the Inputs tab brought forward the first time, not on every re-solve)."""
+        before = self.inputs.highlighted()
         if field and self.inputs.highlight(field, message):
-            self.tabs.setCurrentWidget(self.inputs_page)
+            if self.inputs.highlighted() != before:
+                self.tabs.setCurrentWidget(self.inputs_page)
         else:
             self.inputs.clear_highlight()
         self._no_solution(message, error=True)

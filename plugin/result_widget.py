@@ -1,10 +1,11 @@
 """The result panel: the six elements ± σ, σ0, the flagged points, the warnings, the outputs.
 
 It only displays what the core's report dict (core.report.to_dict) holds, in the order the
-view model (:mod:`.outcome_view`) sorts it.  The status line, the robust solve's offer and
-the six elements stay at the top, sized to show all six rows whatever the font; everything
-below them (σ0, the flagged points, the warnings — collapsible — the metadata written and
-the buttons) scrolls, so no window size hides a row.
+view model (:mod:`.outcome_view`) sorts it.  The six elements stay at the top, sized to show
+all six rows and their values whole whatever the font (a wrapped message above them could
+not be counted into the window's minimum height, so none is there); everything below them
+(the status, the robust solve's offer, σ0, the flagged points, the warnings — collapsible —
+the metadata written and the buttons) scrolls, so no window size hides a row.
 """
 
 from __future__ import annotations
@@ -129,7 +130,6 @@ class ResultWidget(QWidget):
         self.status.setObjectName("ResectStatus")
         self.status.setWordWrap(True)
         self.status.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
-        outer.addWidget(self.status)
 
         # the robust solve's offer: the pose without the culprits, one click to keep them out
         self.offer = QFrame()
@@ -146,7 +146,6 @@ class ResultWidget(QWidget):
         self.offer_button.setObjectName("ResectAcceptOffer")
         ov.addWidget(self.offer_button)
         self.offer.hide()
-        outer.addWidget(self.offer)
 
         self.elements = ElementsTable()
         self.elements.setObjectName("ResectElements")
@@ -165,11 +164,13 @@ class ResultWidget(QWidget):
         self.scroll.setObjectName("ResectResultScroll")
         self.scroll.setWidgetResizable(True)
         self.scroll.setFrameShape(QFrame.Shape.NoFrame)
-        self.scroll.setMinimumHeight(48)
+        self.scroll.setMinimumHeight(72)
         page = QWidget()
         page.setObjectName("ResectResultPage")
         layout = QVBoxLayout(page)
         layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.status)
+        layout.addWidget(self.offer)
         self.sigma0 = QLabel()
         self.sigma0.setObjectName("ResectSigma0")
         self.sigma0.setWordWrap(True)

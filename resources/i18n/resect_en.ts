@@ -84,7 +84,7 @@
             <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="494" />
+            <location filename="../../plugin/dock.py" line="496" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
@@ -110,11 +110,11 @@
         </message>
         <message>
             <location filename="../../plugin/dock.py" line="421" />
-            <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
-            <translation>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</translation>
+            <source>No consistent pose with every point: {0}</source>
+            <translation>No consistent pose with every point: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="429" />
             <source>Leave out point(s) {0}</source>
             <translation>Leave out point(s) {0}</translation>
         </message>
@@ -1344,132 +1344,132 @@
             <translation>Could not register the Resect Processing provider</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="369" />
+            <location filename="../../plugin/result_widget.py" line="370" />
             <source>Keep it out</source>
             <translation>Keep it out</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="369" />
+            <location filename="../../plugin/result_widget.py" line="370" />
             <source>Keep them out</source>
             <translation>Keep them out</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="182" />
+            <location filename="../../plugin/result_widget.py" line="183" />
             <source>Warnings</source>
             <translation>Warnings</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="186" />
+            <location filename="../../plugin/result_widget.py" line="187" />
             <source>Metadata written</source>
             <translation>Metadata written</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="199" />
+            <location filename="../../plugin/result_widget.py" line="200" />
             <source>Save report JSON…</source>
             <translation>Save report JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="201" />
+            <location filename="../../plugin/result_widget.py" line="202" />
             <source>Write metadata</source>
             <translation>Write metadata</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="203" />
+            <location filename="../../plugin/result_widget.py" line="204" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>Write the orientation into the image's metadata (the pixels are never touched)</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="223" />
+            <location filename="../../plugin/result_widget.py" line="224" />
             <source>Copy report</source>
             <translation>Copy report</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="355" />
+            <location filename="../../plugin/result_widget.py" line="356" />
             <source>{0} and {1}</source>
             <translation>{0} and {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="364" />
+            <location filename="../../plugin/result_widget.py" line="365" />
             <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
             <translation>Pose found with points {0} left out (they disagree by {1} px); keep them out?</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="386" />
+            <location filename="../../plugin/result_widget.py" line="387" />
             <source>Removed by data snooping: {0}.</source>
             <translation>Removed by data snooping: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="387" />
+            <location filename="../../plugin/result_widget.py" line="388" />
             <source>Left out by the robust solve: {0}.</source>
             <translation>Left out by the robust solve: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="388" />
+            <location filename="../../plugin/result_widget.py" line="389" />
             <source>The robust solve disagrees with: {0}.</source>
             <translation>The robust solve disagrees with: {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="389" />
+            <location filename="../../plugin/result_widget.py" line="390" />
             <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
             <translation>Above the critical value only because of the suspect (not flagged): {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>value</source>
             <translation>value</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>unit</source>
             <translation>unit</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="314" />
+            <location filename="../../plugin/result_widget.py" line="315" />
             <source>No warnings.</source>
             <translation>No warnings.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="324" />
+            <location filename="../../plugin/result_widget.py" line="325" />
             <source>Solved.</source>
             <translation>Solved.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="326" />
+            <location filename="../../plugin/result_widget.py" line="327" />
             <source>Not converged.</source>
             <translation>Not converged.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="361" />
+            <location filename="../../plugin/result_widget.py" line="362" />
             <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
             <translation>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="305" />
+            <location filename="../../plugin/result_widget.py" line="306" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="384" />
+            <location filename="../../plugin/result_widget.py" line="385" />
             <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
             <translation>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="313" />
+            <location filename="../../plugin/result_widget.py" line="314" />
             <source>Warnings ({0})</source>
             <translation>Warnings ({0})</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="318" />
+            <location filename="../../plugin/result_widget.py" line="319" />
             <source>point {0}: </source>
             <translation>point {0}: </translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="324" />
+            <location filename="../../plugin/result_widget.py" line="325" />
             <source>Solved in {0:.1f} ms.</source>
             <translation>Solved in {0:.1f} ms.</translation>
         </message>

@@ -84,7 +84,7 @@
             <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="494" />
+            <location filename="../../plugin/dock.py" line="496" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
@@ -110,11 +110,11 @@
         </message>
         <message>
             <location filename="../../plugin/dock.py" line="421" />
-            <source>No consistent pose with every point ({0}). Shown: the robust solve's pose without point(s) {1}.</source>
-            <translation>使用全部点无法得到一致的位姿（{0}）。显示的是稳健解算去掉点 {1} 后的位姿。</translation>
+            <source>No consistent pose with every point: {0}</source>
+            <translation>使用全部点无法得到一致的位姿：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="429" />
             <source>Leave out point(s) {0}</source>
             <translation>剔除点 {0}</translation>
         </message>
@@ -1344,132 +1344,132 @@
             <translation>无法注册 Resect 处理工具提供者</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="369" />
+            <location filename="../../plugin/result_widget.py" line="370" />
             <source>Keep it out</source>
             <translation>剔除该点</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="369" />
+            <location filename="../../plugin/result_widget.py" line="370" />
             <source>Keep them out</source>
             <translation>剔除这些点</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="182" />
+            <location filename="../../plugin/result_widget.py" line="183" />
             <source>Warnings</source>
             <translation>警告</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="186" />
+            <location filename="../../plugin/result_widget.py" line="187" />
             <source>Metadata written</source>
             <translation>已写入的元数据</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="199" />
+            <location filename="../../plugin/result_widget.py" line="200" />
             <source>Save report JSON…</source>
             <translation>保存报告 JSON…</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="201" />
+            <location filename="../../plugin/result_widget.py" line="202" />
             <source>Write metadata</source>
             <translation>写入元数据</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="203" />
+            <location filename="../../plugin/result_widget.py" line="204" />
             <source>Write the orientation into the image's metadata (the pixels are never touched)</source>
             <translation>将外方位元素写入影像元数据（绝不改动像素）</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="223" />
+            <location filename="../../plugin/result_widget.py" line="224" />
             <source>Copy report</source>
             <translation>复制报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="355" />
+            <location filename="../../plugin/result_widget.py" line="356" />
             <source>{0} and {1}</source>
             <translation>{0} 和 {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="364" />
+            <location filename="../../plugin/result_widget.py" line="365" />
             <source>Pose found with points {0} left out (they disagree by {1} px); keep them out?</source>
             <translation>去掉点 {0} 后得到位姿（它们相差 {1} 像素）；是否剔除它们？</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="386" />
+            <location filename="../../plugin/result_widget.py" line="387" />
             <source>Removed by data snooping: {0}.</source>
             <translation>被数据探测移除：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="387" />
+            <location filename="../../plugin/result_widget.py" line="388" />
             <source>Left out by the robust solve: {0}.</source>
             <translation>被稳健解算剔除：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="388" />
+            <location filename="../../plugin/result_widget.py" line="389" />
             <source>The robust solve disagrees with: {0}.</source>
             <translation>与稳健解算不一致：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="389" />
+            <location filename="../../plugin/result_widget.py" line="390" />
             <source>Above the critical value only because of the suspect (not flagged): {0}.</source>
             <translation>仅因可疑点而超过临界值（不予标记）：{0}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>value</source>
             <translation>值</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>σ</source>
             <translation>σ</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="153" />
+            <location filename="../../plugin/result_widget.py" line="152" />
             <source>unit</source>
             <translation>单位</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="314" />
+            <location filename="../../plugin/result_widget.py" line="315" />
             <source>No warnings.</source>
             <translation>无警告。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="324" />
+            <location filename="../../plugin/result_widget.py" line="325" />
             <source>Solved.</source>
             <translation>已解算。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="326" />
+            <location filename="../../plugin/result_widget.py" line="327" />
             <source>Not converged.</source>
             <translation>未收敛。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="361" />
+            <location filename="../../plugin/result_widget.py" line="362" />
             <source>Pose found with point {0} left out (it disagrees by {1} px); keep it out?</source>
             <translation>去掉点 {0} 后得到位姿（它相差 {1} 像素）；是否剔除该点？</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="305" />
+            <location filename="../../plugin/result_widget.py" line="306" />
             <source>σ0 = {0} mm{1} · {2} of {3} points used · {4}, {5} iterations · angles {6} · frame {7}</source>
             <translation>σ0 = {0} mm{1} · 使用 {3} 个点中的 {2} 个 · {4}，迭代 {5} 次 · 转角 {6} · 坐标系 {7}</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="384" />
+            <location filename="../../plugin/result_widget.py" line="385" />
             <source>Point {0} is the suspected gross error{1}: check its id, its image point and its ground coordinates.</source>
             <translation>点 {0} 是可疑粗差{1}：请检查其编号、影像点及地面坐标。</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="313" />
+            <location filename="../../plugin/result_widget.py" line="314" />
             <source>Warnings ({0})</source>
             <translation>警告（{0}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="318" />
+            <location filename="../../plugin/result_widget.py" line="319" />
             <source>point {0}: </source>
             <translation>点 {0}：</translation>
         </message>
         <message>
-            <location filename="../../plugin/result_widget.py" line="324" />
+            <location filename="../../plugin/result_widget.py" line="325" />
             <source>Solved in {0:.1f} ms.</source>
             <translation>解算用时 {0:.1f} 毫秒。</translation>
         </message>
