@@ -1,4 +1,5 @@
-"""The ``resect`` Processing provider: space resection in the toolbox, the model designer and qgis_process."""
+"""The ``resect`` Processing provider: space resection, and the solved pose put to use (projection,
+monoplotting, footprint, orthophoto), in the toolbox, the model designer and qgis_process."""
 
 from __future__ import annotations
 
@@ -11,15 +12,20 @@ from qgis.PyQt.QtGui import QIcon
 from ...core import __version__
 from ..resources import ICON
 from .export_algorithm import ExportOrientationsAlgorithm
+from .footprint_algorithm import FootprintAlgorithm
 from .metadata_algorithm import WriteMetadataAlgorithm
+from .monoplot_algorithm import MonoplotAlgorithm
+from .ortho_algorithm import OrthoAlgorithm
+from .project_algorithm import ProjectAlgorithm
 from .resection_algorithm import ResectionAlgorithm
 
 
 class ResectProvider(QgsProcessingProvider):
-    """Holds the three algorithms; registered by ResectPlugin.initProcessing()."""
+    """Holds the algorithms; registered by ResectPlugin.initProcessing()."""
 
     def loadAlgorithms(self):
-        for alg in (ResectionAlgorithm(), WriteMetadataAlgorithm(), ExportOrientationsAlgorithm()):
+        for alg in (ResectionAlgorithm(), WriteMetadataAlgorithm(), ExportOrientationsAlgorithm(),
+                    ProjectAlgorithm(), MonoplotAlgorithm(), FootprintAlgorithm(), OrthoAlgorithm()):
             self.addAlgorithm(alg)
 
     def id(self):

@@ -113,7 +113,8 @@ def run(processing, params, feedback=None):
 def test_provider_algorithms_and_help(processing):
     provider = QgsApplication.processingRegistry().providerById("resect")
     ids = sorted(a.id() for a in provider.algorithms())
-    assert ids == ["resect:exportorientations", "resect:resection", "resect:writemetadata"]
+    assert ids == ["resect:exportorientations", "resect:footprint", "resect:monoplot", "resect:ortho",
+                   "resect:project", "resect:resection", "resect:writemetadata"]
     for alg in provider.algorithms():
         text = alg.shortHelpString()
         for phrase in ("top-left corner", "x right, y up", "maps image vectors to ground",
