@@ -13,7 +13,8 @@ from typing import List, Optional, Tuple
 import numpy as np
 from qgis.core import (
     QgsCoordinateReferenceSystem,
-    QgsFeatureRequest,
+    QgsCsException,
+    QgsPointXY,
     QgsProcessingParameterBand,
     QgsProcessingParameterCrs,
     QgsProcessingParameterFile,
@@ -236,19 +237,30 @@ def resolve_ground(source, *, id_field=None, x_field=None, y_field=None, z_field
     return _field(names, id_field, _ID_NAMES, "id"), xy, z
 
 
-def read_ground(source, choice, request: QgsFeatureRequest, feedback=None):
-    """(ids, (n, 3) X, Y, Z) from the features; None when cancelled."""
+def read_ground(source, choice, transform=None, feedback=None):
+    """(ids, (n, 3) X, Y, Z) from the features; None when cancelled.  ``transform`` (a
+    QgsCoordinateTransform) takes the geometry's X, Y to the report's CRS; Z stays as given."""
     id_field, xy, z_field = choice
     fields = source.fields()
     idx = {n: fields.lookupField(n) for n in (id_field, *(xy or ()), z_field) if n}
     ids: List[str] = []
     rows: List[Tuple[float, float, float]] = []
     total = max(source.featureCount(), 1)
-    for k, feat in enumerate(source.getFeatures(request)):
+    for k, feat in enumerate(source.getFeatures()):
         attrs = feat.attributes()
         pid = _point_id(attrs[idx[id_field]], feat.id()) if id_field else str(feat.id())
         vertex = _vertex(feat, pid) if xy is None or z_field is None else None
-        X, Y = (vertex.x(), vertex.y()) if xy is None else (_number(attrs[idx[n]], pid, n) for n in xy)
+        if xy is None:
+            X, Y = vertex.x(), vertex.y()
+            if transform is not None:
+                try:
+                    p = transform.transform(QgsPointXY(X, Y))
+                except QgsCsException as exc:
+                    raise ResectError(f"point {pid}: cannot transform X, Y to the report's CRS ({exc})",
+                                      point=pid, field="geometry") from None
+                X, Y = p.x(), p.y()
+        else:
+            X, Y = (_number(attrs[idx[n]], pid, n) for n in xy)
         if z_field is None:
             Z = vertex.z()
             if not np.isfinite(Z):

@@ -6,8 +6,8 @@ The adapter over :func:`resect.core.projection.project`.
 from __future__ import annotations
 
 from qgis.core import (
+    QgsCoordinateTransform,
     QgsFeature,
-    QgsFeatureRequest,
     QgsFields,
     QgsGeometry,
     QgsPoint,
@@ -75,26 +75,24 @@ class ProjectAlgorithm(PoseAlgorithm):
                                            for name, key in FIELDS.items()})
         return pose, crs, source, choice
 
-    def _request(self, source, choice, pose, crs, context, feedback):
-        """Features with their geometry in the report's CRS (X, Y from a point layer elsewhere)."""
-        request = QgsFeatureRequest()
+    def _transform(self, source, choice, pose, crs, context, feedback):
+        """The geometry's X, Y to the report's CRS when a point layer is in another; None if not needed."""
         layer_crs = source.sourceCrs()
         if choice[1] is not None or not (crs.isValid() and layer_crs.isValid()) or layer_crs == crs:
-            return request
+            return None
         if pose.crs is not None and pose.crs.is_geocentric:
             raise ResectError(f"INPUT: the layer is in {layer_crs.authid() or layer_crs.description()}, the "
                               "report in a geocentric CRS: give X, Y, Z in the report's CRS", field="INPUT")
-        request.setDestinationCrs(crs, context.transformContext())
         feedback.pushInfo(tr("X, Y reprojected from {} to the report's CRS {}; Z as given").format(
             layer_crs.authid() or layer_crs.description(), crs.authid() or crs.description()))
-        return request
+        return QgsCoordinateTransform(layer_crs, crs, context.transformContext())
 
     def execute(self, parameters, context, feedback):
         from ...core.projection import project
 
         pose, crs, source, choice = self.check(parameters, context)
         feedback.setProgress(0)
-        read = read_ground(source, choice, self._request(source, choice, pose, crs, context, feedback),
+        read = read_ground(source, choice, self._transform(source, choice, pose, crs, context, feedback),
                            feedback)
         if read is None or feedback.isCanceled():
             return {}
