@@ -1493,5 +1493,270 @@
             <source>internal error in the solver: {0}</source>
             <translation>解算器内部错误：{0}</translation>
         </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="45" />
+            <source>Image footprint on the ground</source>
+            <translation>影像在地面上的覆盖范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="71" />
+            <source>Border points per side</source>
+            <translation>每条边的边界点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="74" />
+            <source>Without a DEM: cut rays at this distance (m; empty: 50 × the camera's height above the surface)</source>
+            <translation>无 DEM 时：在此距离处截断光线（m；留空：相机高出该面高度的 50 倍）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="48" />
+            <source>photogrammetry,footprint,coverage,camera position,dem,exterior orientation</source>
+            <translation>photogrammetry,footprint,coverage,camera position,dem,exterior orientation,摄影测量,覆盖范围,相机位置,外方位元素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="51" />
+            <source>The polygon where the rays of the image border meet the DEM — or, without a DEM, the level surface Z = HEIGHT of the report's CRS (default the control's mean height, from the report) — and the projection centre, as &lt;code&gt;resect footprint&lt;/code&gt; does, in the report's CRS.&lt;br&gt;SAMPLES border points per side, corners included, in the order top, right, bottom, left. With a DEM a border ray that misses it (above the horizon, past its edge) gives the point where its track leaves the DEM's extent: the footprint reaches the edge of what the DEM knows. Without a DEM a ray that does not come down to the surface within MAX_DISTANCE (default 50 times the camera's height above it) is cut there.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the footprint (PolygonZ: image, surface, vertices, cut_at_dem_edge, cut_at_distance) and the camera (PointZ: image, X, Y, Z).&lt;br&gt;</source>
+            <translation>影像边界的光线与 DEM 相交所成的多边形——无 DEM 时为报告坐标参考系中的水准面 Z = HEIGHT（默认取控制点的平均高程，取自报告）——以及摄影中心，与 &lt;code&gt;resect footprint&lt;/code&gt; 的功能相同，采用报告的坐标参考系。&lt;br&gt;每条边 SAMPLES 个边界点（含角点），顺序为上、右、下、左。有 DEM 时，未与 DEM 相交的边界光线（高于地平线或越过其边缘）取其轨迹离开 DEM 范围处的点：覆盖范围止于 DEM 所知的边缘。无 DEM 时，在 MAX_DISTANCE（默认为相机高出该面高度的 50 倍）内未落到该面上的光线在此处截断。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：覆盖范围（PolygonZ：image, surface, vertices, cut_at_dem_edge, cut_at_distance）和相机（PointZ：image, X, Y, Z）。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="69" />
+            <source>Without a DEM: the ground's height Z (empty: the control's mean height)</source>
+            <translation>无 DEM 时：地面高程 Z（留空：控制点的平均高程）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="80" />
+            <source>Footprint</source>
+            <translation>覆盖范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="83" />
+            <source>Camera position</source>
+            <translation>相机位置</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="148" />
+            <source>footprint on {}: {} vertices, {} cut at the DEM's edge, {} cut at the distance</source>
+            <translation>{} 上的覆盖范围：{} 个顶点，{} 个在 DEM 边缘截断，{} 个在距离处截断</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="47" />
+            <source>Monoplot image points on a DEM</source>
+            <translation>在 DEM 上单像测图（像点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Point id field</source>
+            <translation>点号字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Image col (px) or x (mm) field</source>
+            <translation>像点列 (像素) 或 x (mm) 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="76" />
+            <source>Image row (px) or y (mm) field</source>
+            <translation>像点行 (像素) 或 y (mm) 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="50" />
+            <source>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground</source>
+            <translation>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground,摄影测量,单像测图,光线,交会,倾斜影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="53" />
+            <source>Intersects the ray of each image point with a DEM through a solved pose — the first point where the ray meets the terrain — as &lt;code&gt;resect monoplot&lt;/code&gt; does, with its precision propagated from the pose's covariance and the DEM's stated accuracy.&lt;br&gt;&lt;b&gt;Image points&lt;/b&gt;: a table or point layer (a CSV file opens as one) with pixel col, row or photo x, y (mm) fields (found by name when left empty; IMAGE_UNIT px or mm when the names do not say), or, with IMAGE_UNIT &lt;i&gt;geometry&lt;/i&gt;, points digitised on the photo opened in QGIS without georeferencing: QGIS shows such a raster one unit a pixel with the rows going down, so a point at (x, y) is pixel (col, row) = (x, −y).&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per image point, in the report's CRS: id, the image coordinates (col, row or photo_x, photo_y), X, Y, Z, &lt;i&gt;status&lt;/i&gt;, sX, sY, sZ (1σ in metres along East, North, Up at the point; along the CRS's axes for a grid or Cartesian report) and the distance from the projection centre. Status: &lt;b&gt;ok&lt;/b&gt;; &lt;b&gt;above_horizon&lt;/b&gt; (the ray climbs away from the DEM); &lt;b&gt;off_dem&lt;/b&gt; (it leaves the DEM's extent first); &lt;b&gt;no_data&lt;/b&gt; (it goes into a no-data hole); &lt;b&gt;below_dem&lt;/b&gt; (the camera is below the surface); &lt;b&gt;invalid&lt;/b&gt;. Points without a hit have no geometry.&lt;br&gt;</source>
+            <translation>通过已解算的位姿将每个像点的光线与 DEM 求交——光线首次与地形相交之点——与 &lt;code&gt;resect monoplot&lt;/code&gt; 的功能相同，其精度由位姿的协方差和 DEM 标称精度传播而来。&lt;br&gt;&lt;b&gt;像点&lt;/b&gt;：表或点图层（CSV 文件可作为表打开），含像素 col, row 或像片 x, y (mm) 字段（留空时按字段名识别；字段名无法判断时用 IMAGE_UNIT px 或 mm 指定）；或者当 IMAGE_UNIT 为 &lt;i&gt;geometry&lt;/i&gt; 时，为在 QGIS 中未经地理配准打开的像片上数字化的点：QGIS 以每像素一个单位、行向下的方式显示此类栅格，因此位于 (x, y) 的点即像素 (col, row) = (x, −y)。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个像点一个 PointZ 要素，采用报告的坐标参考系：id、像点坐标（col, row 或 photo_x, photo_y）、X, Y, Z、&lt;i&gt;status&lt;/i&gt;、sX, sY, sZ（该点处沿东、北、天方向的 1σ，单位为米；grid 或笛卡尔报告则沿坐标参考系的坐标轴）以及距摄影中心的距离。状态：&lt;b&gt;ok&lt;/b&gt;；&lt;b&gt;above_horizon&lt;/b&gt;（光线向上远离 DEM）；&lt;b&gt;off_dem&lt;/b&gt;（光线先离开 DEM 范围）；&lt;b&gt;no_data&lt;/b&gt;（光线进入无数据空洞）；&lt;b&gt;below_dem&lt;/b&gt;（相机位于地表之下）；&lt;b&gt;invalid&lt;/b&gt;。未相交的点没有几何。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="74" />
+            <source>Image points (table or point layer)</source>
+            <translation>像点（表或点图层）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="81" />
+            <source>Image coordinates (auto: from the field names; geometry: points on the unreferenced photo)</source>
+            <translation>像点坐标（自动：根据字段名；geometry：未配准像片上的点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="86" />
+            <source>Ground points</source>
+            <translation>地面点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="87" />
+            <source>Points on the DEM</source>
+            <translation>DEM 上的点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="136" />
+            <source>{} of {} points on the DEM{}</source>
+            <translation>{} 个点落在 DEM 上（共 {} 个）{}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="35" />
+            <source>Orthorectify the image</source>
+            <translation>影像正射纠正</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
+            <source>GeoTIFF compression</source>
+            <translation>GeoTIFF 压缩方式</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="38" />
+            <source>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff</source>
+            <translation>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff,摄影测量,正射影像,正射纠正,倾斜影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
+            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
+            <translation>通过 DEM 和已解算的位姿将原始影像重采样到报告坐标参考系的地图格网上，与 &lt;code&gt;resect ortho&lt;/code&gt; 的功能相同：输出云优化 GeoTIFF（分块、压缩、带金字塔），包含影像的各波段以及最后一个波段：&lt;b&gt;1&lt;/b&gt; = 影像中可见的地面，&lt;b&gt;2&lt;/b&gt; = 被地形遮挡的地面（被遮挡处绝不会填入前方山体的像素），影像或 DEM 以外为无数据。每个地图像素对应的源像素均精确计算（共线方程、畸变）；由 GDAL 的 warper 在这些点上进行双线性重采样。&lt;br&gt;&lt;b&gt;影像&lt;/b&gt;：报告位姿所属的原始像片（尺寸须与相机一致）。&lt;b&gt;分辨率&lt;/b&gt;：地面像素大小（米）；留空：影像的地面采样距离中值，若地图超过影像像素数的两倍则相应放粗。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
+            <source>Image (the raw photo)</source>
+            <translation>影像（原始像片）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
+            <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
+            <translation>地面像素（m；留空：影像的地面采样距离）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
+            <source>Orthophoto</source>
+            <translation>正射影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Columns</source>
+            <translation>列数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Rows</source>
+            <translation>行数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Ground pixel (m)</source>
+            <translation>地面像素 (m)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Map pixels seen</source>
+            <translation>可见的地图像素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
+            <source>Map pixels hidden behind terrain</source>
+            <translation>被地形遮挡的地图像素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
+            <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
+            <translation>已写入 {}：{} × {} 像素，每像素 {} m，{} 可见，{} 被地形遮挡</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="43" />
+            <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
+            <translation>&lt;h3&gt;坐标与高程&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;报告&lt;/b&gt;：&lt;i&gt;由控制点进行空间后方交会&lt;/i&gt; 或 &lt;code&gt;resect solve --format json&lt;/code&gt; 输出的 JSON。地面坐标采用&lt;i&gt;报告的坐标参考系&lt;/i&gt;（东坐标/经度在前）；输出也采用该坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;高程&lt;/b&gt;采用报告的高程系统：二维或三维坐标参考系为椭球高（与解算时相同），复合坐标参考系为正常高/正高（例如 EPSG:32632+5773）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;：GDAL 可读的任意栅格，任意坐标参考系，一个波段存放像元中心处的高程，其间双线性内插。当其坐标参考系说明了高程类型时（复合或三维坐标参考系；缺少大地水准面格网时报错），其高程经 PROJ 转换到报告的高程系统；二维坐标参考系未说明高程类型，此时其高程视为采用报告的高程系统（日志中会说明）。&lt;i&gt;DEM 坐标参考系&lt;/i&gt; 可覆盖文件自身的坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像素&lt;/b&gt; (col, row) 指原始影像上的像素，包含镜头畸变。&lt;/li&gt;&lt;/ul&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="85" />
+            <source>Image and ground</source>
+            <translation>影像与地面</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights; empty: the level surface below)</source>
+            <translation>DEM（高程；留空：使用下方的水准面）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights)</source>
+            <translation>DEM（高程）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="93" />
+            <source>Report (JSON from Space resection or resect solve)</source>
+            <translation>报告（空间后方交会或 resect solve 输出的 JSON）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="108" />
+            <source>DEM band</source>
+            <translation>DEM 波段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="111" />
+            <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
+            <translation>DEM 坐标参考系（覆盖文件自身的；复合坐标参考系可说明其高程基准）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="115" />
+            <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
+            <translation>DEM 高程精度（1σ，m；留空：未说明）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="164" />
+            <source>DEM {}: {} × {} posts</source>
+            <translation>DEM {}：{} × {} 个格网点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="36" />
+            <source>Project ground points into the image</source>
+            <translation>将地面点投影到影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="61" />
+            <source>Ground X field (empty: point geometry)</source>
+            <translation>地面 X 字段（留空：点几何）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="62" />
+            <source>Ground Y field (empty: point geometry)</source>
+            <translation>地面 Y 字段（留空：点几何）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="63" />
+            <source>Ground Z field (empty: geometry Z or a Z field)</source>
+            <translation>地面 Z 字段（留空：几何 Z 值或 Z 字段）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="39" />
+            <source>photogrammetry,projection,collinearity,image,pixel,exterior orientation</source>
+            <translation>photogrammetry,projection,collinearity,image,pixel,exterior orientation,摄影测量,投影,共线方程,影像,像素,外方位元素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="42" />
+            <source>Projects ground points into the raw image through a solved pose (the collinearity equations, lens distortion applied), as &lt;code&gt;resect project&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Ground points&lt;/b&gt;: a point layer or a table (a CSV file opens as one). Fields left empty are found by name: id; X, Y (also E/N, easting/northing); Z (also h, height, elevation). On a point layer X, Y come from the geometry — reprojected to the report's CRS when the layer is in another (Z is kept as it is: give it in the report's height system) — and Z from the geometry's Z, else a Z field. A table's X, Y, Z are in the report's CRS.&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per ground point, in the report's CRS: id, X, Y, Z, the pixel col, row, &lt;i&gt;status&lt;/i&gt; and depth (the distance along the optical axis). Status: &lt;b&gt;ok&lt;/b&gt; (in the image), &lt;b&gt;behind_camera&lt;/b&gt; (col, row empty), &lt;b&gt;outside_image&lt;/b&gt; (in front of the camera, outside the frame, or where the distortion cannot be inverted).&lt;br&gt;</source>
+            <translation>通过已解算的位姿将地面点投影到原始影像上（共线方程，计入镜头畸变），与 &lt;code&gt;resect project&lt;/code&gt; 的功能相同。&lt;br&gt;&lt;b&gt;地面点&lt;/b&gt;：点图层或表（CSV 文件可作为表打开）。留空的字段按字段名识别：id；X, Y（也可为 E/N、easting/northing）；Z（也可为 h、height、elevation）。对于点图层，X, Y 取自几何——图层采用其他坐标参考系时重投影到报告的坐标参考系（Z 保持不变：请按报告的高程系统给出）——Z 取几何的 Z 值，若无则取 Z 字段。表中的 X, Y, Z 采用报告的坐标参考系。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个地面点一个 PointZ 要素，采用报告的坐标参考系：id、X, Y, Z、像素 col, row、&lt;i&gt;status&lt;/i&gt; 和 depth（沿光轴的距离）。状态：&lt;b&gt;ok&lt;/b&gt;（位于影像内），&lt;b&gt;behind_camera&lt;/b&gt;（col, row 为空），&lt;b&gt;outside_image&lt;/b&gt;（位于相机前方但在像幅之外，或该处畸变无法反算）。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="60" />
+            <source>Ground points (point layer or table)</source>
+            <translation>地面点（点图层或表）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="68" />
+            <source>Image points</source>
+            <translation>像点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="69" />
+            <source>Points in the image</source>
+            <translation>影像内的点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="86" />
+            <source>X, Y reprojected from {} to the report's CRS {}; Z as given</source>
+            <translation>X, Y 已由 {} 重投影到报告的坐标参考系 {}；Z 保持不变</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="120" />
+            <source>{} of {} points in the image, {} behind the camera, {} outside it</source>
+            <translation>{} 个点位于影像内（共 {} 个），{} 个在相机后方，{} 个在影像外</translation>
+        </message>
     </context>
 </TS>
