@@ -184,6 +184,30 @@ def test_dialogs_build(processing, qgis_iface, qtbot, monkeypatch, alg_id):
     assert batch.mainWidget().tblParameters.rowCount() >= 1
 
 
+@pytest.mark.parametrize("alg_id", POSE_ALGORITHMS)
+def test_dialog_defaults_run(processing, qgis_iface, qtbot, monkeypatch, world, tmp_path, alg_id):
+    """Only the required inputs filled in: the dialog's other values (NULL numbers, an empty CRS, the
+    band's default, enum strings, temporary outputs) pass the checks and run."""
+    from processing.gui.AlgorithmDialog import AlgorithmDialog
+    from qgis.core import QgsProcessingContext
+
+    monkeypatch.setattr(qgis_iface, "browserModel", lambda: None, raising=False)
+    ids, G = ground_points(world["ground"])
+    points = write_csv(tmp_path / "ground.csv", ["id", "X", "Y", "Z"], ids, G) if alg_id == "resect:project" \
+        else write_csv(tmp_path / "image.csv", ["id", "col", "row"], ["a", "b"], IMAGE_PIXELS[:2])
+    inputs = {"REPORT": world["report"], "DEM": world["dem"], "IMAGE": world["photo"], "INPUT": points}
+    alg = QgsApplication.processingRegistry().algorithmById(alg_id)
+    dialog = AlgorithmDialog(alg.create(), False, None)
+    qtbot.addWidget(dialog)
+    panel, context = dialog.mainWidget(), QgsProcessingContext()
+    for name, value in inputs.items():
+        if name in panel.wrappers and (name != "DEM" or alg_id != "resect:footprint"):
+            panel.wrappers[name].setParameterValue(value, context)
+    params = panel.createProcessingParameters()
+    res = processing.run(alg_id, params)
+    assert res and all(v is not None for v in res.values())
+
+
 # ------------------------------------------------------------------------------ project
 def assert_projection(layer, ids, expected, ground):
     assert layer.featureCount() == len(ids)
@@ -319,6 +343,36 @@ def test_monoplot_points_digitised_on_the_photo(processing, world):
     res = processing.run("resect:monoplot", {**params,
                                              "DEM": world["dem"], "OUTPUT": "memory:"})
     assert_monoplot(res["OUTPUT"], ids, intersect(world["pose"], IMAGE_PIXELS, read_dem(world["dem"])))
+
+
+def test_monoplot_dem_band_and_crs_override(processing, world, tmp_path):
+    """DEM_BAND picks the band (band 2: the terrain 30 m higher) and DEM_CRS overrides a wrong CRS in
+    the file (UTM zone 33 for zone 32's coordinates), as read_dem(band=…, crs=…) does."""
+    ds = gdal.Open(world["dem"])
+    z, gt = ds.GetRasterBand(1).ReadAsArray(), ds.GetGeoTransform()
+    ds = None
+    path = tmp_path / "two_bands.tif"
+    two = gdal.GetDriverByName("GTiff").Create(str(path), z.shape[1], z.shape[0], 2, gdal.GDT_Float32)
+    two.SetGeoTransform(gt)
+    srs = osr.SpatialReference()
+    srs.ImportFromEPSG(32633)
+    two.SetProjection(srs.ExportToWkt())
+    two.GetRasterBand(1).WriteArray(z - 500)
+    two.GetRasterBand(2).WriteArray(z + 30)
+    two = None
+    ids = [f"q{k}" for k in range(len(IMAGE_PIXELS))]
+    csv = write_csv(tmp_path / "image.csv", ["id", "col", "row"], ids, IMAGE_PIXELS)
+    res = processing.run("resect:monoplot", {"REPORT": world["report"], "INPUT": csv, "DEM": str(path),
+                                             "DEM_BAND": 2, "DEM_CRS": "EPSG:32632", "OUTPUT": "memory:"})
+    expected = intersect(world["pose"], IMAGE_PIXELS, read_dem(path, band=2, crs="EPSG:32632"))
+    assert_monoplot(res["OUTPUT"], ids, expected)
+    plain = intersect(world["pose"], IMAGE_PIXELS, read_dem(world["dem"]))
+    both = expected.ok & plain.ok
+    assert both.sum() >= 3 and np.all(expected.xyz[both, 2] > plain.xyz[both, 2] + 5)
+    # the file's own CRS puts the DEM some 400 km east: no ray meets it
+    res = processing.run("resect:monoplot", {"REPORT": world["report"], "INPUT": csv, "DEM": str(path),
+                                             "DEM_BAND": 2, "OUTPUT": "memory:"})
+    assert res["N_OK"] == 0
 
 
 # ------------------------------------------------------------------------------ footprint
