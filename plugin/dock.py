@@ -48,6 +48,7 @@ from .pair_model import PairTableModel
 from .pairs import CONTROL
 from .picking import PickController
 from .picking_aids import PickingAids
+from .pose_layers import PoseLayers
 from .result_widget import join_ids
 from .scale_bar import ResidualScaleBar
 from .solver import LOG_TAG, LiveSolver, NotReadyError, build_job
@@ -92,6 +93,7 @@ class ResectDock(QDockWidget):
                                         self.image_path, self.push_message, self)
         self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
         self.picks = PicksByImage()
+        self.pose_layers = PoseLayers()
         self.aids = PickingAids(self)
         self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
         # the keys are the plugin's wherever the focus is on its canvases (the QGIS map: while picking)
@@ -404,6 +406,7 @@ class ResectDock(QDockWidget):
         self._show_view(view)
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
         self.result.set_offer(*((offer.ids, offer.disagreement_px) if offer is not None else ()))
+        self.pose_layers.update(outcome, self._ground_crs())
         if offer is not None:
             self.result.set_status(tr("The fit is poor. The robust solve finds a consistent pose without "
                                       "point(s) {0}.").format(join_ids(offer.ids)))
@@ -421,6 +424,7 @@ class ResectDock(QDockWidget):
         self.result.set_status(tr("No consistent pose with every point: {0}").format(offer.failure),
                                error=True)
         self.result.set_offer(offer.ids, offer.disagreement_px)
+        self.pose_layers.clear()  # an offer is not a pose until accepted
 
     def accept_offer(self):
         """Leave the robust solve's culprits out (one undo step); the pairs solve again without them."""
@@ -450,6 +454,11 @@ class ResectDock(QDockWidget):
         self.marker_sync.sync()
         self._update_scale_bar()
         self.result.clear(message, error=error)
+        self.pose_layers.clear()
+
+    def _ground_crs(self):
+        """The CRS of the ground coordinates: the control layer's (the project's without one)."""
+        return self.control.source.crs if self.control.source is not None else QgsProject.instance().crs()
 
     def _update_scale_bar(self, *args):
         exaggeration = self._exaggeration if self.model.rowCount() else 0
@@ -508,6 +517,7 @@ class ResectDock(QDockWidget):
         self.tools.shutdown()
         self.cancel_pending()
         self.marker_sync.clear()
+        self.pose_layers.remove()
         self.aids.magnifier.hide()
         for signal, slot in self._connections:
             try:

@@ -1,0 +1,88 @@
+"""The pose used in QGIS: the camera and the footprint on the map after each solve."""
+
+import numpy as np
+import pytest
+from qgis.core import QgsProject, QgsVectorFileWriter, QgsVectorLayer, QgsWkbTypes
+from resect.core.footprint import footprint
+
+
+def _layers(dock):
+    return dock.pose_layers.layer("camera"), dock.pose_layers.layer("footprint")
+
+
+def test_camera_and_footprint_layers_follow_the_solve(picked, flush):
+    dock, pts, cam, _ = picked
+    outcome = dock.solver.last_outcome
+    camera, fp_layer = _layers(dock)
+    assert camera is not None and fp_layer is not None
+    project = QgsProject.instance()
+    assert project.mapLayer(camera.id()) is camera and project.mapLayer(fp_layer.id()) is fp_layer
+    assert camera.providerType() == "memory" and fp_layer.providerType() == "memory"
+    assert camera.crs() == dock.control.source.crs and fp_layer.crs() == camera.crs()
+    assert QgsWkbTypes.hasZ(camera.wkbType()) and QgsWkbTypes.hasZ(fp_layer.wkbType())
+    # the camera is the solve's projection centre
+    (feat,) = list(camera.getFeatures())
+    p = feat.geometry().constGet()
+    np.testing.assert_allclose([p.x(), p.y(), p.z()], outcome.result.position, atol=1e-6)
+    assert feat["image"] == dock.image_path()
+    # the footprint is the core's, on the control's mean height
+    expected = footprint(outcome.result, height=float(np.mean(pts.ground[:, 2])))
+    (feat,) = list(fp_layer.getFeatures())
+    ring = feat.geometry().constGet().exteriorRing()
+    got = np.array([(ring.xAt(i), ring.yAt(i), ring.zAt(i)) for i in range(ring.numPoints())])
+    np.testing.assert_allclose(got[:-1], expected.polygon, atol=1e-6)
+    np.testing.assert_allclose(got[-1], got[0])
+    assert feat.geometry().area() > 0
+
+    # live: a pair deleted moves the pose, and the same layers show the new one
+    dock.table.selectRow(0)
+    dock.delete_selected()
+    dock.solve_now()
+    (feat,) = list(camera.getFeatures())
+    p = feat.geometry().constGet()
+    np.testing.assert_allclose([p.x(), p.y(), p.z()], dock.solver.last_outcome.result.position, atol=1e-6)
+    assert _layers(dock) == (camera, fp_layer)
+    # too few pairs: no pose, empty layers
+    dock.table.selectRow(0)
+    dock.delete_selected()
+    dock.solve_now()
+    assert camera.featureCount() == 0 and fp_layer.featureCount() == 0
+    dock.undo_stack.undo()
+    dock.solve_now()
+    assert camera.featureCount() == 1 and fp_layer.featureCount() == 1
+
+
+def test_a_removed_layer_comes_back_and_unload_removes_them(plugin, picked, flush):
+    dock = picked[0]
+    camera, fp_layer = _layers(dock)
+    QgsProject.instance().removeMapLayer(camera.id())
+    assert dock.pose_layers.layer("camera") is None
+    dock.solve_now()  # the next solve brings it back
+    camera = dock.pose_layers.layer("camera")
+    assert camera is not None and camera.featureCount() == 1
+    assert dock.pose_layers.layer("footprint") is fp_layer
+    ids = [camera.id(), fp_layer.id()]
+    plugin.unload()
+    flush()
+    assert all(QgsProject.instance().mapLayer(i) is None for i in ids)
+    plugin.initGui()  # the fixture unloads again
+
+
+@pytest.mark.parametrize("kept", ["camera", "footprint"])
+def test_a_layer_made_permanent_stays_after_unload(plugin, picked, flush, tmp_path, kept):
+    dock = picked[0]
+    layer = dock.pose_layers.layer(kept)
+    path = str(tmp_path / f"{kept}.gpkg")
+    options = QgsVectorFileWriter.SaveVectorOptions()
+    options.driverName = "GPKG"
+    err = QgsVectorFileWriter.writeAsVectorFormatV2(layer, path, QgsProject.instance().transformContext(),
+                                                    options)
+    assert err[0] == QgsVectorFileWriter.WriterError.NoError
+    layer.setDataSource(path, layer.name(), "ogr")  # what QGIS's "Make Permanent" does
+    assert layer.isValid() and layer.featureCount() == 1
+    lid = layer.id()
+    plugin.unload()
+    flush()
+    assert QgsProject.instance().mapLayer(lid) is not None
+    assert isinstance(QgsProject.instance().mapLayer(lid), QgsVectorLayer)
+    plugin.initGui()
