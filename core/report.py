@@ -12,6 +12,7 @@ import re
 
 import numpy as np
 
+from .i18n import N_, _, pad, translate_message
 from .rotation import angle_names, check_convention, check_unit, to_unit
 from .snooping import format_checks
 from .version import __version__
@@ -284,21 +285,33 @@ def _f(value, fmt):
     return format("—", re.match(r"[<>^]?\d*", fmt).group(0)) if value is None else format(value, fmt)
 
 
+# the report's words that are values (a point's use and flag, the pyramid's start), translated
+# in the text report only: marked here for the catalogue
+_VALUE_WORDS = (N_("control"), N_("check"), N_("unused"), N_("suspect"), N_("affected"), N_("removed"),
+                N_("paper"), N_("trilateration"), N_("restart"), N_("collinearity"), N_("pyramid"))
+
+
 def format_text(d: dict) -> str:
-    """Format a report dict (as :func:`to_dict` makes, or read back from JSON) as text."""
+    """Format a report dict (as :func:`to_dict` makes, or read back from JSON) as text.
+
+    Labels, headings and sentences are in the language of :func:`.i18n.set_language` (English
+    by default); the warnings' sentences too, through :func:`.i18n.translate_message`."""
     a, s = d["angles"], d["angles_std"]
     names = d["parameters"][3:]
     unit = a["unit"]
     afmt = {"deg": ".6f", "gon": ".6f", "rad": ".8f"}[unit]
-    lines = [f"Resect {d['resect_version']} — space resection ({d['method']})",
-             f"points: {d['n_points']} given, {d['n_used']} used; "
-             f"{'converged' if d['converged'] else 'NOT converged'} in {d['iterations']} iterations"]
+    state = _("converged") if d["converged"] else _("NOT converged")
+    lines = [_("Resect {version} — space resection ({method})").format(version=d["resect_version"],
+                                                                        method=_(d["method"])),
+             _("points: {given} given, {used} used; {state} in {iterations} iterations").format(
+                 given=d["n_points"], used=d["n_used"], state=state, iterations=d["iterations"])]
     if d.get("crs"):
-        lines.append(f"CRS: {d['crs'].get('name') or d['crs'].get('epsg')}; frame: {d.get('frame')}")
+        lines.append(_("CRS: {crs}; frame: {frame}").format(crs=d["crs"].get("name") or d["crs"].get("epsg"),
+                                                            frame=d.get("frame")))
     units = (d.get("crs_frame") or {}).get("axis_units") or ["metre"] * 3
     enu_std = d.get("position_std_enu")
-    lines += ["", "Exterior orientation", f"  {'element':<8}{'value':>18}{'σ':>14}"
-              + (f"{'σ (m, E/N/U)':>16}" if enu_std else "")]
+    lines += ["", _("Exterior orientation"), f"  {pad(_('element'), 8)}{pad(_('value'), 18, '>')}{'σ':>14}"
+              + (pad(_("σ (m, E/N/U)"), 16, ">") if enu_std else "")]
     for k, name in enumerate(("Xs", "Ys", "Zs")):
         degrees = str(units[k]).startswith("deg")
         fmt, sym = (".9f", "°") if degrees else (".4f", "m" if str(units[k]).startswith("met") else units[k])
@@ -308,53 +321,59 @@ def format_text(d: dict) -> str:
     for name in names:
         lines.append(f"  {name:<8}{a[name]:>18{afmt}}{_f(s[name], '>14' + afmt)}  {unit}")
     formula = "R = Rφ·Rω·Rκ" if a["convention"] == "pok" else "R = Rx(ω)·Ry(φ)·Rz(κ)"
-    lines.append(f"  angles: {a['convention']} ({formula})")
+    lines.append("  " + _("angles: {convention} ({formula})").format(convention=a["convention"],
+                                                                      formula=formula))
     s0 = d["sigma0"]
     lines.append(f"  σ0 = {_f(s0, '.5f')} mm" + (f" ({d['sigma0_px']:.3f} px)" if d.get("sigma0_px") else ""))
     if d["method"] == "pyramid" and d.get("covariance_source"):
-        lines.append(f"  σ and correlations: {d['covariance_source']}")
+        lines.append("  " + _("σ and correlations: {source}").format(source=d["covariance_source"]))
     w = d.get("position_wgs84")
     if w:
-        lines.append(f"  WGS 84: lat {w['lat']:.9f}°, lon {w['lon']:.9f}°, h {w['h']:.4f} m (ellipsoidal)")
+        lines.append("  " + _("WGS 84: lat {lat}°, lon {lon}°, h {h} m (ellipsoidal)").format(
+            lat=f"{w['lat']:.9f}", lon=f"{w['lon']:.9f}", h=f"{w['h']:.4f}"))
     ypr = ((d.get("attitude") or {}).get("enu") or {}).get("yaw_pitch_roll")
     if ypr:
-        lines.append(f"  yaw {ypr['yaw']:.6f}°, pitch {ypr['pitch']:.6f}°, roll {ypr['roll']:.6f}° "
-                     "(relative to North-East-Down at the centre; yaw from true north)")
-    lines += ["", "Rotation matrix R (image vectors → ground directions)"]
+        lines.append("  " + _("yaw {yaw}°, pitch {pitch}°, roll {roll}° (relative to North-East-Down at "
+                              "the centre; yaw from true north)").format(
+            yaw=f"{ypr['yaw']:.6f}", pitch=f"{ypr['pitch']:.6f}", roll=f"{ypr['roll']:.6f}"))
+    lines += ["", _("Rotation matrix R (image vectors → ground directions)")]
     for row in d["rotation_matrix"]:
         lines.append("  " + "".join(f"{x:>14.9f}" for x in row))
     pixels = any(r.get("vx_px") is not None for r in d["residuals"])
-    lines += ["", "Image residuals v = observed − computed (mm" + (", and pixels)" if pixels else ")"),
-              f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}"
-              + (f"{'vx px':>9}{'vy px':>9}{'|v| px':>9}" if pixels else "") + "  use"]
+    lines += ["", _("Image residuals v = observed − computed (mm, and pixels)") if pixels
+              else _("Image residuals v = observed − computed (mm)"),
+              f"  {pad(_('id'), 10)}{'vx':>11}{'vy':>11}{'|v|':>11}"
+              + (f"{'vx px':>9}{'vy px':>9}{'|v| px':>9}" if pixels else "") + "  " + _("use")]
     for r in d["residuals"]:
         in_px = (f"{_f(r.get('vx_px'), '>9.3f')}{_f(r.get('vy_px'), '>9.3f')}{_f(r.get('v_px'), '>9.3f')}"
                  if pixels else "")
-        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}{in_px}  {r['use']}"
-                     + (f"  {r['flag']}" if r.get("flag") else ""))
+        lines.append(f"  {r['id']:<10}{r['vx']:>11.5f}{r['vy']:>11.5f}{r['v']:>11.5f}{in_px}  {_(r['use'])}"
+                     + (f"  {_(r['flag'])}" if r.get("flag") else ""))
     corr = d["correlation"]
     pnames = d["parameters"]
-    lines += ["", "Correlation matrix", "  " + " " * 8 + "".join(f"{n:>8}" for n in pnames)]
+    lines += ["", _("Correlation matrix"), "  " + " " * 8 + "".join(f"{n:>8}" for n in pnames)]
     for name, row in zip(pnames, corr):
         lines.append(f"  {name:<8}" + "".join(_f(x, ">8.3f") for x in row))
     p = d.get("pyramid")
     if p:
-        lines += ["", f"Pyramid method (seed; start: {p['start']})",
-                  "  distances S_i (m):  " + ", ".join(f"{x['id']}: {x['S']:.3f}" for x in p["distances"])]
-        lines.append("  cosine-law corrections dS per iteration:")
+        lines += ["", _("Pyramid method (seed; start: {start})").format(start=_(p["start"])),
+                  "  " + _("distances S_i (m):") + "  " + ", ".join(f"{x['id']}: {x['S']:.3f}"
+                                                                    for x in p["distances"])]
+        lines.append("  " + _("cosine-law corrections dS per iteration:"))
         for k, h in enumerate(p["history"]["distances"], 1):
             lines.append(f"    {k:>2}  " + "".join(f"{x:>13.4f}" for x in h))
-        lines.append("  centre corrections (dXs, dYs, dZs) per iteration:")
+        lines.append("  " + _("centre corrections (dXs, dYs, dZs) per iteration:"))
         for k, h in enumerate(p["history"]["centre"], 1):
             lines.append(f"    {k:>2}  " + "".join(f"{x:>15.6g}" for x in h))
-        lines.append("  centre: " + ", ".join(f"{x:.4f}" for x in p["position"]) +
-                     "  σ (eq. 4): " + ", ".join(_f(x, ".4f") for x in p["position_std"]) + " m")
+        lines.append("  " + _("centre:") + " " + ", ".join(f"{x:.4f}" for x in p["position"]) +
+                     "  " + _("σ (eq. 4):") + " " + ", ".join(_f(x, ".4f") for x in p["position_std"]) + " m")
         if d["method"] != "pyramid":
-            lines.append("  pyramid − adjustment: " + ", ".join(f"{x:.4f}" for x in p["difference"]) + " m")
+            lines.append("  " + _("pyramid − adjustment:") + " "
+                         + ", ".join(f"{x:.4f}" for x in p["difference"]) + " m")
     lines += format_checks(d)
     if d.get("warnings"):
-        lines += ["", "Warnings"]
+        lines += ["", _("Warnings")]
         for w in d["warnings"]:
-            where = f"point {w['point']}: " if w.get("point") else ""
-            lines.append(f"  [{w['code']}] {where}{w['message']}")
+            where = _("point {point}: ").format(point=w["point"]) if w.get("point") else ""
+            lines.append(f"  [{w['code']}] {where}{translate_message(w['message'])}")
     return "\n".join(lines) + "\n"

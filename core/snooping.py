@@ -43,6 +43,7 @@ from typing import List, Optional, Sequence, Tuple
 import numpy as np
 
 from .collinearity import _solve_normal_many, adjust, adjust_many, project
+from .i18n import N_, _, pad, translate_message
 
 SNOOP_MODES = ("flag", "iterate", "off")
 ALPHA0 = 0.001  # significance of one w-test (two-sided) or one point's τ-test (Baarda's B-method value)
@@ -67,7 +68,7 @@ def normal_ppf(p: float) -> float:
     if not 0.0 < p < 1.0:
         raise ValueError(p)
     lo, hi = -40.0, 40.0
-    for _ in range(200):
+    for _iteration in range(200):
         mid = 0.5 * (lo + hi)
         if 0.5 * math.erfc(-mid / math.sqrt(2.0)) < p:
             lo = mid
@@ -135,7 +136,7 @@ def tau_noncentrality(redundancy: int, alpha: float = ALPHA0, power: float = POW
     if tau_power(hi, r, alpha) < power:
         return math.inf
     lo = 0.0
-    for _ in range(200):
+    for _iteration in range(200):
         mid = 0.5 * (lo + hi)
         if tau_power(mid, r, alpha) < power:
             lo = mid
@@ -154,7 +155,7 @@ def _gammainc_lower(a: float, x: float) -> float:
     if x < a + 1.0:
         term = total = 1.0 / a
         ap = a
-        for _ in range(1000):
+        for _iteration in range(1000):
             ap += 1.0
             term *= x / ap
             total += term
@@ -190,7 +191,7 @@ def chi2_ppf(p: float, dof: int) -> float:
     lo, hi = 0.0, max(10.0, 10.0 * dof)
     while chi2_cdf(hi, dof) < p:
         hi *= 2.0
-    for _ in range(200):
+    for _iteration in range(200):
         mid = 0.5 * (lo + hi)
         if chi2_cdf(mid, dof) < p:
             lo = mid
@@ -562,13 +563,16 @@ def leave_one_out(observed, ground, f, adjustment, ids, weights=None, ground_cov
 # ------------------------------------------------------------------------------ text
 def format_checks(d: dict) -> List[str]:
     """Text-report lines for the sections :func:`solve` adds (robust mode, snooping, variance
-    factor, leave-one-out, DLT), from a report dict as :func:`report.to_dict` makes it."""
+    factor, leave-one-out, DLT), from a report dict as :func:`report.to_dict` makes it; in the
+    language of :func:`.i18n.set_language`."""
     lines: List[str] = []
     r = d.get("ransac")
     if r:
-        lines += ["", f"Robust mode (RANSAC with P3P): {r['n_inliers']} inliers, threshold "
-                      f"{r['threshold_mm']:.4g} mm, {r['iterations']} triples drawn, seed {r['seed']}",
-                  "  outliers: " + (", ".join(r["outliers"]) or "none")]
+        lines += ["", _("Robust mode (RANSAC with P3P): {n} inliers, threshold {threshold} mm, "
+                        "{iterations} triples drawn, seed {seed}").format(
+            n=r["n_inliers"], threshold=f"{r['threshold_mm']:.4g}", iterations=r["iterations"],
+            seed=r["seed"]),
+                  "  " + _("outliers: {ids}").format(ids=", ".join(r["outliers"]) or _("none"))]
     s = d.get("snooping")
     if s:
         lines += _snooping_lines(s)
@@ -576,37 +580,43 @@ def format_checks(d: dict) -> List[str]:
     if v:
         lo, hi = v["interval"]
         verdict = v.get("verdict") or ("passed" if v["passed"] else "high" if v["chi2"] > hi else "low")
-        lines += ["", f"Variance factor (σ̂0/σ0)² = {v['variance_factor']:.3f} (σ0 a priori "
-                      f"{v['sigma0_apriori_mm']:.4g} mm, {v['source']}); χ² = {v['chi2']:.3f}, r = "
-                      f"{v['redundancy']}, accepted in [{lo:.3f}, {hi:.3f}] at α = {100 * v['alpha']:g} %: "
-                      + _VERDICT[verdict]]
+        lines += ["", _("Variance factor (σ̂0/σ0)² = {factor} (σ0 a priori {sigma0} mm, {source}); "
+                        "χ² = {chi2}, r = {r}, accepted in [{lo}, {hi}] at α = {alpha} %: ").format(
+            factor=f"{v['variance_factor']:.3f}", sigma0=f"{v['sigma0_apriori_mm']:.4g}",
+            source=_(v["source"]),
+            chi2=f"{v['chi2']:.3f}", r=v["redundancy"], lo=f"{lo:.3f}", hi=f"{hi:.3f}",
+            alpha=f"{100 * v['alpha']:g}") + _(_VERDICT[verdict])]
     elif (d.get("weighting") or {}).get("given") is False and d.get("method") != "pyramid":
-        lines += ["", "Variance factor: not tested — no image σ was given (--image-sigma, or sx, sy in "
-                      "the points); the a-posteriori σ̂0 stands in for it"]
+        lines += ["", _("Variance factor: not tested — no image σ was given (--image-sigma, or sx, sy in "
+                        "the points); the a-posteriori σ̂0 stands in for it")]
     loo = d.get("leave_one_out")
     if loo:
-        lines += ["", "Leave-one-out: each point predicted from the others (mm)",
-                  f"  {'id':<10}{'vx':>11}{'vy':>11}{'|v|':>11}{'σ0 others':>11}"]
+        lines += ["", _("Leave-one-out: each point predicted from the others (mm)"),
+                  f"  {pad(_('id'), 10)}{'vx':>11}{'vy':>11}{'|v|':>11}{pad(_('σ0 others'), 11, '>')}"]
         for p in loo:
             lines.append(f"  {p['id']:<10}{_fmt(p['vx'], 11, '.5f')}{_fmt(p['vy'], 11, '.5f')}"
                          f"{_fmt(p['v'], 11, '.5f')}{_fmt(p['sigma0_without'], 11, '.5f')}")
     t = d.get("dlt")
     if t:
         if "error" in t:
-            lines += ["", f"DLT: {t['error']}"]
+            lines += ["", f"DLT: {translate_message(t['error'])}"]
         else:
             pp = t["principal_point"]
-            lines += ["", f"DLT (interior orientation free): f = {t['focal_length']:.4f} mm (given "
-                          f"{t['focal_length_given']:.4f}), principal point ({pp[0]:.4f}, {pp[1]:.4f}) mm, "
-                          f"aspect {t['aspect']:.5f}, skew {t['skew']:.4g} mm, rms {t['rms_mm']:.4g} mm"]
+            lines += ["", _("DLT (interior orientation free): f = {f} mm (given {given}), principal point "
+                            "({x0}, {y0}) mm, aspect {aspect}, skew {skew} mm, rms {rms} mm").format(
+                f=f"{t['focal_length']:.4f}", given=f"{t['focal_length_given']:.4f}", x0=f"{pp[0]:.4f}",
+                y0=f"{pp[1]:.4f}", aspect=f"{t['aspect']:.5f}", skew=f"{t['skew']:.4g}",
+                rms=f"{t['rms_mm']:.4g}")]
     return lines
 
 
+# the a-priori σ0's source (weighting.Weighting.source), a value translated in the text only
+_SOURCES = (N_("points"), N_("option"), N_("default"))
 _VERDICT = {
-    "passed": "passed",
-    "high": "rejected — σ̂0 is above the a-priori σ0: gross errors, or the given σ are too optimistic",
-    "low": "rejected — σ̂0 is below the a-priori σ0: the given σ are pessimistic (the measurements "
-           "are better than stated); the pose and its σ, scaled by σ̂0, are not affected",
+    "passed": N_("passed"),
+    "high": N_("rejected — σ̂0 is above the a-priori σ0: gross errors, or the given σ are too optimistic"),
+    "low": N_("rejected — σ̂0 is below the a-priori σ0: the given σ are pessimistic (the measurements "
+              "are better than stated); the pose and its σ, scaled by σ̂0, are not affected"),
 }
 
 
@@ -614,39 +624,44 @@ def _snooping_lines(s: dict) -> List[str]:
     """The data-snooping section of the text report (from its JSON form)."""
     tau = s.get("statistic") == "tau"
     sym = "τ" if tau else "w"
-    alpha = f"α0 = {100 * s['alpha']:g} %, critical value {_f(s['critical_value'], '.2f')}"
+    alpha = _("α0 = {alpha} %, critical value {critical}").format(alpha=f"{100 * s['alpha']:g}",
+                                                                   critical=_f(s["critical_value"], ".2f"))
     if tau:
-        head = (f"Data snooping (τ-test per point with the a-posteriori σ̂0 = {_f(s.get('sigma_mm'), '.4g')} "
-                f"mm, no image σ given; r = {s.get('redundancy')}, {alpha})")
+        head = _("Data snooping (τ-test per point with the a-posteriori σ̂0 = {sigma} mm, no image σ given; "
+                 "r = {r}, {alpha})").format(sigma=_f(s.get("sigma_mm"), ".4g"), r=s.get("redundancy"),
+                                             alpha=alpha)
     else:
-        head = (f"Data snooping (Baarda's w-test against the a-priori σ0 = "
-                f"{_f(s.get('sigma_mm', s.get('sigma_apriori_mm')), '.4g')} mm, {alpha})")
+        head = _("Data snooping (Baarda's w-test against the a-priori σ0 = {sigma} mm, {alpha})").format(
+            sigma=_f(s.get("sigma_mm", s.get("sigma_apriori_mm")), ".4g"), alpha=alpha)
     cols = (("wx", 9, ".2f"), ("wy", 9, ".2f")) + ((("tau", 9, ".2f"),) if tau else ()) + (
         ("rx", 7, ".2f"), ("ry", 7, ".2f"), ("mdb_x", 10, ".4f"), ("mdb_y", 10, ".4f"))
-    lines = ["", head, f"  {'id':<10}{sym + 'x':>9}{sym + 'y':>9}" + (f"{'τ':>9}" if tau else "")
-             + f"{'rx':>7}{'ry':>7}{'MDB x':>10}{'MDB y':>10}  (mm)  flag"]
+    lines = ["", head, f"  {pad(_('id'), 10)}{sym + 'x':>9}{sym + 'y':>9}" + (f"{'τ':>9}" if tau else "")
+             + f"{'rx':>7}{'ry':>7}{'MDB x':>10}{'MDB y':>10}  (mm)  " + _("flag")]
     for p in s["points"]:
         lines.append(f"  {p['id']:<10}" + "".join(_fmt(p.get(k), w, f) for k, w, f in cols)
-                     + (f"        {p['flag']}" if p.get("flag") else ""))
-    because = "; above the critical value only because of it: "
+                     + (f"        {_(p['flag'])}" if p.get("flag") else ""))
+    because = _("; above the critical value only because of it: ")
     affected = s.get("affected") or []
-    lines.append(f"  suspect: {s['suspect'] or 'none'}" + (because + ", ".join(affected) if affected else ""))
+    lines.append("  " + _("suspect: {id}").format(id=s["suspect"] or _("none"))
+                 + (because + ", ".join(affected) if affected else ""))
     if s.get("removed") and not s.get("rounds"):  # a report written before the rounds were kept
-        lines[-1] += f"; removed: {', '.join(s['removed'])}"
+        lines[-1] += _("; removed: {ids}").format(ids=", ".join(s["removed"]))
     for k, r in enumerate(s.get("rounds") or [], 1):
         stat = f"τ = {r['statistic']:.2f}" if tau else f"|w| = {abs(r['statistic']):.2f}"
-        lines.append(f"  removed in round {k}: {r['suspect']} ({stat}, larger on {r['axis']}"
-                     + (because + ", ".join(r["affected"]) if r.get("affected") else "") + ")")
+        lines.append("  " + _("removed in round {k}: {id} ({stat}, larger on {axis}").format(
+            k=k, id=r["suspect"], stat=stat, axis=r["axis"])
+            + (because + ", ".join(r["affected"]) if r.get("affected") else "") + ")")
     if tau and s.get("critical_value") is None:
-        lines.append(f"  r = {s.get('redundancy')}: no test — a gross error cannot be localised from the "
-                     "residuals alone (the τ-test needs r ≥ 3); give the image σ (--image-sigma, or sx, sy) "
-                     "for Baarda's w-test, or add points")
+        lines.append("  " + _("r = {r}: no test — a gross error cannot be localised from the residuals alone "
+                              "(the τ-test needs r ≥ 3); give the image σ (--image-sigma, or sx, sy) for "
+                              "Baarda's w-test, or add points").format(r=s.get("redundancy")))
     elif tau and (s.get("noncentrality") is None or s["noncentrality"] > 1.5 * noncentrality()):
         d0 = s.get("noncentrality")
         d0 = _f(d0, ".3g") if d0 is not None else f"> {MAX_NONCENTRALITY:g}"
-        lines.append(f"  at r = {s.get('redundancy')} the τ-test only detects errors as large as the MDB "
-                     f"column (δ0 = {d0}, against {noncentrality():.2f} with a given σ): give the image σ "
-                     "(--image-sigma, or sx, sy) for Baarda's w-test, or add points")
+        lines.append("  " + _("at r = {r} the τ-test only detects errors as large as the MDB column "
+                              "(δ0 = {d0}, against {d0_given} with a given σ): give the image σ "
+                              "(--image-sigma, or sx, sy) for Baarda's w-test, or add points").format(
+            r=s.get("redundancy"), d0=d0, d0_given=f"{noncentrality():.2f}"))
     return lines
 
 

@@ -21,6 +21,7 @@ import warnings
 
 from ..atomic import check_writable, refuse_overwrite
 from ..errors import ResectError
+from ..i18n import language, language_from_environment, set_language, translate_message
 from ..version import __version__
 from . import batch_command, exchange_commands, metadata_commands, pose_use_commands, solve_command
 from .options import input_paths
@@ -55,6 +56,9 @@ def build_parser() -> argparse.ArgumentParser:
                      "control points (pyramid method + collinearity adjustment).")
     parser.add_argument("--version", action="version", version=f"resect {__version__}")
     parser.add_argument("--debug", action="store_true", help=_DEBUG_HELP)
+    parser.add_argument("--lang", metavar="CODE", help="the language of the text report and of the messages "
+                        "(zh_CN, or en); default from RESECT_LANG, LANGUAGE, LC_ALL or LANG. The report JSON "
+                        "is never translated")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
     for group in COMMAND_GROUPS:
@@ -95,6 +99,8 @@ def main(argv=None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     debug = bool(getattr(args, "debug", False))
+    before = language()
+    set_language(getattr(args, "lang", None) or language_from_environment())
     try:
         with warnings.catch_warnings():
             if not debug:  # the user reads the tool's own lines (numpy's overflow, pyproj's notes)
@@ -102,7 +108,8 @@ def main(argv=None) -> int:
             _check_output(args)
             return int(args.handler(args) or 0)
     except ResectError as exc:
-        print(f"resect: error: {_one_line(exc)}", file=sys.stderr)
+        # the "resect: error:" prefix stays as it is for scripts; the sentence is translated
+        print(f"resect: error: {translate_message(_one_line(exc))}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print("resect: interrupted", file=sys.stderr)
@@ -117,6 +124,8 @@ def main(argv=None) -> int:
             print(f"resect: internal error: {type(exc).__name__}: {_one_line(exc)} "
                   "(run with --debug for details)", file=sys.stderr)
         return 1
+    finally:  # main() runs in-process too (tests, Processing): leave the language as it was
+        set_language(before)
 
 
 def _check_output(args):

@@ -8,6 +8,13 @@ import pytest
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 
+@pytest.fixture(autouse=True)
+def english_reports(monkeypatch):
+    """The command line speaks the user's language (RESECT_LANG, LANG, ...): the tests pin
+    English, whatever the machine's locale."""
+    monkeypatch.setenv("RESECT_LANG", "C")
+
+
 @pytest.fixture()
 def no_network():
     """PROJ must not fetch grids (there is no network, and the tests must not depend on one)."""

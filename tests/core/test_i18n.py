@@ -1,0 +1,138 @@
+"""The core's message catalogue: English by default and unchanged, zh_CN complete.
+
+The text report and the messages a person reads are translated; the report JSON (keys and
+values, the warnings' sentences included) never is.
+"""
+
+import importlib.util
+import json
+import re
+import string
+from pathlib import Path
+
+import pytest
+from resect.core import Camera, Note, i18n, read_csv, solve, to_json, to_text
+from resect.core.cli import main
+
+ROOT = Path(__file__).resolve().parents[2]
+TEXTBOOK = ROOT / "resources" / "examples" / "textbook"
+GOLDEN = Path(__file__).resolve().parent / "data" / "golden"
+PO = ROOT / "resources" / "i18n" / "core" / "resect_zh_CN.po"
+
+
+def _compiler():
+    spec = importlib.util.spec_from_file_location(
+        "compile_core_catalogue", ROOT / "resources" / "i18n" / "compile_core_catalogue.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture()
+def chinese():
+    assert i18n.set_language("zh_CN") == "zh_CN"
+    yield
+    i18n.set_language(None)
+
+
+@pytest.fixture(scope="module")
+def textbook():
+    return solve(read_csv(TEXTBOOK / "gcps.csv"), Camera.from_json(TEXTBOOK / "camera.json"))
+
+
+@pytest.mark.parametrize("code", ["zh_CN", "zh-CN", "zh-Hans", "zh_Hans", "zh-Hans-CN", "zh_CN.UTF-8",
+                                  "zh_SG", "ZH_cn", "zh_CN:en"])
+def test_every_spelling_of_simplified_chinese_finds_the_catalogue(code):
+    try:
+        assert i18n.set_language(code) == "zh_CN"
+        assert i18n._("Exterior orientation") == "外方位元素"
+    finally:
+        i18n.set_language(None)
+
+
+@pytest.mark.parametrize("code", ["", None, "C", "C.UTF-8", "POSIX", "en_US.UTF-8", "zh_TW", "zh-Hant",
+                                  "de_DE"])
+def test_other_languages_are_english(code):
+    assert i18n.set_language(code) == ""
+    assert i18n._("Exterior orientation") == "Exterior orientation"
+    assert i18n.translate_message("point 5: far off") == "point 5: far off"
+
+
+def test_environment_order():
+    env = {"LANG": "de_DE.UTF-8", "LC_ALL": "zh_CN.UTF-8", "RESECT_LANG": ""}
+    assert i18n.language_from_environment(env) == "zh_CN.UTF-8"
+    env["RESECT_LANG"] = "en"
+    assert i18n.language_from_environment(env) == "en"
+    assert i18n.language_from_environment({}) == ""
+
+
+def test_english_report_is_byte_identical_to_the_golden_one(textbook):
+    i18n.set_language("en")
+    assert to_text(textbook) == (GOLDEN / "textbook.txt").read_text(encoding="utf-8")
+
+
+def test_the_textbook_report_in_chinese_has_no_untranslated_label(textbook, chinese):
+    text = "\n".join(line for line in to_text(textbook).splitlines()
+                     if not line.startswith("  [") and not line.startswith("Resect "))
+    catalogue = _compiler().parse_po(PO)
+    report_strings = {k for k, v in _compiler().extract(ROOT / "core").items()
+                      if v.startswith(("core/report.py", "core/snooping.py"))}
+    left = []
+    for msgid in report_strings:
+        # the literal pieces of each label (placeholders aside) must not be left in English
+        for literal, *_ in string.Formatter().parse(msgid):
+            piece = literal.strip(" :;,()")
+            if len(piece) >= 4 and re.search(r"[a-z]{3}", piece) and re.search(
+                    r"(?<![\w-])" + re.escape(piece) + r"(?![\w-])", text):
+                left.append(piece)
+        assert catalogue[msgid], msgid
+    assert not left, left
+    assert "外方位元素" in text and "像点残差" in text and "相关系数矩阵" in text
+
+
+def test_report_json_is_never_translated(textbook, chinese):
+    d = json.loads(to_json(textbook))
+    i18n.set_language(None)
+    assert d == json.loads(to_json(textbook))
+
+
+def test_catalogue_complete_and_compiled():
+    compiler = _compiler()
+    assert compiler.problems(PO) == []
+    entries = compiler.parse_po(PO)
+    assert len(entries) > 30
+    assert all(v.strip() for v in entries.values()), [k for k, v in entries.items() if not v.strip()]
+    # the placeholders of every translation are those of its English text
+    for msgid, msgstr in entries.items():
+        fields = sorted(f for _, f, _, _ in string.Formatter().parse(msgid) if f is not None)
+        assert sorted(f for _, f, _, _ in string.Formatter().parse(msgstr) if f is not None) == fields, msgid
+
+
+def test_a_stale_mo_is_found(tmp_path):
+    compiler = _compiler()
+    po = tmp_path / PO.name
+    po.write_text(PO.read_text(encoding="utf-8").replace('msgstr "外方位元素"', 'msgstr "外方位"'),
+                  encoding="utf-8")
+    po.with_suffix(".mo").write_bytes(PO.with_suffix(".mo").read_bytes())
+    assert any("not the compilation" in p for p in compiler.problems(po))
+
+
+def test_warning_sentences_translated_in_the_text_only(chinese):
+    note = Note("x", "no redundancy: residuals are zero by construction")
+    assert note.to_dict()["message"] == "no redundancy: residuals are zero by construction"
+
+
+def test_cli_lang_option_and_environment(capsys, monkeypatch):
+    args = [str(TEXTBOOK / "gcps.csv"), "--camera", str(TEXTBOOK / "camera.json")]
+    assert main(["--lang", "zh-Hans", "solve", *args]) == 0
+    assert "外方位元素" in capsys.readouterr().out
+    assert i18n.language() == ""  # main() leaves the language as it found it
+    monkeypatch.setenv("RESECT_LANG", "zh_CN.UTF-8")
+    assert main(["solve", *args]) == 0
+    assert "外方位元素" in capsys.readouterr().out
+    assert main(["solve", *args, "--format", "json"]) == 0
+    out = capsys.readouterr().out
+    assert "外方位" not in out and json.loads(out)["method"] == "collinearity"
+    monkeypatch.setenv("RESECT_LANG", "C")
+    assert main(["solve", *args]) == 0
+    assert capsys.readouterr().out == (GOLDEN / "textbook.txt").read_text(encoding="utf-8")
