@@ -39,6 +39,7 @@ from .control_layer import ControlChoice
 from .dock_ui import setup_ui
 from .exchange_actions import ExchangeActions
 from .i18n import tr
+from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
 from .map_tools import PickingTools
 from .markers import MarkerSync
@@ -48,7 +49,7 @@ from .pair_model import PairTableModel
 from .pairs import CONTROL
 from .picking import PickController
 from .picking_aids import PickingAids
-from .pose_layers import PoseLayers
+from .pose_layers import PoseLayers, mean_control_height
 from .result_widget import join_ids
 from .scale_bar import ResidualScaleBar
 from .solver import LOG_TAG, LiveSolver, NotReadyError, build_job
@@ -94,6 +95,7 @@ class ResectDock(QDockWidget):
         self.outputs = ReportOutputs(self.result, self.image_path, self.push_message, self)
         self.picks = PicksByImage()
         self.pose_layers = PoseLayers()
+        self.overlay = ImageOverlay(self.image_canvas)
         self.aids = PickingAids(self)
         self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
         # the keys are the plugin's wherever the focus is on its canvases (the QGIS map: while picking)
@@ -157,6 +159,7 @@ class ResectDock(QDockWidget):
 
         self.image_canvas.extentsChanged.connect(self._update_scale_bar)
         self.solver.solved.connect(self._solved)
+        self.overlay_combo.layerChanged.connect(self._overlay_chosen)
         self.solver.offered.connect(self._offered)
         self.solver.failed.connect(self._failed)
         self.solver.waiting.connect(self._no_solution)
@@ -407,6 +410,7 @@ class ResectDock(QDockWidget):
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
         self.result.set_offer(*((offer.ids, offer.disagreement_px) if offer is not None else ()))
         self.pose_layers.update(outcome, self._ground_crs())
+        self._draw_overlay(outcome)
         if offer is not None:
             self.result.set_status(tr("The fit is poor. The robust solve finds a consistent pose without "
                                       "point(s) {0}.").format(join_ids(offer.ids)))
@@ -425,6 +429,7 @@ class ResectDock(QDockWidget):
                                error=True)
         self.result.set_offer(offer.ids, offer.disagreement_px)
         self.pose_layers.clear()  # an offer is not a pose until accepted
+        self.overlay.clear()
 
     def accept_offer(self):
         """Leave the robust solve's culprits out (one undo step); the pairs solve again without them."""
@@ -455,10 +460,21 @@ class ResectDock(QDockWidget):
         self._update_scale_bar()
         self.result.clear(message, error=error)
         self.pose_layers.clear()
+        self.overlay.clear()
 
     def _ground_crs(self):
         """The CRS of the ground coordinates: the control layer's (the project's without one)."""
         return self.control.source.crs if self.control.source is not None else QgsProject.instance().crs()
+
+    def _overlay_chosen(self, layer):
+        self.overlay.set_layer(layer)
+        outcome = self.solver.last_outcome
+        shown = outcome is not None and outcome.job.image == self.image_path()
+        self._draw_overlay(outcome if shown else None)
+
+    def _draw_overlay(self, outcome):
+        height = mean_control_height(outcome.job.points) if outcome is not None else None
+        self.overlay.update(outcome, self._ground_crs(), height)
 
     def _update_scale_bar(self, *args):
         exaggeration = self._exaggeration if self.model.rowCount() else 0
@@ -518,6 +534,7 @@ class ResectDock(QDockWidget):
         self.cancel_pending()
         self.marker_sync.clear()
         self.pose_layers.remove()
+        self.overlay.remove()
         self.aids.magnifier.hide()
         for signal, slot in self._connections:
             try:

@@ -8,6 +8,7 @@ theme icons, the plugin's own icon where a theme lacks one.
 from __future__ import annotations
 
 from qgis.core import QgsApplication
+from qgis.gui import QgsMapLayerComboBox
 from qgis.PyQt.QtCore import Qt
 from qgis.PyQt.QtGui import QIcon
 from qgis.PyQt.QtWidgets import (
@@ -29,6 +30,7 @@ from qgis.PyQt.QtWidgets import (
 
 from .i18n import tr
 from .image_canvas import ImageCanvas
+from .image_overlay import VECTOR_LAYER_FILTER
 from .inputs_widget import InputsWidget
 from .pair_model import COL, RoleDelegate
 from .resources import ICON
@@ -138,6 +140,17 @@ def setup_ui(dock, undo_stack, model):
                                     "pixel)"))
     under.addWidget(dock.cursor_label)
     lv.addLayout(under)
+    overlay = QHBoxLayout()
+    overlay.addWidget(QLabel(tr("Draw in the image")))
+    dock.overlay_combo = QgsMapLayerComboBox()
+    dock.overlay_combo.setObjectName("ResectOverlayLayer")
+    dock.overlay_combo.setFilters(VECTOR_LAYER_FILTER)
+    dock.overlay_combo.setAllowEmptyLayer(True)
+    dock.overlay_combo.setLayer(None)
+    dock.overlay_combo.setToolTip(tr("A vector layer (the control layer too) drawn on the image through the "
+                                     "solved pose: heights from its Z, else the control's mean height"))
+    overlay.addWidget(dock.overlay_combo, 1)
+    lv.addLayout(overlay)
     dock.pick_status = QLabel(tr("Open the image and choose the control layer, then pick pairs."))
     dock.pick_status.setObjectName("ResectPickStatus")
     dock.pick_status.setWordWrap(True)

@@ -86,3 +86,69 @@ def test_a_layer_made_permanent_stays_after_unload(plugin, picked, flush, tmp_pa
     assert QgsProject.instance().mapLayer(lid) is not None
     assert isinstance(QgsProject.instance().mapLayer(lid), QgsVectorLayer)
     plugin.initGui()
+
+
+# ---------------------------------------------------------------------- layers drawn in the image
+def _band_points(band):
+    geometry = band.asGeometry()
+    return np.array([(v.x(), v.y()) for v in geometry.vertices()])
+
+
+def test_the_control_layer_drawn_in_the_image_through_the_pose(picked, control_layer):
+    from resect.core.projection import project
+
+    dock, pts, cam, _ = picked
+    dock.overlay_combo.setLayer(control_layer)
+    outcome = dock.solver.last_outcome
+    ground = np.array([(f.geometry().constGet().x(), f.geometry().constGet().y(), f.geometry().constGet().z())
+                       for f in control_layer.getFeatures()])
+    expected = project(outcome.result, ground).pixels
+    np.testing.assert_allclose(dock.overlay.pixels, expected, atol=1e-9)
+    # the drawn points are those pixels on the image canvas, near the picked crosses
+    image = dock.image_canvas
+    want = np.array([(image.to_map(c, r).x(), image.to_map(c, r).y()) for c, r in expected])
+    np.testing.assert_allclose(_band_points(dock.overlay.points_band), want, atol=1e-9)
+    colrow = np.array([(p.col, p.row) for p in dock.model.pairs()])
+    assert np.abs(expected[:len(colrow)] - colrow).max() < 0.5
+    # no layer: nothing drawn
+    dock.overlay_combo.setLayer(None)
+    assert dock.overlay.points_band.asGeometry().isEmpty() and not len(dock.overlay.pixels)
+
+
+def test_a_line_layer_without_z_is_drawn_on_the_mean_control_height(picked, plugin, flush):
+    from qgis.core import QgsFeature, QgsGeometry, QgsPointXY, QgsVectorLayer
+    from resect.core.projection import project
+
+    dock, pts, cam, _ = picked
+    crs = dock.control.source.crs
+    lines = QgsVectorLayer("LineString", "roads", "memory")
+    lines.setCrs(crs)
+    xy = pts.ground[:, :2]
+    feat = QgsFeature()
+    feat.setGeometry(QgsGeometry.fromPolylineXY([QgsPointXY(*p) for p in xy]))
+    assert lines.dataProvider().addFeatures([feat])[0]
+    QgsProject.instance().addMapLayer(lines)
+    dock.overlay_combo.setLayer(lines)
+    ground = np.column_stack([xy, np.full(len(xy), np.mean(pts.ground[:, 2]))])
+    expected = project(dock.solver.last_outcome.result, ground).pixels
+    np.testing.assert_allclose(dock.overlay.pixels, expected, atol=1e-9)
+    image = dock.image_canvas
+    want = np.array([(image.to_map(c, r).x(), image.to_map(c, r).y()) for c, r in expected])
+    np.testing.assert_allclose(_band_points(dock.overlay.lines_band), want, atol=1e-9)
+    # the next solve redraws it; no pose clears it
+    dock.table.selectRow(0)
+    dock.delete_selected()
+    dock.solve_now()
+    outcome = dock.solver.last_outcome  # the mean height of the points it solved with
+    ground[:, 2] = np.mean(outcome.job.points.ground[:, 2])
+    np.testing.assert_allclose(dock.overlay.pixels, project(outcome.result, ground).pixels, atol=1e-9)
+    dock.table.selectRow(0)
+    dock.delete_selected()
+    dock.solve_now()
+    assert dock.overlay.lines_band.asGeometry().isEmpty()
+    # unload: the rubber bands leave the image canvas
+    bands = (dock.overlay.points_band, dock.overlay.lines_band)
+    plugin.unload()
+    flush()
+    assert all(b.scene() is None for b in bands)
+    plugin.initGui()
