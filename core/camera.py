@@ -17,6 +17,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 from .plausibility import MAX_FOCAL_LENGTH, MAX_IMAGE_SIDE, MAX_MAGNITUDE, MAX_PIXEL_SIZE, check_camera_value
 from .textfile import read_text
 
@@ -94,8 +95,8 @@ class Camera:
     def __post_init__(self):
         f = self.focal_length
         if not (isinstance(f, (int, float)) and _finite(f) and f > 0):
-            raise ResectError(f"camera: focal_length must be a positive number, got {_brief(f)}",
-                              field="focal_length")
+            raise ResectError(N_("camera: focal_length must be a positive number, got {value}").format(
+                value=_brief(f)), field="focal_length")
         # finite but absurd values (1e308) are refused before the solver squares them
         check_camera_value("focal_length", f, MAX_FOCAL_LENGTH, "mm")
         pp = tuple(_float(v) for v in self.principal_point)
@@ -129,7 +130,7 @@ class Camera:
 
     def _require_pixels(self):
         if not self.has_pixel_geometry:
-            raise ResectError("camera: pixel coordinates need pixel_size, width and height",
+            raise ResectError(N_("camera: pixel coordinates need pixel_size, width and height"),
                               field="pixel_size")
 
     def pixel_to_photo(self, colrow) -> np.ndarray:
@@ -238,9 +239,12 @@ class Camera:
                  "distortion", "name", "principal_point_origin"}
         unknown = sorted(set(data) - known)
         if unknown:
-            raise ResectError(f"{source}: unknown camera field {unknown[0]!r}", field=unknown[0])
+            raise ResectError(N_("{source}: unknown camera field {field!r}").format(source=source,
+                                                                                   field=unknown[0]),
+                              field=unknown[0])
         if "focal_length" not in data:
-            raise ResectError(f"{source}: missing field 'focal_length'", field="focal_length")
+            raise ResectError(N_("{source}: missing field 'focal_length'").format(source=source),
+                              field="focal_length")
         f = _number(data["focal_length"], source, "focal_length")
         pp = _pair(data.get("principal_point", [0.0, 0.0]), source, "principal_point")
         ps = data.get("pixel_size")

@@ -17,6 +17,7 @@ from typing import Optional, Sequence, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 from .plausibility import check_values
 from .textfile import read_text
 
@@ -34,7 +35,8 @@ def parse_use(value, where: str = "use") -> str:
     if key == "":
         return CONTROL
     if key not in _USE_WORDS:
-        raise ResectError(f"{where}: unknown value {value!r} (use 1/0, yes/no or check)", field="use")
+        raise ResectError(N_("{where}: unknown value {value!r} (use 1/0, yes/no or check)").format(
+            where=where, value=value), field="use")
     return _USE_WORDS[key]
 
 
@@ -105,8 +107,8 @@ class ControlPoints:
         seen = {}
         for k, pid in enumerate(ids):
             if pid in seen:
-                raise ResectError(f"point {pid}: duplicate id (rows {seen[pid] + 1} and {k + 1})",
-                                  point=pid, field="id")
+                raise ResectError(N_("point {id}: duplicate id (rows {first} and {second})").format(
+                    id=pid, first=seen[pid] + 1, second=k + 1), point=pid, field="id")
             seen[pid] = k
         img_names = ("x", "y") if self.unit == "mm" else ("col", "row")
         _check_finite(ids, image, img_names)
@@ -177,8 +179,8 @@ def _check_finite(ids, arr, names):
     bad = np.argwhere(~np.isfinite(arr))
     if bad.size:
         i, j = bad[0]
-        raise ResectError(f"point {ids[i]}: {names[j]} is not a finite number ({arr[i, j]})",
-                          point=ids[i], field=names[j])
+        raise ResectError(N_("point {id}: {field} is not a finite number ({value})").format(
+            id=ids[i], field=names[j], value=arr[i, j]), point=ids[i], field=names[j])
 
 
 # ---------------------------------------------------------------------------- CSV
@@ -255,31 +257,33 @@ def parse_csv(text: str, source: str = "control points") -> ControlPoints:
     lines = [(k + 1, ln) for k, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
-        raise ResectError(f"{source}: the file is empty (no header, no points)", path=source)
+        raise ResectError(N_("{source}: the file is empty (no header, no points)").format(source=source),
+                          path=source)
     header_line = lines[0][1]
     delimiter = max([",", ";", "\t"], key=header_line.count)
     rows = list(csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delimiter))
     header = [h.strip() for h in rows[0]]
     index = _header_index(header, source)
     if "x" in index and "col" in index:
-        raise ResectError(f"{source}: give either x, y (mm) or col, row (pixels), not both",
-                          path=source, field="x")
+        raise ResectError(N_("{source}: give either x, y (mm) or col, row (pixels), not both").format(
+            source=source), path=source, field="x")
     unit = "mm" if "x" in index else "px"
     img_cols = ("x", "y") if unit == "mm" else ("col", "row")
     for col in ("id",) + img_cols + _REQUIRED_GROUND:
         if col not in index:
-            raise ResectError(f"{source}: missing column {col!r} (header: {', '.join(header)})",
-                              path=source, field=col)
+            raise ResectError(N_("{source}: missing column {column!r} (header: {header})").format(
+                source=source, column=col, header=", ".join(header)), path=source, field=col)
     has_isig = "sx" in index or "sy" in index
     has_gsig = any(c in index for c in ("sX", "sY", "sZ"))
     ids, image, ground, isig, gsig, roles = [], [], [], [], [], []
     for (lineno, _), row in zip(lines[1:], rows[1:]):
         if len(row) < len(header):
-            raise ResectError(f"{source}, line {lineno}: {len(row)} fields, the header has "
-                              f"{len(header)}", path=source)
+            raise ResectError(N_("{source}, line {line}: {n} fields, the header has {header}").format(
+                source=source, line=lineno, n=len(row), header=len(header)), path=source)
         pid = row[index["id"]].strip()
         if not pid:
-            raise ResectError(f"{source}, line {lineno}: empty id", path=source, field="id")
+            raise ResectError(N_("{source}, line {line}: empty id").format(source=source, line=lineno),
+                              path=source, field="id")
 
         def num(col, default=None, _row=row, _pid=pid, _ln=lineno):
             if col not in index:
@@ -290,11 +294,15 @@ def parse_csv(text: str, source: str = "control points") -> ControlPoints:
             try:
                 value = float(cell)
             except ValueError:
-                raise ResectError(f"{source}, line {_ln}, point {_pid}: {col} is not a number "
-                                  f"({cell!r})", point=_pid, field=col, path=source) from None
+                raise ResectError(N_("{source}, line {line}, point {id}: {column} is not a number "
+                                     "({cell!r})").format(source=source, line=_ln, id=_pid, column=col,
+                                                          cell=cell),
+                                  point=_pid, field=col, path=source) from None
             if not math.isfinite(value):
-                raise ResectError(f"{source}, line {_ln}, point {_pid}: {col} is not finite "
-                                  f"({cell!r})", point=_pid, field=col, path=source)
+                raise ResectError(N_("{source}, line {line}, point {id}: {column} is not finite "
+                                     "({cell!r})").format(source=source, line=_ln, id=_pid, column=col,
+                                                          cell=cell),
+                                  point=_pid, field=col, path=source)
             return value
 
         ids.append(pid)
@@ -308,7 +316,7 @@ def parse_csv(text: str, source: str = "control points") -> ControlPoints:
         roles.append(parse_use(row[index["use"]], f"{source}, line {lineno}, point {pid}, use")
                      if "use" in index else CONTROL)
     if not ids:
-        raise ResectError(f"{source}: no points after the header", path=source)
+        raise ResectError(N_("{source}: no points after the header").format(source=source), path=source)
     return ControlPoints(ids=ids, image=np.array(image), ground=np.array(ground), unit=unit,
                          image_sigma=np.array(isig) if has_isig else None,
                          ground_sigma=np.array(gsig) if has_gsig else None, roles=roles)
@@ -336,7 +344,8 @@ def _header_index(header, source):
         if name is None:
             continue  # extra columns (labels, notes) are allowed
         if name in index:
-            raise ResectError(f"{source}: column {h!r} appears twice", path=source, field=h)
+            raise ResectError(N_("{source}: column {column!r} appears twice").format(source=source, column=h),
+                              path=source, field=h)
         index[name] = k
     return index
 

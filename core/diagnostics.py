@@ -19,6 +19,7 @@ from typing import Optional, Tuple
 
 import numpy as np
 
+from .i18n import N_
 from .results import Note
 from .rotation import angle_names, elements_covariance
 
@@ -176,9 +177,17 @@ def high_correlations(covariance, rotation, threshold: float = CORRELATION_THRES
 
 
 _WHY = {
-    frozenset(("Xs", "phi")): "a shift of the centre along X and a tilt φ move the image alike",
-    frozenset(("Ys", "omega")): "a shift of the centre along Y and a tilt ω move the image alike",
+    frozenset(("Xs", "phi")): N_("a shift of the centre along X and a tilt φ move the image alike"),
+    frozenset(("Ys", "omega")): N_("a shift of the centre along Y and a tilt ω move the image alike"),
 }
+# the sentences stay English here (the report JSON); .i18n.translate_message translates them
+_CORRELATED = N_("{a} and {b} are highly correlated (ρ = {values}): {why}, so the control fixes only their "
+                 "combination (a narrow angle of view or flat control)")
+_UNCERTAIN = N_("{a} and {b} are highly correlated (ρ = {values}): {why}, so the control fixes only their "
+                "combination (a narrow angle of view or flat control); {a} is uncertain by σ = {sigma} m")
+_UNCERTAIN_SMALL = N_("{a} and {b} are highly correlated (ρ = {values}): {why}, so the control fixes only "
+                      "their combination (a narrow angle of view or flat control); {a} is uncertain by "
+                      "σ = {sigma} m although the image residuals are small")
 
 
 def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRESHOLD,
@@ -189,14 +198,10 @@ def correlation_notes(covariance, rotation, threshold: float = CORRELATION_THRES
     sigma = np.sqrt(np.abs(np.diag(np.asarray(covariance, dtype=float))))
     for a, b, rho in high_correlations(covariance, rotation, threshold):
         values = ", ".join(f"{v:+.3f} ({conv})" for conv, v in rho.items())
-        why = _WHY.get(frozenset((a, b)), "the control cannot separate the two elements")
-        text = (f"{a} and {b} are highly correlated (ρ = {values}): {why}, so the control fixes "
-                "only their combination (a narrow angle of view or flat control)")
-        if a in POSITION:
-            text += f"; {a} is uncertain by σ = {sigma[POSITION.index(a)]:.3g} m"
-            if residuals_small:
-                text += " although the image residuals are small"
-        out.append(Note("high_correlation", text))
+        why = _WHY.get(frozenset((a, b)), N_("the control cannot separate the two elements"))
+        template = (_CORRELATED if a not in POSITION else _UNCERTAIN_SMALL if residuals_small else _UNCERTAIN)
+        sig = f"{sigma[POSITION.index(a)]:.3g}" if a in POSITION else ""
+        out.append(Note("high_correlation", template.format(a=a, b=b, values=values, why=why, sigma=sig)))
     return out
 
 
@@ -211,12 +216,14 @@ def pattern_notes(xy, residuals, jacobian=None):
     if not tests:
         return []
     best = max(tests, key=lambda t: t.share)
-    kind = {"radial": "a radial pattern (k1 r², k2 r⁴)", "decentering": "a decentering pattern (p1, p2)"}
+    kind = {"radial": N_("a radial pattern (k1 r², k2 r⁴)"),
+            "decentering": N_("a decentering pattern (p1, p2)")}
     return [Note("systematic_residuals",
-                 f"the residuals are systematic, not random: {kind[best.model]} explains "
-                 f"{100 * best.share:.0f} % of their sum of squares (F = {best.F:.1f}, "
-                 f"p {_p(best.p_value)}); check the interior orientation (lens distortion, "
-                 "principal point, focal length) before trusting the pose")]
+                 N_("the residuals are systematic, not random: {kind} explains {share} % of their sum of "
+                    "squares (F = {F}, p {p}); check the interior orientation (lens distortion, principal "
+                    "point, focal length) before trusting the pose").format(
+                     kind=kind[best.model], share=f"{100 * best.share:.0f}", F=f"{best.F:.1f}",
+                     p=_p(best.p_value)))]
 
 
 def _p(p: float) -> str:

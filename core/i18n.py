@@ -137,6 +137,9 @@ def _templates():
             if field is not None:
                 name = field or str(k)
                 k += 1
+                if name in names:  # the same value twice: the same text twice
+                    pattern.append(f"(?P=f{names.index(name)})")
+                    continue
                 pattern.append(f"(?P<f{len(names)}>.+?)")
                 names.append(name)
         out.append((re.compile("".join(pattern), re.S), names, _FIELD.sub(
@@ -158,7 +161,8 @@ def translate_message(message: str) -> str:
         m = regex.fullmatch(message)
         if m is None:
             continue
-        values = {name: m.group(f"f{i}") for i, name in enumerate(names)}
+        # a value may itself be a sentence of the catalogue (a reason, a kind of pattern)
+        values = {name: translate_message(m.group(f"f{i}")) for i, name in enumerate(names)}
         positional = [values[n] for n in names if n.isdigit()]
         try:
             return translated.format(*positional, **{n: v for n, v in values.items() if not n.isdigit()})

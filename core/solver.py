@@ -20,6 +20,7 @@ from . import robust as robust_mode
 from .camera import Camera
 from .control import UNUSED, ControlPoints
 from .errors import ResectError
+from .i18n import N_
 from .minimal import dlt
 from .priors import Prior
 from .results import PARAMETERS, Note, Resection
@@ -190,11 +191,14 @@ def _solve_cartesian(points: ControlPoints, camera: Camera, method: str = "auto"
         if (snoop == "iterate" and test is not None and test.suspect is not None
                 and result.n_used - 1 >= snooping.MIN_POINTS_AFTER_REMOVAL):
             _, j, w = test.largest
-            found = (f"τ = {w:.2f} > {test.critical:.2f}, the larger on its {'xy'[j]} coordinate"
-                     if test.test == "tau" else
-                     f"|w| = {abs(w):.2f} on its {'xy'[j]} coordinate > {test.critical:.2f}")
-            notes.append(Note("blunder_removed", f"removed by data snooping ({found}) and the pose solved "
-                              "again without it; its residual is the prediction from the others",
+            # English sentences (the report JSON); .i18n.translate_message translates them for people
+            found = (N_("τ = {value} > {critical}, the larger on its {axis} coordinate") if test.test == "tau"
+                     else N_("|w| = {value} on its {axis} coordinate > {critical}")).format(
+                value=f"{abs(w) if test.test != 'tau' else w:.2f}", critical=f"{test.critical:.2f}",
+                axis="xy"[j])
+            notes.append(Note("blunder_removed", N_("removed by data snooping ({found}) and the pose solved "
+                                                    "again without it; its residual is the prediction from "
+                                                    "the others").format(found=found),
                               point=test.suspect))
             removed.append(test.suspect)
             rounds.append({"suspect": test.suspect, "axis": "xy"[j], "statistic": w,
@@ -269,9 +273,10 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
         converged, iterations = adj.converged, adj.iterations
         rivals = [a for a in others if a.cost <= AMBIGUOUS_COST_RATIO * max(adj.cost, 1e-300)]
         if rivals and n_used > 3:
-            notes.append(Note("ambiguous", f"{len(rivals)} other pose(s) fit the points almost as well "
-                              f"(residual cost within {AMBIGUOUS_COST_RATIO:g}×); the geometry does not "
-                              "decide between them: add well-spread control points"))
+            notes.append(Note("ambiguous", N_("{n} other pose(s) fit the points almost as well (residual "
+                                              "cost within {ratio}×); the geometry does not decide between "
+                                              "them: add well-spread control points").format(
+                n=len(rivals), ratio=f"{AMBIGUOUS_COST_RATIO:g}")))
         alternatives = tuple((a.rotation, a.position + origin) for a in (others if n_used == 3 else rivals))
 
     if np.isfinite(sigma0) and sigma0 > NO_SOLUTION_RATIO * f:
@@ -280,17 +285,20 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
                           "the camera", code="no_solution")
     if np.isfinite(sigma0) and sigma0 > POOR_FIT_RATIO * f:
         worst = ids_used[int(np.argmax(np.hypot(*(obs - collinearity.project(R, C - origin, G, f)[0]).T)))]
-        notes.append(Note("poor_fit", f"σ0 = {sigma0:.4g} mm is far above measuring precision (rays off by "
-                          f"{1e3 * sigma0 / f:.1f} mrad): the pose is doubtful; check point {worst} first, "
-                          "the ids, the coordinates and the interior orientation", point=worst))
+        notes.append(Note("poor_fit", N_("σ0 = {sigma0} mm is far above measuring precision (rays off by "
+                                         "{mrad} mrad): the pose is doubtful; check point {worst} first, the "
+                                         "ids, the coordinates and the interior orientation").format(
+            sigma0=f"{sigma0:.4g}", mrad=f"{1e3 * sigma0 / f:.1f}", worst=worst), point=worst))
     if n_used == 3:
-        notes.append(Note("ambiguous", "3 control points: no redundancy, the pose is not checked and "
-                          "P3P may have other solutions; add points"))
+        notes.append(Note("ambiguous", N_("3 control points: no redundancy, the pose is not checked and "
+                                          "P3P may have other solutions; add points")))
     for conv in ("pok", "opk"):
         if near_gimbal_lock(R, conv):
             names = angle_names(conv)
-            notes.append(Note("gimbal_lock", f"{conv}: {names[1]} is within 0.1° of ±90°; {names[0]} "
-                              f"and {names[2]} are poorly defined (the rotation matrix is exact)"))
+            notes.append(Note("gimbal_lock", N_("{conv}: {second} is within 0.1° of ±90°; {first} and "
+                                                "{third} are poorly defined (the rotation matrix is "
+                                                "exact)").format(
+                conv=conv, first=names[0], second=names[1], third=names[2])))
     xy_all, _ = collinearity.project(R, C, ground_all, f)
     residuals = obs_all - xy_all
     poor = any(n.code == "poor_fit" for n in notes)
@@ -329,8 +337,9 @@ def _reject_outliers(points, camera, wt, threshold, confidence, iterations, seed
     def mm(value):  # with the pixel size: the pixels beside the mm
         return f"{value:.4g} mm" + (f" ({value / px:.3g} px)" if px else "")
 
-    notes = [Note("outlier", f"rejected by RANSAC: |v| = {mm(err[k])} under the consensus pose of "
-                  f"{found.n_inliers} points (threshold {mm(t)}); left out of the adjustment",
+    notes = [Note("outlier", N_("rejected by RANSAC: |v| = {v} under the consensus pose of {n} points "
+                                "(threshold {threshold}); left out of the adjustment").format(
+                      v=mm(err[k]), n=found.n_inliers, threshold=mm(t)),
                   point=ids_used[k]) for k in outliers]
     out = {ids_used[k] for k in outliers}
     roles = [UNUSED if pid in out else r for pid, r in zip(points.ids, points.roles)]
@@ -357,15 +366,19 @@ def _quality(result, frame, wt, test, snoop, removed, extras, rounds=()):
     if gt is not None:
         extras["variance_factor"] = {**gt.to_dict(), "sigma0_apriori_mm": wt.sigma0, "source": wt.source}
         if not gt.passed:
-            why = ("gross errors, or the given σ are too optimistic" if gt.verdict == "high" else
-                   "the given σ are pessimistic (the measurements are better than stated); the pose and "
-                   "its σ, scaled by σ̂0, are not affected, but the w-tests against the given σ are "
-                   "conservative")
-            out.append(Note("variance_factor", f"σ0 = {result.sigma0:.4g} mm is "
-                            f"{np.sqrt(gt.variance_factor):.2f}× the a-priori σ0 ({wt.sigma0:.4g} mm, "
-                            f"{wt.source}); the χ² test (α = {100 * gt.alpha:g} %, r = {gt.redundancy}) "
-                            f"rejects it, as {'above' if gt.verdict == 'high' else 'below'} the "
-                            f"interval: {why}"))
+            why = (N_("gross errors, or the given σ are too optimistic") if gt.verdict == "high" else
+                   N_("the given σ are pessimistic (the measurements are better than stated); the pose and "
+                      "its σ, scaled by σ̂0, are not affected, but the w-tests against the given σ are "
+                      "conservative"))
+            template = (N_("σ0 = {sigma0} mm is {ratio}× the a-priori σ0 ({apriori} mm, {source}); the χ² "
+                           "test (α = {alpha} %, r = {r}) rejects it, as above the interval: {why}")
+                        if gt.verdict == "high" else
+                        N_("σ0 = {sigma0} mm is {ratio}× the a-priori σ0 ({apriori} mm, {source}); the χ² "
+                           "test (α = {alpha} %, r = {r}) rejects it, as below the interval: {why}"))
+            out.append(Note("variance_factor", template.format(
+                sigma0=f"{result.sigma0:.4g}", ratio=f"{np.sqrt(gt.variance_factor):.2f}",
+                apriori=f"{wt.sigma0:.4g}", source=wt.source, alpha=f"{100 * gt.alpha:g}", r=gt.redundancy,
+                why=why)))
     n = len(frame.ids)
     if 4 <= n <= LEAVE_ONE_OUT_UP_TO:
         loo = snooping.leave_one_out(frame.observed, frame.ground, f, adj, frame.ids, frame.weights,

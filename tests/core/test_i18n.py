@@ -11,7 +11,7 @@ import string
 from pathlib import Path
 
 import pytest
-from resect.core import Camera, Note, i18n, read_csv, solve, to_json, to_text
+from resect.core import Camera, Note, ResectError, i18n, read_csv, solve, to_json, to_text
 from resect.core.cli import main
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -72,11 +72,10 @@ def test_english_report_is_byte_identical_to_the_golden_one(textbook):
 
 
 def test_the_textbook_report_in_chinese_has_no_untranslated_label(textbook, chinese):
-    text = "\n".join(line for line in to_text(textbook).splitlines()
-                     if not line.startswith("  [") and not line.startswith("Resect "))
+    text = "\n".join(line for line in to_text(textbook).splitlines() if not line.startswith("Resect "))
     catalogue = _compiler().parse_po(PO)
     report_strings = {k for k, v in _compiler().extract(ROOT / "core").items()
-                      if v.startswith(("core/report.py", "core/snooping.py"))}
+                      if v.startswith(("core/report.py", "core/snooping.py", "core/diagnostics.py"))}
     left = []
     for msgid in report_strings:
         # the literal pieces of each label (placeholders aside) must not be left in English
@@ -117,9 +116,33 @@ def test_a_stale_mo_is_found(tmp_path):
     assert any("not the compilation" in p for p in compiler.problems(po))
 
 
-def test_warning_sentences_translated_in_the_text_only(chinese):
-    note = Note("x", "no redundancy: residuals are zero by construction")
-    assert note.to_dict()["message"] == "no redundancy: residuals are zero by construction"
+def test_warning_sentences_translated_in_the_text_only(textbook, chinese):
+    english = [w.message for w in textbook.warnings]
+    assert any(m.startswith("Xs and phi are highly correlated") for m in english)
+    d = json.loads(to_json(textbook))
+    assert [w["message"] for w in d["warnings"]] == english  # the JSON keeps the English sentence
+    text = to_text(textbook)
+    assert "Xs 与 phi 高度相关" in text and "摄站沿 X 方向的平移" in text and "1.11 m" in text
+    for message in english:
+        assert message not in text
+
+
+def test_translate_message_fills_the_values_in():
+    english = ("σ0 = 0.1234 mm is far above measuring precision (rays off by 0.8 mrad): the pose is "
+               "doubtful; check point P7 first, the ids, the coordinates and the interior orientation")
+    try:
+        i18n.set_language("zh_CN")
+        zh = i18n.translate_message(english)
+        assert zh.startswith("σ0 = 0.1234 mm 远大于量测精度") and "请先检查点 P7" in zh
+        assert i18n.translate_message("something no catalogue knows") == "something no catalogue knows"
+        # a value that is itself a sentence of the catalogue is translated too
+        nested = ("removed by data snooping (|w| = 5.20 on its x coordinate > 3.29) and the pose solved "
+                  "again without it; its residual is the prediction from the others")
+        assert i18n.translate_message(nested).startswith("被数据探测剔除（x 坐标上 |w| = 5.20 > 3.29）")
+    finally:
+        i18n.set_language(None)
+    assert i18n.translate_message(english) == english
+    assert Note("poor_fit", english).to_dict()["message"] == english
 
 
 def test_cli_lang_option_and_environment(capsys, monkeypatch):
@@ -136,3 +159,17 @@ def test_cli_lang_option_and_environment(capsys, monkeypatch):
     monkeypatch.setenv("RESECT_LANG", "C")
     assert main(["solve", *args]) == 0
     assert capsys.readouterr().out == (GOLDEN / "textbook.txt").read_text(encoding="utf-8")
+
+
+def test_cli_error_line_translated_the_exception_english(tmp_path, capsys, monkeypatch):
+    bad = tmp_path / "gcps.csv"
+    bad.write_text("id,x,y,X,Y\n1,0,0,1,2\n", encoding="utf-8")
+    args = ["solve", str(bad), "--camera", str(TEXTBOOK / "camera.json")]
+    assert main(args) == 2
+    english = capsys.readouterr().err
+    assert english == f"resect: error: {bad}: missing column 'Z' (header: id, x, y, X, Y)\n"
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 2
+    assert capsys.readouterr().err == f"resect: error: {bad}：缺少列 'Z'（表头：id, x, y, X, Y）\n"
+    with pytest.raises(ResectError, match="missing column 'Z'"):  # the exception itself stays English
+        read_csv(bad)
