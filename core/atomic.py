@@ -8,6 +8,7 @@ output that would replace one of the command's own inputs (:func:`refuse_overwri
 
 from __future__ import annotations
 
+import contextlib
 import os
 import tempfile
 
@@ -98,6 +99,44 @@ def write_bytes_atomic(path, data: bytes) -> None:
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
+            fh.flush()
+            os.fsync(fh.fileno())
+        if os.path.exists(path):
+            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
+        else:
+            os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, path)
+    except BaseException as exc:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        if isinstance(exc, OSError):
+            raise ResectError(f"{path}: cannot write ({exc.strerror or exc})", path=path) from None
+        raise
+
+
+@contextlib.contextmanager
+def open_atomic(path):
+    """A binary file to write ``path`` piece by piece, atomically: what :func:`write_bytes_atomic`
+    does for one ``bytes``, for output streamed in chunks (a temporary file beside the target;
+    fsync and rename when the block ends without an error; removed when it raises).
+
+    Raises
+    ------
+    ResectError
+        As :func:`write_bytes_atomic`; the target is unchanged and no temporary file remains.
+    """
+    path = os.fspath(path)
+    check_writable(path)
+    folder = os.path.dirname(os.path.abspath(path))
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=".resect-", suffix=".tmp", dir=folder)
+    except OSError as exc:
+        raise ResectError(f"{path}: cannot write ({exc.strerror})", path=path) from None
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            yield fh
             fh.flush()
             os.fsync(fh.fileno())
         if os.path.exists(path):

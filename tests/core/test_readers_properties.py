@@ -196,3 +196,205 @@ def test_valid_samples_still_parse():
     assert len(parse_gcp_list(GCP_LIST).images["IMG_0001.JPG"]) == 2
     assert json.loads(REPORT)["position"]
     assert xmp.opensfm_attributes(XMP)["Camera:Yaw"] == "12.5"
+
+
+# -- the many-image GCP CSV of solve-batch: the bulk reader reads what the single-image one does
+def _reference_batch(path):
+    """The single-image reader over a many-image file, line by line (what solve-batch did before
+    it read in bulk): per image, parse_csv of the header and the image's rows; the first error."""
+    import csv as _csv
+    import io as _io
+    import re as _re
+
+    text = path.read_bytes().decode("utf-8-sig")
+    header = col = None
+    block, numbers, name, seen, out = [], [], None, set(), []
+
+    def parse():
+        try:
+            return parse_csv("\n".join([header] + block), source=f"{path}, image {name}")
+        except ResectError as exc:
+            nums = [header_no] + numbers
+            msg = _re.sub(r", line (\d+)", lambda m: f", line {nums[int(m.group(1)) - 1]}", str(exc))
+            source = f"{path}, image {name}"
+            raise ResectError(msg if msg.startswith(source) else f"{source}: {msg}") from None
+
+    for lineno, line in enumerate(_io.StringIO(text, newline=""), 1):
+        t = line.rstrip("\r\n")
+        if not t.strip() or t.lstrip().startswith("#"):
+            continue
+        if header is None:
+            header, header_no = t, lineno
+            delim = max([",", ";", "\t"], key=t.count)
+            low = [h.strip().lower() for h in next(_csv.reader([t], delimiter=delim))]
+            col = next((low.index(c) for c in ("image", "photo", "img", "image_id") if c in low), None)
+            if col is None:
+                raise ResectError(f"{path}: missing column 'image' (the image each point is measured in)")
+            continue
+        cells = next(_csv.reader([t], delimiter=delim))
+        image = cells[col].strip() if col < len(cells) else ""
+        if not image:
+            raise ResectError(f"{path}, line {lineno}: empty image name")
+        if image != name:
+            if block:
+                out.append((name, parse()))
+            if image in seen:
+                raise ResectError(f"{path}, line {lineno}: image {image!r} appears again after other images; "
+                                  "keep each image's rows in one block")
+            seen.add(image)
+            name, block, numbers = image, [], []
+        block.append(t)
+        numbers.append(lineno)
+    if header is None:
+        raise ResectError(f"{path}: the file is empty (no header, no points)")
+    if block:
+        out.append((name, parse()))
+    if not out:
+        raise ResectError(f"{path}: no points after the header")
+    return out
+
+
+# cells: numbers in the forms files hold (the scanner's exact fast path and the ones it leaves
+# to float: 17 digits, exponents, underscores, full-width digits, long zeros), and bad cells
+NUMBERS = st.one_of(
+    st.floats(-1e6, 1e6).map(lambda v: f"{v:.3f}"),
+    st.floats(-1e6, 1e6).map(repr),
+    st.floats(-1e6, 1e6).map(lambda v: f"{v:.6e}"),
+    st.integers(-10**6, 10**6).map(str),
+    st.sampled_from(["+.5", "5.", "-0", "0.000123", "1e5", " 2.5 ", "1_000", "１２", "0." + "0" * 30 + "1",
+                     "1e-30", "3E-22", "123456.78901234567", "900719925.4740993", "4e-5", "-1.5E+2"]),
+)
+BAD = st.sampled_from(["", "abc", "nan", "inf", "-inf", "1e309", "1e10", ".", "1e", "--1", "1.2.3",
+                       "0x10", "9" * 20, "2e22", "-12345678901234567890"])
+USE_OK = st.sampled_from(["", "1", "0", "yes", "No", "TRUE", "check", "C", "unused", " y "])
+DEFECTS = ("cell", "sigma", "use", "id", "duplicate id", "short row", "empty image", "image again",
+           "quote", "comment quote", "lone cr")
+
+
+@st.composite
+def batch_csvs(draw):
+    """A many-image GCP CSV: a random header (delimiter, column names and order, optional σ
+    and use columns, extra columns), blocks of rows per image, comments, blank lines, CRLF; and
+    in half of them one or two defects (a bad cell, σ or use word, an empty or duplicate id, a
+    short row, an empty or repeated image, a quote, a lone CR)."""
+    delim = draw(st.sampled_from([",", ";", "\t"]))
+    img = ["col", "row"] if draw(st.booleans()) else ["x", "y"]
+    opt = draw(st.lists(st.sampled_from(["sx", "sy", "sX", "sY", "sZ", "use", "note"]), unique=True,
+                        max_size=4))
+    order = draw(st.permutations(["image", "id", *img, "X", "Y", "Z", *opt]))
+    names = {"image": draw(st.sampled_from(["image", "Photo", "IMG", "image_id"])),
+             "Z": draw(st.sampled_from(["Z", "z", "height"]))}
+    rows = []  # (image index, cells)
+    for b in range(draw(st.integers(1, 6))):
+        name = draw(st.sampled_from([f"IMG_{b}", f" IMG_{b} ", f"Bild_{b}.jpg", f"Ü{b}"]))
+        for k in range(draw(st.integers(1, 7))):
+            cells = {"image": name, "id": f"p{k}", "note": draw(st.sampled_from(["", "x", "a b", "é"]))}
+            for c in order:
+                if c == "use":
+                    cells[c] = draw(USE_OK)
+                elif c in ("sx", "sy", "sX", "sY", "sZ"):
+                    cells[c] = draw(st.sampled_from(["", "0.01", "0.5", "1e-3"]))
+                elif c not in cells:
+                    cells[c] = draw(NUMBERS)
+            rows.append(cells)
+    comments = set(draw(st.lists(st.integers(0, len(rows)), max_size=3)))
+    broken = {}  # row -> how
+    for defect in draw(st.lists(st.sampled_from(DEFECTS), max_size=2)) if draw(st.booleans()) else []:
+        r = draw(st.integers(0, len(rows) - 1))
+        cells = rows[r]
+        if defect == "cell":
+            cells[draw(st.sampled_from([*img, "X", "Y", "Z"]))] = draw(BAD)
+        elif defect == "sigma" and any(c in order for c in ("sx", "sy", "sX", "sY", "sZ")):
+            cells[next(c for c in order if c in ("sx", "sy", "sX", "sY", "sZ"))] = draw(
+                st.sampled_from(["-1", "0", "abc", "nan", "1e10"]))
+        elif defect == "use" and "use" in order:
+            cells["use"] = draw(st.sampled_from(["maybe", "ja", "2"]))
+        elif defect == "id":
+            cells["id"] = draw(st.sampled_from(["", " "]))
+        elif defect == "duplicate id" and r > 0 and rows[r - 1]["image"] == cells["image"]:
+            cells["id"] = rows[r - 1]["id"]
+        elif defect == "empty image":
+            cells["image"] = draw(st.sampled_from(["", "  "]))
+        elif defect == "image again":
+            cells["image"] = rows[0]["image"]
+        else:
+            broken[r] = defect
+    lines = [draw(st.sampled_from(["", "# many images\n"])) + delim.join(names.get(c, c) for c in order)]
+    for r, cells in enumerate(rows):
+        if r in comments:
+            lines.append(draw(st.sampled_from(["", "   ", "# a comment", "\t"])))
+        row = [cells[c] for c in order]
+        how = broken.get(r)
+        if how == "short row":
+            row = row[:-1]
+        elif how == "quote":
+            row[0] = f'"{row[0]}"'
+        line = delim.join(row)
+        if how == "comment quote":
+            lines.append('# a comment, with "quotes"')
+        elif how == "lone cr":
+            line += "\r"
+        lines.append(line)
+    end = draw(st.sampled_from(["\n", "\r\n"]))
+    return (end.join(lines) + draw(st.sampled_from([end, ""]))).encode("utf-8")
+
+
+def _outcome(fn):
+    try:
+        return [(name, p) for name, p in fn()]
+    except ResectError as exc:
+        return str(exc)
+
+
+def _same_points(a, b):
+    assert a.ids == b.ids and a.roles == b.roles and a.unit == b.unit
+    assert a.image.tobytes() == b.image.tobytes() and a.ground.tobytes() == b.ground.tobytes()
+    for s, t in ((a.image_sigma, b.image_sigma), (a.ground_sigma, b.ground_sigma)):
+        assert (s is None) == (t is None) and (s is None or s.tobytes() == t.tobytes())
+
+
+# no deadline: the first compiled call of a process imports numba and loads the scanner
+BATCH_SETTINGS = settings(SETTINGS, max_examples=300, deadline=None)
+
+
+@BATCH_SETTINGS
+@given(raw=batch_csvs(), chunk=st.integers(1, 4), compiled=st.booleans())
+def test_batch_csv_bulk_reader_equals_single_image_reader(tmp_path, raw, chunk, compiled):
+    """read_chunks (the compiled scanner, or line by line) returns per image exactly what
+    parse_csv returns for that image's block — the same floats, ids, roles and σ — and for a bad
+    file the same first error with the same file line numbers."""
+    from resect.core.batch_csv import read_chunks
+
+    if compiled:
+        pytest.importorskip("numba")
+    path = tmp_path / "gcps.csv"
+    path.write_bytes(raw)
+    expected = _outcome(lambda: _reference_batch(path))
+
+    def bulk():
+        out = []
+        for ch in read_chunks(path, chunk, compiled=compiled):
+            assert len(ch) <= chunk
+            out += [(ch.names[b], ch.control_points(b)) for b in range(len(ch))]
+        return out
+
+    got = _outcome(bulk)
+    if isinstance(expected, str) or isinstance(got, str):
+        assert got == expected
+        return
+    assert [n for n, _ in got] == [n for n, _ in expected]
+    for (_, p), (_, q) in zip(got, expected):
+        _same_points(p, q)
+
+
+@BATCH_SETTINGS
+@given(hostile("image,id,x,y,X,Y,Z\n" + "\n".join(
+    f"IMG_{b},p{k},{k}.5,{b}.25,{k * 10},{b * 7},1.{k}" for b in range(3) for k in range(4)) + "\n"))
+def test_batch_csv_hostile_bytes(tmp_path, raw):
+    from resect.core.batch_csv import read_chunks
+
+    pytest.importorskip("numba")
+    path = tmp_path / "gcps.csv"
+    path.write_bytes(raw)
+    for compiled in (True, False):
+        _only_resect_errors(lambda c=compiled: list(read_chunks(path, 2, compiled=c)))

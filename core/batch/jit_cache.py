@@ -1,0 +1,186 @@
+"""The compiled kernels' on-disk cache: compile once per machine and environment, load after.
+
+numba compiles the batch kernel in about 30 s.  With ``cache=True`` it writes the machine code
+to disk and a later process loads it in a fraction of a second — but numba's default place is
+the ``__pycache__`` beside the source, which two virtual environments over one checkout share
+(different numba or numpy builds, one cache: stale or refused entries), and its freshness test
+looks only at the decorated function's own file, not at the kernel modules whose functions it
+calls.  So the cache lives in a folder of its own:
+
+    <user cache>/resect/numba-<numba>-numpy-<numpy>-py<X.Y>-<hash of sys.prefix>/
+        <kernel>-<hash of its sources>/
+
+(``<user cache>`` is ``$RESECT_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME`` or ``~/.cache``;
+``~/Library/Caches`` on macOS, ``%LOCALAPPDATA%`` on Windows); ``<kernel>`` is ``solver`` (the
+batch kernel) or ``scanner`` (the CSV scanner).  The sources' hash covers every file the
+kernel's compiled code is made of (:func:`kernel_files`): an edited kernel gets a new folder,
+and the folders of its earlier sources in the same environment are removed.
+
+A folder that cannot be written (a read-only home, a full disk) never fails a solve: the
+kernels are compiled for the process only, with one line on stderr saying so.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import sys
+import tempfile
+from pathlib import Path
+
+_HERE = Path(__file__).resolve().parent
+
+_STATE = {"dirs": {}, "failed": {}, "noticed": set()}
+
+
+def user_cache_base() -> Path:
+    """``$RESECT_CACHE_DIR``, else the platform's user cache folder / ``resect``."""
+    override = os.environ.get("RESECT_CACHE_DIR")
+    if override:
+        return Path(override)
+    if sys.platform == "win32":
+        root = Path(os.environ.get("LOCALAPPDATA") or Path.home() / "AppData" / "Local")
+    elif sys.platform == "darwin":
+        root = Path.home() / "Library" / "Caches"
+    else:
+        root = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache")
+    return root / "resect"
+
+
+def _version(name: str) -> str:
+    """A distribution's version without importing it (numba takes ≈ 0.3 s to import)."""
+    module = sys.modules.get(name)
+    if module is not None and getattr(module, "__version__", None):
+        return module.__version__
+    try:
+        from importlib.metadata import version
+
+        return version(name)
+    except Exception:  # not installed, or no metadata: the folder says so
+        return "unknown"
+
+
+# the compiled code of each kernel and the files it is made of: an edit in one of them gives
+# that kernel a new cache folder (numba's own freshness test looks only at the decorated
+# function's file).  The solver: every module here but the scanner's, and the constants it
+# takes from the thresholds and from minimal.py; the scanner: its module.
+_SCANNER_FILES = ("kernel_csv.py",)
+
+
+def kernel_files(kernel: str):
+    """The sources the compiled code of ``kernel`` ("solver" or "scanner") is made of."""
+    if kernel == "scanner":
+        return [_HERE / name for name in _SCANNER_FILES]
+    return ([p for p in sorted(_HERE.glob("*.py")) if p.name not in _SCANNER_FILES]
+            + [_HERE.parent / "thresholds.py", _HERE.parent / "minimal.py"])
+
+
+def _sources_hash(kernel: str) -> str:
+    h = hashlib.sha256()
+    for path in kernel_files(kernel):
+        h.update(path.name.encode())
+        try:
+            h.update(path.read_bytes())
+        except OSError:
+            h.update(b"-")
+    return h.hexdigest()[:16]
+
+
+def environment_dir() -> Path:
+    """The folder of this environment (numba, numpy, Python, ``sys.prefix``): one per venv."""
+    prefix = hashlib.sha256(os.path.realpath(sys.prefix).encode()).hexdigest()[:12]
+    name = (f"numba-{_version('numba')}-numpy-{_version('numpy')}-py{sys.version_info[0]}."
+            f"{sys.version_info[1]}-{prefix}")
+    return user_cache_base() / name
+
+
+def cache_dir(kernel: str = "solver") -> Path:
+    """The cache folder of ``kernel`` in this environment, for its sources (not created here)."""
+    if kernel not in _STATE["dirs"]:
+        _STATE["dirs"][kernel] = environment_dir() / f"{kernel}-{_sources_hash(kernel)}"
+    return _STATE["dirs"][kernel]
+
+
+def is_warm(kernel: str, function_name: str) -> bool:
+    """True when ``function_name`` (``module.qualname``, e.g. ``compiled_engine._kernel_impl``)
+    has a cache index in ``kernel``'s folder: a process would load it instead of compiling it.
+    No numba import."""
+    folder = cache_dir(kernel)
+    try:
+        return any(folder.glob(f"*/{function_name}-*.nbi"))
+    except OSError:
+        return False
+
+
+def _writable(folder: Path):
+    """None when ``folder`` can be created and written, else the reason."""
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError as exc:
+        return exc.strerror or str(exc)
+    return None
+
+
+def _prune(folder: Path, kernel: str) -> None:
+    """Remove the folders of the kernel's earlier sources in this environment (best effort)."""
+    try:
+        for other in folder.parent.glob(f"{kernel}-*"):
+            if other != folder and other.is_dir():
+                shutil.rmtree(other, ignore_errors=True)
+    except OSError:
+        pass
+
+
+def notice(message: str) -> None:
+    """``resect: message`` on stderr, once per process."""
+    if message not in _STATE["noticed"]:
+        _STATE["noticed"].add(message)
+        print(f"resect: {message}", file=sys.stderr, flush=True)
+
+
+def jit(numba, kernel: str, **options):
+    """A decorator like ``numba.njit(**options)`` that caches in :func:`cache_dir` (kernel).
+
+    Where the folder cannot be written, it compiles without a cache (and says so once).
+    numba reads its cache location when a function is decorated, so ``numba.config.CACHE_DIR``
+    is set around each decoration only: other numba code in the process keeps its own.
+    """
+    folder = cache_dir(kernel)
+    if kernel not in _STATE["failed"]:
+        reason = _writable(folder)
+        _STATE["failed"][kernel] = reason
+        if reason is None:
+            _prune(folder, kernel)
+    reason = _STATE["failed"][kernel]
+    if reason is not None:
+        notice(f"cannot write the compiled-kernel cache {folder} ({reason}); compiling for this "
+               "process only")
+        return numba.njit(cache=False, **options)
+
+    def decorate(fn):
+        saved = numba.config.CACHE_DIR
+        numba.config.CACHE_DIR = str(folder)
+        try:
+            return numba.njit(cache=True, **options)(fn)
+        finally:
+            numba.config.CACHE_DIR = saved
+
+    return decorate
+
+
+def call_uncached_on_failure(dispatchers, call):
+    """``call()``; if writing the cache fails there (a disk filling up meanwhile), switch the
+    dispatchers to no cache, say so once, and call again: a cache problem never fails a solve
+    (numba registers the compiled code before it saves it, so the second call compiles nothing)."""
+    try:
+        return call()
+    except OSError as exc:
+        from numba.core.caching import NullCache
+
+        for d in dispatchers:
+            d._cache = NullCache()
+        notice(f"cannot write the compiled-kernel cache ({exc.strerror or exc}); compiling for this "
+               "process only")
+        return call()

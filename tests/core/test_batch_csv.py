@@ -1,0 +1,129 @@
+"""The many-image GCP CSV of solve-batch read in bulk, and the results written as they come.
+
+The property test of the reader against the single-image one is in test_readers_properties.py;
+here: the compiled scanner against the line-by-line reader on a large file, pieces that cut
+images, error messages from deep inside a file, and the streamed atomic output.
+"""
+
+import numpy as np
+import pytest
+from resect.core import batch_csv
+from resect.core.atomic import open_atomic
+from resect.core.batch_csv import read_chunks
+from resect.core.errors import ResectError
+
+
+def _write_csv(path, images=300, n=8, seed=0, fmt="{:.4f}"):
+    rng = np.random.default_rng(seed)
+    lines = ["image,id,col,row,X,Y,Z,use"]
+    for b in range(images):
+        k = n if b % 7 else n - 3
+        px = rng.uniform(0, 4000, (k, 2))
+        g = rng.uniform(-1000, 1000, (k, 3))
+        for j in range(k):
+            use = ("1", "0", "check", "")[(b + j) % 4]
+            numbers = [fmt.format(v) for v in (*px[j], *g[j])]
+            lines.append(",".join([f"IMG_{b:05d}.jpg", f"p{j}", *numbers, use]))
+        if b % 50 == 3:
+            lines.append("# a comment")
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return path
+
+
+def _flat(chunks):
+    return [(ch.names[b], ch.control_points(b)) for ch in chunks for b in range(len(ch))]
+
+
+def _assert_same(a, b):
+    assert [n for n, _ in a] == [n for n, _ in b]
+    for (_, p), (_, q) in zip(a, b):
+        assert p.ids == q.ids and p.roles == q.roles and p.unit == q.unit
+        assert p.image.tobytes() == q.image.tobytes() and p.ground.tobytes() == q.ground.tobytes()
+
+
+@pytest.mark.parametrize("fmt", ["{:.4f}", "{!r}", "{:.8e}"])
+def test_compiled_scanner_equals_line_reader(tmp_path, fmt):
+    """Numbers of the exact fast path (4 decimals), past it (17 digits: float decides) and in
+    exponent form read to the same floats, ids, roles and images; chunks keep file order."""
+    pytest.importorskip("numba")
+    path = _write_csv(tmp_path / "g.csv", fmt=fmt)
+    fast = list(read_chunks(path, 64, compiled=True))
+    slow = list(read_chunks(path, 64, compiled=False))
+    assert [len(c) for c in fast] == [len(c) for c in slow] == [64] * 4 + [300 - 256]
+    _assert_same(_flat(fast), _flat(slow))
+    for a, b in zip(fast, slow):
+        assert a.consumed == b.consumed and np.array_equal(a.lines, b.lines)
+        assert np.array_equal(a.image, b.image, equal_nan=True) and np.array_equal(a.used, b.used)
+    assert fast[-1].consumed == path.stat().st_size
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_pieces_cut_images(tmp_path, monkeypatch, compiled):
+    """Pieces far smaller than an image (the reader reads on until one ends) and than the file:
+    every image whole, in order, whatever the cuts."""
+    if compiled:
+        pytest.importorskip("numba")
+    path = _write_csv(tmp_path / "g.csv", images=40)
+    whole = _flat(read_chunks(path, 1000, compiled=False))
+    for size in (17, 100, 1000):
+        monkeypatch.setattr(batch_csv, "PIECE_BYTES", size)
+        _assert_same(_flat(read_chunks(path, 3, compiled=compiled)), whole)
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_error_deep_in_a_file_names_line_point_and_cause(tmp_path, compiled):
+    if compiled:
+        pytest.importorskip("numba")
+    path = _write_csv(tmp_path / "g.csv", images=2000)
+    lines = path.read_text().splitlines()
+    k = next(i for i, ln in enumerate(lines) if ln.startswith("IMG_01500.jpg,p3,"))
+    cells = lines[k].split(",")
+    good = list(lines)
+    cells[3] = "12x5"
+    lines[k] = ",".join(cells)
+    path.write_text("\n".join(lines) + "\n")
+    with pytest.raises(ResectError) as err:
+        list(read_chunks(path, 256, compiled=compiled))
+    assert str(err.value) == (f"{path}, image IMG_01500.jpg, line {k + 1}, point p3: row is not a number "
+                              "('12x5')")
+    # an image coming back: the line and the image named
+    good.insert(9000, good[2])
+    path.write_text("\n".join(good) + "\n")
+    with pytest.raises(ResectError, match=r"line 9001: image 'IMG_00000.jpg' appears again"):
+        list(read_chunks(path, 256, compiled=compiled))
+    # a duplicate id inside an image: the image named (ControlPoints names the rows in it)
+    dup = list(good[:9000]) + good[9001:]
+    dup[k] = dup[k].replace(",p3,", ",p2,")
+    path.write_text("\n".join(dup) + "\n")
+    with pytest.raises(ResectError, match=r"image IMG_01500.jpg: point p2: duplicate id \(rows 3 and 4\)"):
+        list(read_chunks(path, 256, compiled=compiled))
+
+
+@pytest.mark.parametrize("compiled", [True, False])
+def test_quotes_and_odd_line_ends_read_as_the_csv_module_reads_them(tmp_path, compiled):
+    """A quoted name with the delimiter in it, a lone CR: read line by line there, same result."""
+    if compiled:
+        pytest.importorskip("numba")
+    path = tmp_path / "g.csv"
+    path.write_bytes(b'image,id,x,y,X,Y,Z\n"a,b",1,0,0,0,0,1\n"a,b",2,1,0,1,0,1\nc,1,0,1,0,1,1\r'
+                     b"c,2,1,1,1,1,1\r\n")
+    got = _flat(read_chunks(path, 10, compiled=compiled))
+    assert [n for n, _ in got] == ["a,b", "c"] and [len(p) for _, p in got] == [2, 2]
+    assert got[1][1].ground.tolist() == [[0, 1, 1], [1, 1, 1]]
+
+
+def test_open_atomic_streams_and_leaves_nothing_behind_on_failure(tmp_path):
+    target = tmp_path / "out.csv"
+    target.write_text("old\n")
+    with pytest.raises(RuntimeError):
+        with open_atomic(target) as fh:
+            fh.write(b"half")
+            raise RuntimeError("stop")
+    assert target.read_text() == "old\n" and [p.name for p in tmp_path.iterdir()] == ["out.csv"]
+    with open_atomic(target) as fh:
+        for k in range(3):
+            fh.write(f"{k}\n".encode())
+    assert target.read_text() == "0\n1\n2\n" and [p.name for p in tmp_path.iterdir()] == ["out.csv"]
+    with pytest.raises(ResectError, match="does not exist"):
+        with open_atomic(tmp_path / "missing" / "x.csv"):
+            pass
