@@ -25,6 +25,7 @@ from typing import List
 
 import numpy as np
 
+from .i18n import N_
 from .results import Note
 from .rotation import angle_names, elements_covariance
 
@@ -104,18 +105,19 @@ def notes(adjustment, ground, observed, ids, covariance=None) -> List:
     out = []
     cond, weakest = scaled_condition(a.normal, getattr(a, "basis", None))
     if cond > CONDITION_LIMIT:
-        out.append(_note("ill_conditioned", f"the normal matrix is nearly singular (scaled condition "
-                         f"number {cond:.2g} > {CONDITION_LIMIT:.0g}): the control hardly determines "
-                         f"{_combination(weakest)}; the pose may be far off although the residuals "
-                         "are small — add control spread in all directions and in depth"))
+        # English sentences (the report JSON); .i18n.translate_message translates them for people
+        out.append(_note("ill_conditioned", N_("the normal matrix is nearly singular (scaled condition "
+                                               "number {cond} > {limit}): the control hardly determines "
+                                               "{what}; the pose may be far off although the residuals are "
+                                               "small — add control spread in all directions and in "
+                                               "depth").format(
+            cond=f"{cond:.2g}", limit=f"{CONDITION_LIMIT:.0g}", what=_combination(weakest))))
     Gc = G - G.mean(0)
     _, sv, Vt = np.linalg.svd(Gc, full_matrices=False)  # spread and mean plane of the control
     for name, pts in (("ground", G), ("image", observed)):
         ratio = (float(sv[1] / sv[0]) if sv[0] > 0 else 0.0) if name == "ground" else spread_ratio(pts)
         if ratio < NEAR_COLLINEAR_RATIO:
-            out.append(_note("near_collinear", f"the {name} points lie nearly on one line (spread "
-                             f"across it {100 * ratio:.1f} % of the spread along it): the rotation about "
-                             "that line is poorly determined; add control away from the line"))
+            out.append(_note("near_collinear", _COLLINEAR[name].format(ratio=f"{100 * ratio:.1f}")))
             break
     # with n ≥ 4 the cylinder note also needs a weak normal matrix: fit the cylinders only then
     if n == 3 or cond > CYLINDER_CONDITION:
@@ -128,20 +130,31 @@ def notes(adjustment, ground, observed, ids, covariance=None) -> List:
     else:
         dist = np.inf
     if dist < CYLINDER_TOLERANCE and (n == 3 or cond > CYLINDER_CONDITION):
-        out.append(_note("danger_cylinder", f"the control points and the projection centre lie on one "
-                         f"circular cylinder (rms off it {100 * dist:.2g} % of its radius): the critical "
-                         "configuration of space resection, where the pose is not determined (P3P "
-                         "solutions merge); move or add control points off that cylinder"))
+        out.append(_note("danger_cylinder", N_("the control points and the projection centre lie on one "
+                                               "circular cylinder (rms off it {rms} % of its radius): the "
+                                               "critical configuration of space resection, where the pose "
+                                               "is not determined (P3P solutions merge); move or add "
+                                               "control points off that cylinder").format(
+            rms=f"{100 * dist:.2g}")))
     cov = a.covariance if covariance is None else covariance
     out += precision_notes(cov, a.rotation, G, a.position)
     return out
 
 
+_COLLINEAR = {
+    "ground": N_("the ground points lie nearly on one line (spread across it {ratio} % of the spread along "
+                 "it): the rotation about that line is poorly determined; add control away from the line"),
+    "image": N_("the image points lie nearly on one line (spread across it {ratio} % of the spread along "
+                "it): the rotation about that line is poorly determined; add control away from the line"),
+}
+
+
 def _combination(direction) -> str:
     if direction is None:
-        return "the elements"
+        return N_("the elements")
     k = np.argsort(-np.abs(direction))[:2]
-    return "the combination of " + " and ".join(PARAMETERS[i] for i in k)
+    return N_("the combination of {first} and {second}").format(first=PARAMETERS[k[0]],
+                                                                 second=PARAMETERS[k[1]])
 
 
 def precision_notes(covariance, rotation, ground, position, convention: str = "pok") -> List:

@@ -173,3 +173,20 @@ def test_cli_error_line_translated_the_exception_english(tmp_path, capsys, monke
     assert capsys.readouterr().err == f"resect: error: {bad}：缺少列 'Z'（表头：id, x, y, X, Y）\n"
     with pytest.raises(ResectError, match="missing column 'Z'"):  # the exception itself stays English
         read_csv(bad)
+
+
+def test_geometry_warnings_translated_with_their_nested_phrase():
+    import numpy as np
+    from resect.core.geometry import _combination
+
+    what = _combination(np.array([1.0, 0, 0, 0.9, 0, 0]))
+    english = ("the normal matrix is nearly singular (scaled condition number 3e+07 > 1e+06): the control "
+               f"hardly determines {what}; the pose may be far off although the residuals are small — add "
+               "control spread in all directions and in depth")
+    try:
+        i18n.set_language("zh_CN")
+        zh = i18n.translate_message(english)
+    finally:
+        i18n.set_language(None)
+    assert what == "the combination of Xs and θx"
+    assert "控制点几乎无法确定Xs 与 θx 的组合" in zh and "3e+07 > 1e+06" in zh
