@@ -43,6 +43,7 @@ from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
 from .map_tools import PickingTools
 from .markers import MarkerSync
+from .ortho_action import OrthoAction
 from .outcome_view import bar_residual_px, view_of, with_proposed
 from .outputs import ReportOutputs
 from .pair_model import PairTableModel
@@ -96,6 +97,7 @@ class ResectDock(QDockWidget):
         self.picks = PicksByImage()
         self.pose_layers = PoseLayers()
         self.overlay = ImageOverlay(self.image_canvas)
+        self.ortho = OrthoAction(self.current_outcome, self.image_path, self.push_message, self)
         self.aids = PickingAids(self)
         self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
         # the keys are the plugin's wherever the focus is on its canvases (the QGIS map: while picking)
@@ -160,6 +162,7 @@ class ResectDock(QDockWidget):
         self.image_canvas.extentsChanged.connect(self._update_scale_bar)
         self.solver.solved.connect(self._solved)
         self.overlay_combo.layerChanged.connect(self._overlay_chosen)
+        self.ortho_action.triggered.connect(self.ortho.ask)
         self.solver.offered.connect(self._offered)
         self.solver.failed.connect(self._failed)
         self.solver.waiting.connect(self._no_solution)
@@ -468,9 +471,14 @@ class ResectDock(QDockWidget):
 
     def _overlay_chosen(self, layer):
         self.overlay.set_layer(layer)
+        self._draw_overlay(self.current_outcome())
+
+    def current_outcome(self):
+        """The last solve of the image shown, or None."""
         outcome = self.solver.last_outcome
-        shown = outcome is not None and outcome.job.image == self.image_path()
-        self._draw_overlay(outcome if shown else None)
+        if outcome is None or outcome.job.image != self.image_path():
+            return None
+        return outcome
 
     def _draw_overlay(self, outcome):
         height = mean_control_height(outcome.job.points) if outcome is not None else None

@@ -119,6 +119,8 @@ def setup_ui(dock, undo_stack, model):
     dock.export_odm_action = action("/mActionSharingExport.svg", tr("Export an OpenDroneMap gcp_list.txt…"),
                                     "ResectExportOdm")
     dock.clear_action = action("/mActionDeleteTable.svg", tr("Clear all pairs"), "ResectClearPairs")
+    dock.toolbar.addSeparator()
+    dock.ortho_action = action("/mActionNewRasterLayer.svg", tr("Orthorectify…"), "ResectOrthoAction")
     dock.link_action = action("/mActionLink.svg", tr("Link the image point to the chosen control point"),
                               "ResectLinkAction", toolbar=False)
 

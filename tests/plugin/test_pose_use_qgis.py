@@ -1,4 +1,6 @@
-"""The pose used in QGIS: the camera and the footprint on the map after each solve."""
+"""The pose used in QGIS: the camera and footprint layers, vector layers drawn in the image, the orthophoto."""
+
+import os
 
 import numpy as np
 import pytest
@@ -152,3 +154,51 @@ def test_a_line_layer_without_z_is_drawn_on_the_mean_control_height(picked, plug
     flush()
     assert all(b.scene() is None for b in bands)
     plugin.initGui()
+
+
+# ---------------------------------------------------------------------- orthorectify
+def _flat_dem(path, fp, z, crs_wkt="", margin=200.0, step=20.0):
+    from osgeo import gdal
+
+    x0, y0 = fp.polygon[:, 0].min() - margin, fp.polygon[:, 1].max() + margin
+    nx = int((fp.polygon[:, 0].max() + margin - x0) / step) + 1
+    ny = int((y0 - fp.polygon[:, 1].min() + margin) / step) + 1
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), nx, ny, 1, gdal.GDT_Float32)
+    ds.SetGeoTransform((x0, step, 0, y0, 0, -step))
+    if crs_wkt:
+        ds.SetProjection(crs_wkt)
+    ds.GetRasterBand(1).WriteArray(np.full((ny, nx), z, dtype=np.float32))
+    ds = None
+    return str(path)
+
+
+def test_orthorectify_adds_the_orthophoto_and_names_the_file_on_failure(picked, tmp_path):
+    from qgis.core import QgsRasterLayer
+    from resect.core.ortho import orthorectify
+
+    dock, pts, cam, _ = picked
+    z = float(np.mean(pts.ground[:, 2]))
+    dem_path = _flat_dem(tmp_path / "dem.tif", dock.pose_layers.last_footprint, z,
+                         dock.control.source.crs.toWkt())
+    dem = QgsRasterLayer(dem_path, "dem", "gdal")
+    assert dem.isValid()
+    QgsProject.instance().addMapLayer(dem)
+    out = str(tmp_path / "ortho.tif")
+    layer = dock.ortho.run(dem, out, 40.0)
+    assert layer is not None and layer.isValid()
+    assert QgsProject.instance().mapLayer(layer.id()) is layer
+    # the core's orthophoto, as the core writes it
+    mine = orthorectify(dock.image_path(), dock.solver.last_outcome.result, dem_path, 40.0,
+                        str(tmp_path / "mine.tif"))
+    assert (layer.width(), layer.height()) == mine.size
+    assert layer.extent().xMinimum() == pytest.approx(mine.geotransform[0])
+    # failure: one message naming the output and the cause, nothing written
+    far = QgsRasterLayer(_flat_dem(tmp_path / "far.tif", dock.pose_layers.last_footprint, z + 1e5), "far",
+                         "gdal")
+    messages = []
+    dock.message_pushed.connect(lambda title, text, level: messages.append(text))
+    bad = str(tmp_path / "bad.tif")
+    assert dock.ortho.run(far, bad, 40.0) is None
+    assert messages and messages[-1].startswith(bad + ": ")
+    assert not os.path.exists(bad)
+    assert dock.ortho_action.text().startswith("Orthorectify")
