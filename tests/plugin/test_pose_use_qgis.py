@@ -1,4 +1,4 @@
-"""The pose used in QGIS: the camera and footprint layers, vector layers drawn in the image, the orthophoto."""
+"""The pose used in QGIS: camera and footprint layers, vector layers drawn in the image, the orthophoto."""
 
 import os
 
