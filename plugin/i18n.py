@@ -19,6 +19,7 @@ from typing import Optional
 from qgis.core import QgsSettings
 from qgis.PyQt.QtCore import QCoreApplication, QLocale, QTranslator
 
+from ..core.i18n import set_language as set_core_language
 from .resources import I18N_DIR
 
 CONTEXT = "Resect"
@@ -66,8 +67,12 @@ def qm_path(locale: str) -> Optional[str]:
 
 
 def install_translator(locale: Optional[str] = None) -> Optional[QTranslator]:
-    """Load and install the translator for ``locale`` (default: QGIS's); None when not needed."""
-    path = qm_path(locale or qgis_locale())
+    """Load and install the translator for ``locale`` (default: QGIS's); None when not needed.
+
+    The core's own catalogue (its text report and messages) follows the same locale."""
+    locale = locale or qgis_locale()
+    set_core_language(locale)
+    path = qm_path(locale)
     if path is None:
         return None
     translator = QTranslator()
@@ -78,5 +83,6 @@ def install_translator(locale: Optional[str] = None) -> Optional[QTranslator]:
 
 
 def remove_translator(translator: Optional[QTranslator]) -> None:
+    set_core_language(None)
     if translator is not None:
         QCoreApplication.removeTranslator(translator)

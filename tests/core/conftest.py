@@ -11,8 +11,11 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 @pytest.fixture(autouse=True)
 def english_reports(monkeypatch):
     """The command line speaks the user's language (RESECT_LANG, LANG, ...): the tests pin
-    English, whatever the machine's locale."""
+    English, whatever the machine's locale (and whatever language an earlier test chose)."""
+    from resect.core.i18n import set_language
+
     monkeypatch.setenv("RESECT_LANG", "C")
+    set_language(None)
 
 
 @pytest.fixture()

@@ -211,3 +211,12 @@ def processing(qgis_processing):
     yield qgis_processing_module
     if added is not None:
         registry.removeProvider(added)
+
+
+@pytest.fixture(autouse=True)
+def english_core():
+    """A test that starts the plugin in Chinese sets the core's language too: back to English."""
+    yield
+    from resect.core.i18n import set_language
+
+    set_language(None)

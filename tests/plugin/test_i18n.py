@@ -88,3 +88,16 @@ def test_the_processing_help_texts_are_translated():
         # Chinese throughout, not one translated heading over English paragraphs
         assert len(CJK.findall(chinese[name])) > 100, name
         assert len(words(chinese[name])) < 0.25 * len(words(english[name])), (name, words(chinese[name]))
+
+
+def test_the_core_catalogue_follows_the_plugin_locale():
+    from resect.core import i18n as core_i18n
+    from resect.plugin.i18n import install_translator, remove_translator
+
+    translator = install_translator("zh-Hans")
+    try:
+        assert core_i18n.language() == "zh_CN"
+        assert core_i18n._("Exterior orientation") == "外方位元素"
+    finally:
+        remove_translator(translator)
+    assert core_i18n.language() == ""
