@@ -14,7 +14,7 @@
             <translation>Camera JSON (*.json)</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="84" />
+            <location filename="../../plugin/camera_actions.py" line="87" />
             <source>Save the camera JSON</source>
             <translation>Save the camera JSON</translation>
         </message>
@@ -29,7 +29,7 @@
             <translation>No camera EXIF in this image: enter the camera or load a camera JSON</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="78" />
+            <location filename="../../plugin/camera_actions.py" line="81" />
             <source>Camera: {0}</source>
             <translation>Camera: {0}</translation>
         </message>
@@ -39,12 +39,12 @@
             <translation>Camera: from the image's EXIF ({0})</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="75" />
+            <location filename="../../plugin/camera_actions.py" line="78" />
             <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
             <translation>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="93" />
+            <location filename="../../plugin/camera_actions.py" line="96" />
             <source>Camera written to {0}</source>
             <translation>Camera written to {0}</translation>
         </message>
@@ -59,289 +59,309 @@
             <translation>Delete pair(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="65" />
+            <location filename="../../plugin/dock.py" line="68" />
             <source>Resect — space resection</source>
             <translation>Resect — space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="276" />
+            <location filename="../../plugin/dock.py" line="284" />
             <source>Open the image</source>
             <translation>Open the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="277" />
+            <location filename="../../plugin/dock.py" line="285" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="322" />
+            <location filename="../../plugin/dock.py" line="330" />
             <source>Solving the pairs of this image…</source>
             <translation>Solving the pairs of this image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="390" />
+            <location filename="../../plugin/dock.py" line="398" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="496" />
+            <location filename="../../plugin/dock.py" line="530" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="367" />
+            <location filename="../../plugin/dock.py" line="375" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="370" />
+            <location filename="../../plugin/dock.py" line="378" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>Next: choose the control point layer in the Inputs tab, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="326" />
+            <location filename="../../plugin/dock.py" line="334" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>No pairs on this image yet: pick them.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="374" />
+            <location filename="../../plugin/dock.py" line="382" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>{0} control point(s) paired, {1} needed to solve</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="421" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>No consistent pose with every point: {0}</source>
             <translation>No consistent pose with every point: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="429" />
+            <location filename="../../plugin/dock.py" line="442" />
             <source>Leave out point(s) {0}</source>
             <translation>Leave out point(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="299" />
+            <location filename="../../plugin/dock.py" line="307" />
             <source>Cannot open the image {0}</source>
             <translation>Cannot open the image {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="308" />
+            <location filename="../../plugin/dock.py" line="316" />
             <source>Camera: from the project</source>
             <translation>Camera: from the project</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="408" />
+            <location filename="../../plugin/dock.py" line="418" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="325" />
+            <location filename="../../plugin/dock.py" line="333" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>{0} pair(s) picked on this image before.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="379" />
+            <location filename="../../plugin/dock.py" line="387" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>Next: the camera ({0}); {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="81" />
+            <location filename="../../plugin/dock_ui.py" line="83" />
             <source>Open image…</source>
             <translation>Open image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="82" />
+            <location filename="../../plugin/dock_ui.py" line="84" />
             <source>Pick pairs (image, then map)</source>
             <translation>Pick pairs (image, then map)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="84" />
+            <location filename="../../plugin/dock_ui.py" line="86" />
             <source>Zoom to the whole image</source>
             <translation>Zoom to the whole image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="85" />
+            <location filename="../../plugin/dock_ui.py" line="87" />
             <source>Zoom the image to its previous view</source>
             <translation>Zoom the image to its previous view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="87" />
+            <location filename="../../plugin/dock_ui.py" line="89" />
             <source>Zoom the image to its next view</source>
             <translation>Zoom the image to its next view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="91" />
+            <location filename="../../plugin/dock_ui.py" line="93" />
             <source>Magnifier of the image under the cursor</source>
             <translation>Magnifier of the image under the cursor</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="96" />
+            <location filename="../../plugin/dock_ui.py" line="98" />
             <source>Undo pair edit</source>
             <translation>Undo pair edit</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="97" />
+            <location filename="../../plugin/dock_ui.py" line="99" />
             <source>Redo pair edit</source>
             <translation>Redo pair edit</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="108" />
+            <location filename="../../plugin/dock_ui.py" line="110" />
             <source>Delete the selected pairs</source>
             <translation>Delete the selected pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="110" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Import a Georeferencer .points file…</source>
             <translation>Import a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="112" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Export a Georeferencer .points file…</source>
             <translation>Export a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="114" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Import a GCP CSV…</source>
             <translation>Import a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="116" />
+            <location filename="../../plugin/dock_ui.py" line="118" />
             <source>Export a GCP CSV…</source>
             <translation>Export a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="117" />
+            <location filename="../../plugin/dock_ui.py" line="119" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>Export an OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="119" />
+            <location filename="../../plugin/dock_ui.py" line="121" />
             <source>Clear all pairs</source>
             <translation>Clear all pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="120" />
+            <location filename="../../plugin/dock_ui.py" line="123" />
+            <source>Orthorectify…</source>
+            <translation>Orthorectify…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="124" />
             <source>Link the image point to the chosen control point</source>
             <translation>Link the image point to the chosen control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="137" />
+            <location filename="../../plugin/dock_ui.py" line="141" />
             <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
             <translation>The image pixel under the cursor (0 = the top-left corner of the first pixel)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="141" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
+            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</source>
+            <translation>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="156" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>Open the image and choose the control layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="155" />
+            <location filename="../../plugin/dock_ui.py" line="170" />
             <source>Link the image point just clicked to this control point</source>
             <translation>Link the image point just clicked to this control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="157" />
+            <location filename="../../plugin/dock_ui.py" line="172" />
             <source>Link</source>
             <translation>Link</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="184" />
+            <location filename="../../plugin/dock_ui.py" line="199" />
             <source>Inputs</source>
             <translation>Inputs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="185" />
+            <location filename="../../plugin/dock_ui.py" line="200" />
             <source>Result</source>
             <translation>Result</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="186" />
+            <location filename="../../plugin/dock_ui.py" line="201" />
             <source>Report</source>
             <translation>Report</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="152" />
+            <location filename="../../plugin/dock_ui.py" line="146" />
+            <source>Draw in the image</source>
+            <translation>Draw in the image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="167" />
             <source>Control point</source>
             <translation>Control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="105" />
+            <location filename="../../plugin/dock_ui.py" line="107" />
             <source>Undo: {0}</source>
             <translation>Undo: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="107" />
+            <location filename="../../plugin/dock_ui.py" line="109" />
             <source>Redo: {0}</source>
             <translation>Redo: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <location filename="../../plugin/exchange_actions.py" line="53" />
             <source>Import a .points file</source>
             <translation>Import a .points file</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <location filename="../../plugin/exchange_actions.py" line="53" />
             <source>Georeferencer GCPs (*.points);;All files (*)</source>
             <translation>Georeferencer GCPs (*.points);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="77" />
+            <location filename="../../plugin/exchange_actions.py" line="88" />
             <source>Export a .points file</source>
             <translation>Export a .points file</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="78" />
+            <location filename="../../plugin/exchange_actions.py" line="89" />
             <source>Georeferencer GCPs (*.points)</source>
             <translation>Georeferencer GCPs (*.points)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <location filename="../../plugin/exchange_actions.py" line="102" />
             <source>Import a GCP CSV</source>
             <translation>Import a GCP CSV</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <location filename="../../plugin/exchange_actions.py" line="102" />
             <source>CSV (*.csv *.txt);;All files (*)</source>
             <translation>CSV (*.csv *.txt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <location filename="../../plugin/exchange_actions.py" line="121" />
             <source>Export a GCP CSV</source>
             <translation>Export a GCP CSV</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <location filename="../../plugin/exchange_actions.py" line="121" />
             <source>CSV (*.csv)</source>
             <translation>CSV (*.csv)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="125" />
+            <location filename="../../plugin/exchange_actions.py" line="136" />
             <source>Export a gcp_list.txt</source>
             <translation>Export a gcp_list.txt</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="126" />
+            <location filename="../../plugin/exchange_actions.py" line="137" />
             <source>OpenDroneMap GCPs (*.txt)</source>
             <translation>OpenDroneMap GCPs (*.txt)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="68" />
+            <location filename="../../plugin/exchange_actions.py" line="79" />
             <source>{0} pairs imported from {1}</source>
             <translation>{0} pairs imported from {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <location filename="../../plugin/exchange_actions.py" line="78" />
             <source>Import {0}</source>
             <translation>Import {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="86" />
+            <location filename="../../plugin/exchange_actions.py" line="97" />
             <source>{0} pairs written to {1}</source>
             <translation>{0} pairs written to {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="70" />
+            <location filename="../../plugin/exchange_actions.py" line="81" />
             <source>({0} without a matching control point: not used until you give them an id or a Z)</source>
             <translation>({0} without a matching control point: not used until you give them an id or a Z)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="117" />
+            <source>Cannot draw {0} in the image: {1}</source>
+            <translation>Cannot draw {0} in the image: {1}</translation>
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="53" />
@@ -662,6 +682,61 @@
             <location filename="../../plugin/magnifier.py" line="120" />
             <source>×{0}  col {1:.2f}, row {2:.2f}</source>
             <translation>×{0}  col {1:.2f}, row {2:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="29" />
+            <source>Orthorectify the image</source>
+            <translation>Orthorectify the image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="34" />
+            <source>DEM</source>
+            <translation>DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="41" />
+            <source>Ground pixel</source>
+            <translation>Ground pixel</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="45" />
+            <source>GeoTIFF (*.tif *.tiff)</source>
+            <translation>GeoTIFF (*.tif *.tiff)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="47" />
+            <source>Output</source>
+            <translation>Output</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="65" />
+            <source>Orthorectify: solve the pose first</source>
+            <translation>Orthorectify: solve the pose first</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="85" />
+            <source>Orthorectify: choose the output file</source>
+            <translation>Orthorectify: choose the output file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="104" />
+            <source>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</source>
+            <translation>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="88" />
+            <source>{0}: choose the DEM layer</source>
+            <translation>{0}: choose the DEM layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="98" />
+            <source>{0}: written, but QGIS cannot open it</source>
+            <translation>{0}: written, but QGIS cannot open it</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="101" />
+            <source>{0}: written, but it cannot be added to the project</source>
+            <translation>{0}: written, but it cannot be added to the project</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -1014,6 +1089,41 @@
             <translation>col {0:.2f}, row {1:.2f} (outside the image)</translation>
         </message>
         <message>
+            <location filename="../../plugin/pose_layers.py" line="65" />
+            <source>Cannot add the fields of {0}</source>
+            <translation>Cannot add the fields of {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="94" />
+            <source>Resect camera</source>
+            <translation>Resect camera</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="99" />
+            <source>Resect footprint</source>
+            <translation>Resect footprint</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="115" />
+            <source>Cannot update the layer {0}: {1}</source>
+            <translation>Cannot update the layer {0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="116" />
+            <source>not editable</source>
+            <translation>not editable</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="103" />
+            <source>Cannot add the layer {0}</source>
+            <translation>Cannot add the layer {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="136" />
+            <source>No footprint: {0}</source>
+            <translation>No footprint: {0}</translation>
+        </message>
+        <message>
             <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</translation>
@@ -1062,6 +1172,51 @@
             <location filename="../../plugin/processing/export_algorithm.py" line="91" />
             <source>{} orientations exported as {} to {}</source>
             <translation>{} orientations exported as {} to {}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="45" />
+            <source>Image footprint on the ground</source>
+            <translation>Image footprint on the ground</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="71" />
+            <source>Border points per side</source>
+            <translation>Border points per side</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="74" />
+            <source>Without a DEM: cut rays at this distance (m; empty: 50 × the camera's height above the surface)</source>
+            <translation>Without a DEM: cut rays at this distance (m; empty: 50 × the camera's height above the surface)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="48" />
+            <source>photogrammetry,footprint,coverage,camera position,dem,exterior orientation</source>
+            <translation>photogrammetry,footprint,coverage,camera position,dem,exterior orientation</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="51" />
+            <source>The polygon where the rays of the image border meet the DEM — or, without a DEM, the level surface Z = HEIGHT of the report's CRS (default the control's mean height, from the report) — and the projection centre, as &lt;code&gt;resect footprint&lt;/code&gt; does, in the report's CRS.&lt;br&gt;SAMPLES border points per side, corners included, in the order top, right, bottom, left. With a DEM a border ray that misses it (above the horizon, past its edge) gives the point where its track leaves the DEM's extent: the footprint reaches the edge of what the DEM knows. Without a DEM a ray that does not come down to the surface within MAX_DISTANCE (default 50 times the camera's height above it) is cut there.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the footprint (PolygonZ: image, surface, vertices, cut_at_dem_edge, cut_at_distance) and the camera (PointZ: image, X, Y, Z).&lt;br&gt;</source>
+            <translation>The polygon where the rays of the image border meet the DEM — or, without a DEM, the level surface Z = HEIGHT of the report's CRS (default the control's mean height, from the report) — and the projection centre, as &lt;code&gt;resect footprint&lt;/code&gt; does, in the report's CRS.&lt;br&gt;SAMPLES border points per side, corners included, in the order top, right, bottom, left. With a DEM a border ray that misses it (above the horizon, past its edge) gives the point where its track leaves the DEM's extent: the footprint reaches the edge of what the DEM knows. Without a DEM a ray that does not come down to the surface within MAX_DISTANCE (default 50 times the camera's height above it) is cut there.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the footprint (PolygonZ: image, surface, vertices, cut_at_dem_edge, cut_at_distance) and the camera (PointZ: image, X, Y, Z).&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="69" />
+            <source>Without a DEM: the ground's height Z (empty: the control's mean height)</source>
+            <translation>Without a DEM: the ground's height Z (empty: the control's mean height)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="80" />
+            <source>Footprint</source>
+            <translation>Footprint</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="83" />
+            <source>Camera position</source>
+            <translation>Camera position</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="148" />
+            <source>footprint on {}: {} vertices, {} cut at the DEM's edge, {} cut at the distance</source>
+            <translation>footprint on {}: {} vertices, {} cut at the DEM's edge, {} cut at the distance</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/metadata_algorithm.py" line="70" />
@@ -1117,6 +1272,221 @@
             <location filename="../../plugin/processing/metadata_algorithm.py" line="57" />
             <source>original kept as {}</source>
             <translation>original kept as {}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="47" />
+            <source>Monoplot image points on a DEM</source>
+            <translation>Monoplot image points on a DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Point id field</source>
+            <translation>Point id field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Image col (px) or x (mm) field</source>
+            <translation>Image col (px) or x (mm) field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="76" />
+            <source>Image row (px) or y (mm) field</source>
+            <translation>Image row (px) or y (mm) field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="50" />
+            <source>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground</source>
+            <translation>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="53" />
+            <source>Intersects the ray of each image point with a DEM through a solved pose — the first point where the ray meets the terrain — as &lt;code&gt;resect monoplot&lt;/code&gt; does, with its precision propagated from the pose's covariance and the DEM's stated accuracy.&lt;br&gt;&lt;b&gt;Image points&lt;/b&gt;: a table or point layer (a CSV file opens as one) with pixel col, row or photo x, y (mm) fields (found by name when left empty; IMAGE_UNIT px or mm when the names do not say), or, with IMAGE_UNIT &lt;i&gt;geometry&lt;/i&gt;, points digitised on the photo opened in QGIS without georeferencing: QGIS shows such a raster one unit a pixel with the rows going down, so a point at (x, y) is pixel (col, row) = (x, −y).&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per image point, in the report's CRS: id, the image coordinates (col, row or photo_x, photo_y), X, Y, Z, &lt;i&gt;status&lt;/i&gt;, sX, sY, sZ (1σ in metres along East, North, Up at the point; along the CRS's axes for a grid or Cartesian report) and the distance from the projection centre. Status: &lt;b&gt;ok&lt;/b&gt;; &lt;b&gt;above_horizon&lt;/b&gt; (the ray climbs away from the DEM); &lt;b&gt;off_dem&lt;/b&gt; (it leaves the DEM's extent first); &lt;b&gt;no_data&lt;/b&gt; (it goes into a no-data hole); &lt;b&gt;below_dem&lt;/b&gt; (the camera is below the surface); &lt;b&gt;invalid&lt;/b&gt;. Points without a hit have no geometry.&lt;br&gt;</source>
+            <translation>Intersects the ray of each image point with a DEM through a solved pose — the first point where the ray meets the terrain — as &lt;code&gt;resect monoplot&lt;/code&gt; does, with its precision propagated from the pose's covariance and the DEM's stated accuracy.&lt;br&gt;&lt;b&gt;Image points&lt;/b&gt;: a table or point layer (a CSV file opens as one) with pixel col, row or photo x, y (mm) fields (found by name when left empty; IMAGE_UNIT px or mm when the names do not say), or, with IMAGE_UNIT &lt;i&gt;geometry&lt;/i&gt;, points digitised on the photo opened in QGIS without georeferencing: QGIS shows such a raster one unit a pixel with the rows going down, so a point at (x, y) is pixel (col, row) = (x, −y).&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per image point, in the report's CRS: id, the image coordinates (col, row or photo_x, photo_y), X, Y, Z, &lt;i&gt;status&lt;/i&gt;, sX, sY, sZ (1σ in metres along East, North, Up at the point; along the CRS's axes for a grid or Cartesian report) and the distance from the projection centre. Status: &lt;b&gt;ok&lt;/b&gt;; &lt;b&gt;above_horizon&lt;/b&gt; (the ray climbs away from the DEM); &lt;b&gt;off_dem&lt;/b&gt; (it leaves the DEM's extent first); &lt;b&gt;no_data&lt;/b&gt; (it goes into a no-data hole); &lt;b&gt;below_dem&lt;/b&gt; (the camera is below the surface); &lt;b&gt;invalid&lt;/b&gt;. Points without a hit have no geometry.&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="74" />
+            <source>Image points (table or point layer)</source>
+            <translation>Image points (table or point layer)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="81" />
+            <source>Image coordinates (auto: from the field names; geometry: points on the unreferenced photo)</source>
+            <translation>Image coordinates (auto: from the field names; geometry: points on the unreferenced photo)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="86" />
+            <source>Ground points</source>
+            <translation>Ground points</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="87" />
+            <source>Points on the DEM</source>
+            <translation>Points on the DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="136" />
+            <source>{} of {} points on the DEM{}</source>
+            <translation>{} of {} points on the DEM{}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
+            <source>GeoTIFF compression</source>
+            <translation>GeoTIFF compression</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="38" />
+            <source>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff</source>
+            <translation>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
+            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
+            <translation>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
+            <source>Image (the raw photo)</source>
+            <translation>Image (the raw photo)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
+            <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
+            <translation>Ground pixel (m; empty: the image's ground sampling distance)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
+            <source>Orthophoto</source>
+            <translation>Orthophoto</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Columns</source>
+            <translation>Columns</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Rows</source>
+            <translation>Rows</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Ground pixel (m)</source>
+            <translation>Ground pixel (m)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Map pixels seen</source>
+            <translation>Map pixels seen</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
+            <source>Map pixels hidden behind terrain</source>
+            <translation>Map pixels hidden behind terrain</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
+            <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
+            <translation>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="43" />
+            <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
+            <translation>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="85" />
+            <source>Image and ground</source>
+            <translation>Image and ground</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights; empty: the level surface below)</source>
+            <translation>DEM (heights; empty: the level surface below)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights)</source>
+            <translation>DEM (heights)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="93" />
+            <source>Report (JSON from Space resection or resect solve)</source>
+            <translation>Report (JSON from Space resection or resect solve)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="108" />
+            <source>DEM band</source>
+            <translation>DEM band</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="111" />
+            <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
+            <translation>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="115" />
+            <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
+            <translation>DEM vertical accuracy (1σ, m; empty: not stated)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="164" />
+            <source>DEM {}: {} × {} posts</source>
+            <translation>DEM {}: {} × {} posts</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="36" />
+            <source>Project ground points into the image</source>
+            <translation>Project ground points into the image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="61" />
+            <source>Ground X field (empty: point geometry)</source>
+            <translation>Ground X field (empty: point geometry)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="62" />
+            <source>Ground Y field (empty: point geometry)</source>
+            <translation>Ground Y field (empty: point geometry)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="63" />
+            <source>Ground Z field (empty: geometry Z or a Z field)</source>
+            <translation>Ground Z field (empty: geometry Z or a Z field)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="39" />
+            <source>photogrammetry,projection,collinearity,image,pixel,exterior orientation</source>
+            <translation>photogrammetry,projection,collinearity,image,pixel,exterior orientation</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="42" />
+            <source>Projects ground points into the raw image through a solved pose (the collinearity equations, lens distortion applied), as &lt;code&gt;resect project&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Ground points&lt;/b&gt;: a point layer or a table (a CSV file opens as one). Fields left empty are found by name: id; X, Y (also E/N, easting/northing); Z (also h, height, elevation). On a point layer X, Y come from the geometry — reprojected to the report's CRS when the layer is in another (Z is kept as it is: give it in the report's height system) — and Z from the geometry's Z, else a Z field. A table's X, Y, Z are in the report's CRS.&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per ground point, in the report's CRS: id, X, Y, Z, the pixel col, row, &lt;i&gt;status&lt;/i&gt; and depth (the distance along the optical axis). Status: &lt;b&gt;ok&lt;/b&gt; (in the image), &lt;b&gt;behind_camera&lt;/b&gt; (col, row empty), &lt;b&gt;outside_image&lt;/b&gt; (in front of the camera, outside the frame, or where the distortion cannot be inverted).&lt;br&gt;</source>
+            <translation>Projects ground points into the raw image through a solved pose (the collinearity equations, lens distortion applied), as &lt;code&gt;resect project&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Ground points&lt;/b&gt;: a point layer or a table (a CSV file opens as one). Fields left empty are found by name: id; X, Y (also E/N, easting/northing); Z (also h, height, elevation). On a point layer X, Y come from the geometry — reprojected to the report's CRS when the layer is in another (Z is kept as it is: give it in the report's height system) — and Z from the geometry's Z, else a Z field. A table's X, Y, Z are in the report's CRS.&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per ground point, in the report's CRS: id, X, Y, Z, the pixel col, row, &lt;i&gt;status&lt;/i&gt; and depth (the distance along the optical axis). Status: &lt;b&gt;ok&lt;/b&gt; (in the image), &lt;b&gt;behind_camera&lt;/b&gt; (col, row empty), &lt;b&gt;outside_image&lt;/b&gt; (in front of the camera, outside the frame, or where the distortion cannot be inverted).&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="60" />
+            <source>Ground points (point layer or table)</source>
+            <translation>Ground points (point layer or table)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="68" />
+            <source>Image points</source>
+            <translation>Image points</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="69" />
+            <source>Points in the image</source>
+            <translation>Points in the image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="86" />
+            <source>X, Y reprojected from {} to the report's CRS {}; Z as given</source>
+            <translation>X, Y reprojected from {} to the report's CRS {}; Z as given</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="120" />
+            <source>{} of {} points in the image, {} behind the camera, {} outside it</source>
+            <translation>{} of {} points in the image, {} behind the camera, {} outside it</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/provider.py" line="38" />

@@ -14,7 +14,7 @@
             <translation>相机 JSON (*.json)</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="84" />
+            <location filename="../../plugin/camera_actions.py" line="87" />
             <source>Save the camera JSON</source>
             <translation>保存相机 JSON</translation>
         </message>
@@ -29,7 +29,7 @@
             <translation>此影像没有相机 EXIF：请输入相机参数或加载相机 JSON</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="78" />
+            <location filename="../../plugin/camera_actions.py" line="81" />
             <source>Camera: {0}</source>
             <translation>相机：{0}</translation>
         </message>
@@ -39,12 +39,12 @@
             <translation>相机：来自影像的 EXIF（{0}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="75" />
+            <location filename="../../plugin/camera_actions.py" line="78" />
             <source>The camera is for {0} × {1} px, the image is {2} × {3} px: the image's size is used</source>
             <translation>相机参数对应 {0} × {1} 像素，影像为 {2} × {3} 像素：采用影像的尺寸</translation>
         </message>
         <message>
-            <location filename="../../plugin/camera_actions.py" line="93" />
+            <location filename="../../plugin/camera_actions.py" line="96" />
             <source>Camera written to {0}</source>
             <translation>相机参数已写入 {0}</translation>
         </message>
@@ -59,289 +59,309 @@
             <translation>删除点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="65" />
+            <location filename="../../plugin/dock.py" line="68" />
             <source>Resect — space resection</source>
             <translation>Resect — 空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="276" />
+            <location filename="../../plugin/dock.py" line="284" />
             <source>Open the image</source>
             <translation>打开影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="277" />
+            <location filename="../../plugin/dock.py" line="285" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>影像 (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="322" />
+            <location filename="../../plugin/dock.py" line="330" />
             <source>Solving the pairs of this image…</source>
             <translation>正在解算此影像的点对…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="390" />
+            <location filename="../../plugin/dock.py" line="398" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="496" />
+            <location filename="../../plugin/dock.py" line="530" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="367" />
+            <location filename="../../plugin/dock.py" line="375" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>下一步：打开影像（工具栏或“输入”选项卡），选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="370" />
+            <location filename="../../plugin/dock.py" line="378" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>下一步：在“输入”选项卡中选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="326" />
+            <location filename="../../plugin/dock.py" line="334" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>此影像尚无点对：请采集。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="374" />
+            <location filename="../../plugin/dock.py" line="382" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="421" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>No consistent pose with every point: {0}</source>
             <translation>使用全部点无法得到一致的位姿：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="429" />
+            <location filename="../../plugin/dock.py" line="442" />
             <source>Leave out point(s) {0}</source>
             <translation>剔除点 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="299" />
+            <location filename="../../plugin/dock.py" line="307" />
             <source>Cannot open the image {0}</source>
             <translation>无法打开影像 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="308" />
+            <location filename="../../plugin/dock.py" line="316" />
             <source>Camera: from the project</source>
             <translation>相机：来自工程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="408" />
+            <location filename="../../plugin/dock.py" line="418" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>拟合较差。稳健解算在去掉点 {0} 后得到一致的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="325" />
+            <location filename="../../plugin/dock.py" line="333" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>此影像之前已采集 {0} 个点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="379" />
+            <location filename="../../plugin/dock.py" line="387" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>下一步：相机（{0}）；{1}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="81" />
+            <location filename="../../plugin/dock_ui.py" line="83" />
             <source>Open image…</source>
             <translation>打开影像…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="82" />
+            <location filename="../../plugin/dock_ui.py" line="84" />
             <source>Pick pairs (image, then map)</source>
             <translation>采集点对（先影像，后地图）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="84" />
+            <location filename="../../plugin/dock_ui.py" line="86" />
             <source>Zoom to the whole image</source>
             <translation>缩放至整幅影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="85" />
+            <location filename="../../plugin/dock_ui.py" line="87" />
             <source>Zoom the image to its previous view</source>
             <translation>影像缩放至上一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="87" />
+            <location filename="../../plugin/dock_ui.py" line="89" />
             <source>Zoom the image to its next view</source>
             <translation>影像缩放至下一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="91" />
+            <location filename="../../plugin/dock_ui.py" line="93" />
             <source>Magnifier of the image under the cursor</source>
             <translation>光标处影像的放大镜</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="96" />
+            <location filename="../../plugin/dock_ui.py" line="98" />
             <source>Undo pair edit</source>
             <translation>撤销点对编辑</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="97" />
+            <location filename="../../plugin/dock_ui.py" line="99" />
             <source>Redo pair edit</source>
             <translation>重做点对编辑</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="108" />
+            <location filename="../../plugin/dock_ui.py" line="110" />
             <source>Delete the selected pairs</source>
             <translation>删除所选点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="110" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Import a Georeferencer .points file…</source>
             <translation>导入地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="112" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Export a Georeferencer .points file…</source>
             <translation>导出地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="114" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Import a GCP CSV…</source>
             <translation>导入控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="116" />
+            <location filename="../../plugin/dock_ui.py" line="118" />
             <source>Export a GCP CSV…</source>
             <translation>导出控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="117" />
+            <location filename="../../plugin/dock_ui.py" line="119" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>导出 OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="119" />
+            <location filename="../../plugin/dock_ui.py" line="121" />
             <source>Clear all pairs</source>
             <translation>清除所有点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="120" />
+            <location filename="../../plugin/dock_ui.py" line="123" />
+            <source>Orthorectify…</source>
+            <translation>正射纠正…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="124" />
             <source>Link the image point to the chosen control point</source>
             <translation>将影像点关联到所选控制点</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="137" />
+            <location filename="../../plugin/dock_ui.py" line="141" />
             <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
             <translation>光标下的影像像素（0 = 第一个像素的左上角）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="141" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
+            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</source>
+            <translation>通过解算的位姿在影像上绘制的矢量图层（也可以是控制点图层）：高程取其 Z 值，否则取控制点的平均高程</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="156" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>打开影像并选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="155" />
+            <location filename="../../plugin/dock_ui.py" line="170" />
             <source>Link the image point just clicked to this control point</source>
             <translation>将刚点击的像点与此控制点关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="157" />
+            <location filename="../../plugin/dock_ui.py" line="172" />
             <source>Link</source>
             <translation>关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="184" />
+            <location filename="../../plugin/dock_ui.py" line="199" />
             <source>Inputs</source>
             <translation>输入</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="185" />
+            <location filename="../../plugin/dock_ui.py" line="200" />
             <source>Result</source>
             <translation>结果</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="186" />
+            <location filename="../../plugin/dock_ui.py" line="201" />
             <source>Report</source>
             <translation>报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="152" />
+            <location filename="../../plugin/dock_ui.py" line="146" />
+            <source>Draw in the image</source>
+            <translation>在影像中绘制</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="167" />
             <source>Control point</source>
             <translation>控制点</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="105" />
+            <location filename="../../plugin/dock_ui.py" line="107" />
             <source>Undo: {0}</source>
             <translation>撤销：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="107" />
+            <location filename="../../plugin/dock_ui.py" line="109" />
             <source>Redo: {0}</source>
             <translation>重做：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <location filename="../../plugin/exchange_actions.py" line="53" />
             <source>Import a .points file</source>
             <translation>导入 .points 文件</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="52" />
+            <location filename="../../plugin/exchange_actions.py" line="53" />
             <source>Georeferencer GCPs (*.points);;All files (*)</source>
             <translation>地理配准器控制点 (*.points);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="77" />
+            <location filename="../../plugin/exchange_actions.py" line="88" />
             <source>Export a .points file</source>
             <translation>导出 .points 文件</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="78" />
+            <location filename="../../plugin/exchange_actions.py" line="89" />
             <source>Georeferencer GCPs (*.points)</source>
             <translation>地理配准器控制点 (*.points)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <location filename="../../plugin/exchange_actions.py" line="102" />
             <source>Import a GCP CSV</source>
             <translation>导入控制点 CSV</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="91" />
+            <location filename="../../plugin/exchange_actions.py" line="102" />
             <source>CSV (*.csv *.txt);;All files (*)</source>
             <translation>CSV (*.csv *.txt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <location filename="../../plugin/exchange_actions.py" line="121" />
             <source>Export a GCP CSV</source>
             <translation>导出控制点 CSV</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="110" />
+            <location filename="../../plugin/exchange_actions.py" line="121" />
             <source>CSV (*.csv)</source>
             <translation>CSV (*.csv)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="125" />
+            <location filename="../../plugin/exchange_actions.py" line="136" />
             <source>Export a gcp_list.txt</source>
             <translation>导出 gcp_list.txt</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="126" />
+            <location filename="../../plugin/exchange_actions.py" line="137" />
             <source>OpenDroneMap GCPs (*.txt)</source>
             <translation>OpenDroneMap 控制点 (*.txt)</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="68" />
+            <location filename="../../plugin/exchange_actions.py" line="79" />
             <source>{0} pairs imported from {1}</source>
             <translation>已从 {1} 导入 {0} 个点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <location filename="../../plugin/exchange_actions.py" line="78" />
             <source>Import {0}</source>
             <translation>导入 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="86" />
+            <location filename="../../plugin/exchange_actions.py" line="97" />
             <source>{0} pairs written to {1}</source>
             <translation>{0} 个点对已写入 {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/exchange_actions.py" line="70" />
+            <location filename="../../plugin/exchange_actions.py" line="81" />
             <source>({0} without a matching control point: not used until you give them an id or a Z)</source>
             <translation>（{0} 个没有匹配的控制点：在给出编号或 Z 值之前不参与解算）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="117" />
+            <source>Cannot draw {0} in the image: {1}</source>
+            <translation>无法在影像中绘制 {0}：{1}</translation>
         </message>
         <message>
             <location filename="../../plugin/inputs_widget.py" line="53" />
@@ -662,6 +682,61 @@
             <location filename="../../plugin/magnifier.py" line="120" />
             <source>×{0}  col {1:.2f}, row {2:.2f}</source>
             <translation>×{0}  列 {1:.2f}，行 {2:.2f}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="29" />
+            <source>Orthorectify the image</source>
+            <translation>影像正射纠正</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="34" />
+            <source>DEM</source>
+            <translation>数字高程模型（DEM）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="41" />
+            <source>Ground pixel</source>
+            <translation>地面像元</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="45" />
+            <source>GeoTIFF (*.tif *.tiff)</source>
+            <translation>GeoTIFF 文件 (*.tif *.tiff)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="47" />
+            <source>Output</source>
+            <translation>输出</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="65" />
+            <source>Orthorectify: solve the pose first</source>
+            <translation>正射纠正：请先解算位姿</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="85" />
+            <source>Orthorectify: choose the output file</source>
+            <translation>正射纠正：请选择输出文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="104" />
+            <source>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</source>
+            <translation>正射影像已写出：{0}（{1} × {2} 像元，像元大小 {3:.3g} 米）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="88" />
+            <source>{0}: choose the DEM layer</source>
+            <translation>{0}：请选择 DEM 图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="98" />
+            <source>{0}: written, but QGIS cannot open it</source>
+            <translation>{0}：已写出，但 QGIS 无法打开</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="101" />
+            <source>{0}: written, but it cannot be added to the project</source>
+            <translation>{0}：已写出，但无法添加到工程中</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -1014,6 +1089,41 @@
             <translation>列 {0:.2f}，行 {1:.2f}（影像之外）</translation>
         </message>
         <message>
+            <location filename="../../plugin/pose_layers.py" line="65" />
+            <source>Cannot add the fields of {0}</source>
+            <translation>无法添加 {0} 的字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="94" />
+            <source>Resect camera</source>
+            <translation>Resect 相机</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="99" />
+            <source>Resect footprint</source>
+            <translation>Resect 影像覆盖范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="115" />
+            <source>Cannot update the layer {0}: {1}</source>
+            <translation>无法更新图层 {0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="116" />
+            <source>not editable</source>
+            <translation>不可编辑</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="103" />
+            <source>Cannot add the layer {0}</source>
+            <translation>无法添加图层 {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/pose_layers.py" line="136" />
+            <source>No footprint: {0}</source>
+            <translation>无覆盖范围：{0}</translation>
+        </message>
+        <message>
             <location filename="../../plugin/processing/base.py" line="28" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;约定&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;像素坐标&lt;/b&gt; (col, row)：原点位于左上角像素的&lt;i&gt;左上角&lt;/i&gt;（GDAL 的约定；第一个像素的中心为 0.5, 0.5）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像片坐标&lt;/b&gt; (x, y)，单位 mm：&lt;i&gt;x 向右，y 向上&lt;/i&gt;，原点位于影像中心（数码影像）或框标中心（扫描胶片）；x = (col − W/2)·px，y = (H/2 − row)·py。像主点 (x0, y0) 也在该坐标系中给出。&lt;/li&gt;&lt;li&gt;点的像方向量为 (x − x0, y − y0, −f)：相机沿其 −z 轴方向摄影。&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;将像方向量变换为地面方向&lt;/i&gt;：(X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f)；地面点的相机坐标为 Rᵀ·(P − C)。&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt;（φ-ω-κ，教科书及金字塔法论文采用）：R = Rφ·Rω·Rκ，φ 绕 y 轴（Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]），ω 绕 x 轴，κ 绕 z 轴；tan φ = −a3/c3，sin ω = −b3，tan κ = b1/b2。&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt;（ω-φ-κ，PATB / Pix4D / OpenDroneMap 采用）：R = Rx(ω)·Ry(φ)·Rz(κ)，均为逆时针旋转；ω = atan2(−R23, R33)，φ = asin(R13)，κ = atan2(−R12, R11)。&lt;/li&gt;&lt;li&gt;残差 v = 观测值 − 计算值，像片坐标，单位 mm。地面坐标 X, Y, Z 按坐标参考系的东坐标/经度在前的顺序给出。&lt;/li&gt;&lt;/ul&gt;</translation>
@@ -1062,6 +1172,51 @@
             <location filename="../../plugin/processing/export_algorithm.py" line="91" />
             <source>{} orientations exported as {} to {}</source>
             <translation>{} 个外方位元素已按 {} 格式导出到 {}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="45" />
+            <source>Image footprint on the ground</source>
+            <translation>影像在地面上的覆盖范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="71" />
+            <source>Border points per side</source>
+            <translation>每条边的边界点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="74" />
+            <source>Without a DEM: cut rays at this distance (m; empty: 50 × the camera's height above the surface)</source>
+            <translation>无 DEM 时：在此距离处截断光线（m；留空：相机高出该面高度的 50 倍）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="48" />
+            <source>photogrammetry,footprint,coverage,camera position,dem,exterior orientation</source>
+            <translation>photogrammetry,footprint,coverage,camera position,dem,exterior orientation,摄影测量,覆盖范围,相机位置,外方位元素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="51" />
+            <source>The polygon where the rays of the image border meet the DEM — or, without a DEM, the level surface Z = HEIGHT of the report's CRS (default the control's mean height, from the report) — and the projection centre, as &lt;code&gt;resect footprint&lt;/code&gt; does, in the report's CRS.&lt;br&gt;SAMPLES border points per side, corners included, in the order top, right, bottom, left. With a DEM a border ray that misses it (above the horizon, past its edge) gives the point where its track leaves the DEM's extent: the footprint reaches the edge of what the DEM knows. Without a DEM a ray that does not come down to the surface within MAX_DISTANCE (default 50 times the camera's height above it) is cut there.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the footprint (PolygonZ: image, surface, vertices, cut_at_dem_edge, cut_at_distance) and the camera (PointZ: image, X, Y, Z).&lt;br&gt;</source>
+            <translation>影像边界的光线与 DEM 相交所成的多边形——无 DEM 时为报告坐标参考系中的水准面 Z = HEIGHT（默认取控制点的平均高程，取自报告）——以及摄影中心，与 &lt;code&gt;resect footprint&lt;/code&gt; 的功能相同，采用报告的坐标参考系。&lt;br&gt;每条边 SAMPLES 个边界点（含角点），顺序为上、右、下、左。有 DEM 时，未与 DEM 相交的边界光线（高于地平线或越过其边缘）取其轨迹离开 DEM 范围处的点：覆盖范围止于 DEM 所知的边缘。无 DEM 时，在 MAX_DISTANCE（默认为相机高出该面高度的 50 倍）内未落到该面上的光线在此处截断。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：覆盖范围（PolygonZ：image, surface, vertices, cut_at_dem_edge, cut_at_distance）和相机（PointZ：image, X, Y, Z）。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="69" />
+            <source>Without a DEM: the ground's height Z (empty: the control's mean height)</source>
+            <translation>无 DEM 时：地面高程 Z（留空：控制点的平均高程）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="80" />
+            <source>Footprint</source>
+            <translation>覆盖范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="83" />
+            <source>Camera position</source>
+            <translation>相机位置</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/footprint_algorithm.py" line="148" />
+            <source>footprint on {}: {} vertices, {} cut at the DEM's edge, {} cut at the distance</source>
+            <translation>{} 上的覆盖范围：{} 个顶点，{} 个在 DEM 边缘截断，{} 个在距离处截断</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/metadata_algorithm.py" line="70" />
@@ -1117,6 +1272,221 @@
             <location filename="../../plugin/processing/metadata_algorithm.py" line="57" />
             <source>original kept as {}</source>
             <translation>原文件保留为 {}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="47" />
+            <source>Monoplot image points on a DEM</source>
+            <translation>在 DEM 上单像测图（像点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Point id field</source>
+            <translation>点号字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
+            <source>Image col (px) or x (mm) field</source>
+            <translation>像点列 (像素) 或 x (mm) 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="76" />
+            <source>Image row (px) or y (mm) field</source>
+            <translation>像点行 (像素) 或 y (mm) 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="50" />
+            <source>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground</source>
+            <translation>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground,摄影测量,单像测图,光线,交会,倾斜影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="53" />
+            <source>Intersects the ray of each image point with a DEM through a solved pose — the first point where the ray meets the terrain — as &lt;code&gt;resect monoplot&lt;/code&gt; does, with its precision propagated from the pose's covariance and the DEM's stated accuracy.&lt;br&gt;&lt;b&gt;Image points&lt;/b&gt;: a table or point layer (a CSV file opens as one) with pixel col, row or photo x, y (mm) fields (found by name when left empty; IMAGE_UNIT px or mm when the names do not say), or, with IMAGE_UNIT &lt;i&gt;geometry&lt;/i&gt;, points digitised on the photo opened in QGIS without georeferencing: QGIS shows such a raster one unit a pixel with the rows going down, so a point at (x, y) is pixel (col, row) = (x, −y).&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per image point, in the report's CRS: id, the image coordinates (col, row or photo_x, photo_y), X, Y, Z, &lt;i&gt;status&lt;/i&gt;, sX, sY, sZ (1σ in metres along East, North, Up at the point; along the CRS's axes for a grid or Cartesian report) and the distance from the projection centre. Status: &lt;b&gt;ok&lt;/b&gt;; &lt;b&gt;above_horizon&lt;/b&gt; (the ray climbs away from the DEM); &lt;b&gt;off_dem&lt;/b&gt; (it leaves the DEM's extent first); &lt;b&gt;no_data&lt;/b&gt; (it goes into a no-data hole); &lt;b&gt;below_dem&lt;/b&gt; (the camera is below the surface); &lt;b&gt;invalid&lt;/b&gt;. Points without a hit have no geometry.&lt;br&gt;</source>
+            <translation>通过已解算的位姿将每个像点的光线与 DEM 求交——光线首次与地形相交之点——与 &lt;code&gt;resect monoplot&lt;/code&gt; 的功能相同，其精度由位姿的协方差和 DEM 标称精度传播而来。&lt;br&gt;&lt;b&gt;像点&lt;/b&gt;：表或点图层（CSV 文件可作为表打开），含像素 col, row 或像片 x, y (mm) 字段（留空时按字段名识别；字段名无法判断时用 IMAGE_UNIT px 或 mm 指定）；或者当 IMAGE_UNIT 为 &lt;i&gt;geometry&lt;/i&gt; 时，为在 QGIS 中未经地理配准打开的像片上数字化的点：QGIS 以每像素一个单位、行向下的方式显示此类栅格，因此位于 (x, y) 的点即像素 (col, row) = (x, −y)。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个像点一个 PointZ 要素，采用报告的坐标参考系：id、像点坐标（col, row 或 photo_x, photo_y）、X, Y, Z、&lt;i&gt;status&lt;/i&gt;、sX, sY, sZ（该点处沿东、北、天方向的 1σ，单位为米；grid 或笛卡尔报告则沿坐标参考系的坐标轴）以及距摄影中心的距离。状态：&lt;b&gt;ok&lt;/b&gt;；&lt;b&gt;above_horizon&lt;/b&gt;（光线向上远离 DEM）；&lt;b&gt;off_dem&lt;/b&gt;（光线先离开 DEM 范围）；&lt;b&gt;no_data&lt;/b&gt;（光线进入无数据空洞）；&lt;b&gt;below_dem&lt;/b&gt;（相机位于地表之下）；&lt;b&gt;invalid&lt;/b&gt;。未相交的点没有几何。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="74" />
+            <source>Image points (table or point layer)</source>
+            <translation>像点（表或点图层）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="81" />
+            <source>Image coordinates (auto: from the field names; geometry: points on the unreferenced photo)</source>
+            <translation>像点坐标（自动：根据字段名；geometry：未配准像片上的点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="86" />
+            <source>Ground points</source>
+            <translation>地面点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="87" />
+            <source>Points on the DEM</source>
+            <translation>DEM 上的点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/monoplot_algorithm.py" line="136" />
+            <source>{} of {} points on the DEM{}</source>
+            <translation>{} 个点落在 DEM 上（共 {} 个）{}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
+            <source>GeoTIFF compression</source>
+            <translation>GeoTIFF 压缩方式</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="38" />
+            <source>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff</source>
+            <translation>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff,摄影测量,正射影像,正射纠正,倾斜影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
+            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
+            <translation>通过 DEM 和已解算的位姿将原始影像重采样到报告坐标参考系的地图格网上，与 &lt;code&gt;resect ortho&lt;/code&gt; 的功能相同：输出云优化 GeoTIFF（分块、压缩、带金字塔），包含影像的各波段以及最后一个波段：&lt;b&gt;1&lt;/b&gt; = 影像中可见的地面，&lt;b&gt;2&lt;/b&gt; = 被地形遮挡的地面（被遮挡处绝不会填入前方山体的像素），影像或 DEM 以外为无数据。每个地图像素对应的源像素均精确计算（共线方程、畸变）；由 GDAL 的 warper 在这些点上进行双线性重采样。&lt;br&gt;&lt;b&gt;影像&lt;/b&gt;：报告位姿所属的原始像片（尺寸须与相机一致）。&lt;b&gt;分辨率&lt;/b&gt;：地面像素大小（米）；留空：影像的地面采样距离中值，若地图超过影像像素数的两倍则相应放粗。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
+            <source>Image (the raw photo)</source>
+            <translation>影像（原始像片）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
+            <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
+            <translation>地面像素（m；留空：影像的地面采样距离）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
+            <source>Orthophoto</source>
+            <translation>正射影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Columns</source>
+            <translation>列数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <source>Rows</source>
+            <translation>行数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Ground pixel (m)</source>
+            <translation>地面像素 (m)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <source>Map pixels seen</source>
+            <translation>可见的地图像素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
+            <source>Map pixels hidden behind terrain</source>
+            <translation>被地形遮挡的地图像素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
+            <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
+            <translation>已写入 {}：{} × {} 像素，每像素 {} m，{} 可见，{} 被地形遮挡</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="43" />
+            <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
+            <translation>&lt;h3&gt;坐标与高程&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;报告&lt;/b&gt;：&lt;i&gt;由控制点进行空间后方交会&lt;/i&gt; 或 &lt;code&gt;resect solve --format json&lt;/code&gt; 输出的 JSON。地面坐标采用&lt;i&gt;报告的坐标参考系&lt;/i&gt;（东坐标/经度在前）；输出也采用该坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;高程&lt;/b&gt;采用报告的高程系统：二维或三维坐标参考系为椭球高（与解算时相同），复合坐标参考系为正常高/正高（例如 EPSG:32632+5773）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;：GDAL 可读的任意栅格，任意坐标参考系，一个波段存放像元中心处的高程，其间双线性内插。当其坐标参考系说明了高程类型时（复合或三维坐标参考系；缺少大地水准面格网时报错），其高程经 PROJ 转换到报告的高程系统；二维坐标参考系未说明高程类型，此时其高程视为采用报告的高程系统（日志中会说明）。&lt;i&gt;DEM 坐标参考系&lt;/i&gt; 可覆盖文件自身的坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像素&lt;/b&gt; (col, row) 指原始影像上的像素，包含镜头畸变。&lt;/li&gt;&lt;/ul&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="85" />
+            <source>Image and ground</source>
+            <translation>影像与地面</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights; empty: the level surface below)</source>
+            <translation>DEM（高程；留空：使用下方的水准面）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <source>DEM (heights)</source>
+            <translation>DEM（高程）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="93" />
+            <source>Report (JSON from Space resection or resect solve)</source>
+            <translation>报告（空间后方交会或 resect solve 输出的 JSON）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="108" />
+            <source>DEM band</source>
+            <translation>DEM 波段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="111" />
+            <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
+            <translation>DEM 坐标参考系（覆盖文件自身的；复合坐标参考系可说明其高程基准）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="115" />
+            <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
+            <translation>DEM 高程精度（1σ，m；留空：未说明）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/pose_use.py" line="164" />
+            <source>DEM {}: {} × {} posts</source>
+            <translation>DEM {}：{} × {} 个格网点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="36" />
+            <source>Project ground points into the image</source>
+            <translation>将地面点投影到影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="61" />
+            <source>Ground X field (empty: point geometry)</source>
+            <translation>地面 X 字段（留空：点几何）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="62" />
+            <source>Ground Y field (empty: point geometry)</source>
+            <translation>地面 Y 字段（留空：点几何）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="63" />
+            <source>Ground Z field (empty: geometry Z or a Z field)</source>
+            <translation>地面 Z 字段（留空：几何 Z 值或 Z 字段）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="39" />
+            <source>photogrammetry,projection,collinearity,image,pixel,exterior orientation</source>
+            <translation>photogrammetry,projection,collinearity,image,pixel,exterior orientation,摄影测量,投影,共线方程,影像,像素,外方位元素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="42" />
+            <source>Projects ground points into the raw image through a solved pose (the collinearity equations, lens distortion applied), as &lt;code&gt;resect project&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Ground points&lt;/b&gt;: a point layer or a table (a CSV file opens as one). Fields left empty are found by name: id; X, Y (also E/N, easting/northing); Z (also h, height, elevation). On a point layer X, Y come from the geometry — reprojected to the report's CRS when the layer is in another (Z is kept as it is: give it in the report's height system) — and Z from the geometry's Z, else a Z field. A table's X, Y, Z are in the report's CRS.&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per ground point, in the report's CRS: id, X, Y, Z, the pixel col, row, &lt;i&gt;status&lt;/i&gt; and depth (the distance along the optical axis). Status: &lt;b&gt;ok&lt;/b&gt; (in the image), &lt;b&gt;behind_camera&lt;/b&gt; (col, row empty), &lt;b&gt;outside_image&lt;/b&gt; (in front of the camera, outside the frame, or where the distortion cannot be inverted).&lt;br&gt;</source>
+            <translation>通过已解算的位姿将地面点投影到原始影像上（共线方程，计入镜头畸变），与 &lt;code&gt;resect project&lt;/code&gt; 的功能相同。&lt;br&gt;&lt;b&gt;地面点&lt;/b&gt;：点图层或表（CSV 文件可作为表打开）。留空的字段按字段名识别：id；X, Y（也可为 E/N、easting/northing）；Z（也可为 h、height、elevation）。对于点图层，X, Y 取自几何——图层采用其他坐标参考系时重投影到报告的坐标参考系（Z 保持不变：请按报告的高程系统给出）——Z 取几何的 Z 值，若无则取 Z 字段。表中的 X, Y, Z 采用报告的坐标参考系。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个地面点一个 PointZ 要素，采用报告的坐标参考系：id、X, Y, Z、像素 col, row、&lt;i&gt;status&lt;/i&gt; 和 depth（沿光轴的距离）。状态：&lt;b&gt;ok&lt;/b&gt;（位于影像内），&lt;b&gt;behind_camera&lt;/b&gt;（col, row 为空），&lt;b&gt;outside_image&lt;/b&gt;（位于相机前方但在像幅之外，或该处畸变无法反算）。&lt;br&gt;</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="60" />
+            <source>Ground points (point layer or table)</source>
+            <translation>地面点（点图层或表）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="68" />
+            <source>Image points</source>
+            <translation>像点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="69" />
+            <source>Points in the image</source>
+            <translation>影像内的点数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="86" />
+            <source>X, Y reprojected from {} to the report's CRS {}; Z as given</source>
+            <translation>X, Y 已由 {} 重投影到报告的坐标参考系 {}；Z 保持不变</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/processing/project_algorithm.py" line="120" />
+            <source>{} of {} points in the image, {} behind the camera, {} outside it</source>
+            <translation>{} 个点位于影像内（共 {} 个），{} 个在相机后方，{} 个在影像外</translation>
         </message>
         <message>
             <location filename="../../plugin/processing/provider.py" line="38" />
@@ -1492,271 +1862,6 @@
             <location filename="../../plugin/solver.py" line="244" />
             <source>internal error in the solver: {0}</source>
             <translation>解算器内部错误：{0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="45" />
-            <source>Image footprint on the ground</source>
-            <translation>影像在地面上的覆盖范围</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="71" />
-            <source>Border points per side</source>
-            <translation>每条边的边界点数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="74" />
-            <source>Without a DEM: cut rays at this distance (m; empty: 50 × the camera's height above the surface)</source>
-            <translation>无 DEM 时：在此距离处截断光线（m；留空：相机高出该面高度的 50 倍）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="48" />
-            <source>photogrammetry,footprint,coverage,camera position,dem,exterior orientation</source>
-            <translation>photogrammetry,footprint,coverage,camera position,dem,exterior orientation,摄影测量,覆盖范围,相机位置,外方位元素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="51" />
-            <source>The polygon where the rays of the image border meet the DEM — or, without a DEM, the level surface Z = HEIGHT of the report's CRS (default the control's mean height, from the report) — and the projection centre, as &lt;code&gt;resect footprint&lt;/code&gt; does, in the report's CRS.&lt;br&gt;SAMPLES border points per side, corners included, in the order top, right, bottom, left. With a DEM a border ray that misses it (above the horizon, past its edge) gives the point where its track leaves the DEM's extent: the footprint reaches the edge of what the DEM knows. Without a DEM a ray that does not come down to the surface within MAX_DISTANCE (default 50 times the camera's height above it) is cut there.&lt;br&gt;&lt;b&gt;Outputs&lt;/b&gt;: the footprint (PolygonZ: image, surface, vertices, cut_at_dem_edge, cut_at_distance) and the camera (PointZ: image, X, Y, Z).&lt;br&gt;</source>
-            <translation>影像边界的光线与 DEM 相交所成的多边形——无 DEM 时为报告坐标参考系中的水准面 Z = HEIGHT（默认取控制点的平均高程，取自报告）——以及摄影中心，与 &lt;code&gt;resect footprint&lt;/code&gt; 的功能相同，采用报告的坐标参考系。&lt;br&gt;每条边 SAMPLES 个边界点（含角点），顺序为上、右、下、左。有 DEM 时，未与 DEM 相交的边界光线（高于地平线或越过其边缘）取其轨迹离开 DEM 范围处的点：覆盖范围止于 DEM 所知的边缘。无 DEM 时，在 MAX_DISTANCE（默认为相机高出该面高度的 50 倍）内未落到该面上的光线在此处截断。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：覆盖范围（PolygonZ：image, surface, vertices, cut_at_dem_edge, cut_at_distance）和相机（PointZ：image, X, Y, Z）。&lt;br&gt;</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="69" />
-            <source>Without a DEM: the ground's height Z (empty: the control's mean height)</source>
-            <translation>无 DEM 时：地面高程 Z（留空：控制点的平均高程）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="80" />
-            <source>Footprint</source>
-            <translation>覆盖范围</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="83" />
-            <source>Camera position</source>
-            <translation>相机位置</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/footprint_algorithm.py" line="148" />
-            <source>footprint on {}: {} vertices, {} cut at the DEM's edge, {} cut at the distance</source>
-            <translation>{} 上的覆盖范围：{} 个顶点，{} 个在 DEM 边缘截断，{} 个在距离处截断</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="47" />
-            <source>Monoplot image points on a DEM</source>
-            <translation>在 DEM 上单像测图（像点）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
-            <source>Point id field</source>
-            <translation>点号字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="75" />
-            <source>Image col (px) or x (mm) field</source>
-            <translation>像点列 (像素) 或 x (mm) 字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="76" />
-            <source>Image row (px) or y (mm) field</source>
-            <translation>像点行 (像素) 或 y (mm) 字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="50" />
-            <source>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground</source>
-            <translation>photogrammetry,monoplotting,dem,ray,intersection,oblique,image to ground,摄影测量,单像测图,光线,交会,倾斜影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="53" />
-            <source>Intersects the ray of each image point with a DEM through a solved pose — the first point where the ray meets the terrain — as &lt;code&gt;resect monoplot&lt;/code&gt; does, with its precision propagated from the pose's covariance and the DEM's stated accuracy.&lt;br&gt;&lt;b&gt;Image points&lt;/b&gt;: a table or point layer (a CSV file opens as one) with pixel col, row or photo x, y (mm) fields (found by name when left empty; IMAGE_UNIT px or mm when the names do not say), or, with IMAGE_UNIT &lt;i&gt;geometry&lt;/i&gt;, points digitised on the photo opened in QGIS without georeferencing: QGIS shows such a raster one unit a pixel with the rows going down, so a point at (x, y) is pixel (col, row) = (x, −y).&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per image point, in the report's CRS: id, the image coordinates (col, row or photo_x, photo_y), X, Y, Z, &lt;i&gt;status&lt;/i&gt;, sX, sY, sZ (1σ in metres along East, North, Up at the point; along the CRS's axes for a grid or Cartesian report) and the distance from the projection centre. Status: &lt;b&gt;ok&lt;/b&gt;; &lt;b&gt;above_horizon&lt;/b&gt; (the ray climbs away from the DEM); &lt;b&gt;off_dem&lt;/b&gt; (it leaves the DEM's extent first); &lt;b&gt;no_data&lt;/b&gt; (it goes into a no-data hole); &lt;b&gt;below_dem&lt;/b&gt; (the camera is below the surface); &lt;b&gt;invalid&lt;/b&gt;. Points without a hit have no geometry.&lt;br&gt;</source>
-            <translation>通过已解算的位姿将每个像点的光线与 DEM 求交——光线首次与地形相交之点——与 &lt;code&gt;resect monoplot&lt;/code&gt; 的功能相同，其精度由位姿的协方差和 DEM 标称精度传播而来。&lt;br&gt;&lt;b&gt;像点&lt;/b&gt;：表或点图层（CSV 文件可作为表打开），含像素 col, row 或像片 x, y (mm) 字段（留空时按字段名识别；字段名无法判断时用 IMAGE_UNIT px 或 mm 指定）；或者当 IMAGE_UNIT 为 &lt;i&gt;geometry&lt;/i&gt; 时，为在 QGIS 中未经地理配准打开的像片上数字化的点：QGIS 以每像素一个单位、行向下的方式显示此类栅格，因此位于 (x, y) 的点即像素 (col, row) = (x, −y)。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个像点一个 PointZ 要素，采用报告的坐标参考系：id、像点坐标（col, row 或 photo_x, photo_y）、X, Y, Z、&lt;i&gt;status&lt;/i&gt;、sX, sY, sZ（该点处沿东、北、天方向的 1σ，单位为米；grid 或笛卡尔报告则沿坐标参考系的坐标轴）以及距摄影中心的距离。状态：&lt;b&gt;ok&lt;/b&gt;；&lt;b&gt;above_horizon&lt;/b&gt;（光线向上远离 DEM）；&lt;b&gt;off_dem&lt;/b&gt;（光线先离开 DEM 范围）；&lt;b&gt;no_data&lt;/b&gt;（光线进入无数据空洞）；&lt;b&gt;below_dem&lt;/b&gt;（相机位于地表之下）；&lt;b&gt;invalid&lt;/b&gt;。未相交的点没有几何。&lt;br&gt;</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="74" />
-            <source>Image points (table or point layer)</source>
-            <translation>像点（表或点图层）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="81" />
-            <source>Image coordinates (auto: from the field names; geometry: points on the unreferenced photo)</source>
-            <translation>像点坐标（自动：根据字段名；geometry：未配准像片上的点）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="86" />
-            <source>Ground points</source>
-            <translation>地面点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="87" />
-            <source>Points on the DEM</source>
-            <translation>DEM 上的点数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/monoplot_algorithm.py" line="136" />
-            <source>{} of {} points on the DEM{}</source>
-            <translation>{} 个点落在 DEM 上（共 {} 个）{}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="35" />
-            <source>Orthorectify the image</source>
-            <translation>影像正射纠正</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
-            <source>GeoTIFF compression</source>
-            <translation>GeoTIFF 压缩方式</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="38" />
-            <source>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff</source>
-            <translation>photogrammetry,orthophoto,orthorectification,dem,oblique,cog,geotiff,摄影测量,正射影像,正射纠正,倾斜影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
-            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
-            <translation>通过 DEM 和已解算的位姿将原始影像重采样到报告坐标参考系的地图格网上，与 &lt;code&gt;resect ortho&lt;/code&gt; 的功能相同：输出云优化 GeoTIFF（分块、压缩、带金字塔），包含影像的各波段以及最后一个波段：&lt;b&gt;1&lt;/b&gt; = 影像中可见的地面，&lt;b&gt;2&lt;/b&gt; = 被地形遮挡的地面（被遮挡处绝不会填入前方山体的像素），影像或 DEM 以外为无数据。每个地图像素对应的源像素均精确计算（共线方程、畸变）；由 GDAL 的 warper 在这些点上进行双线性重采样。&lt;br&gt;&lt;b&gt;影像&lt;/b&gt;：报告位姿所属的原始像片（尺寸须与相机一致）。&lt;b&gt;分辨率&lt;/b&gt;：地面像素大小（米）；留空：影像的地面采样距离中值，若地图超过影像像素数的两倍则相应放粗。&lt;br&gt;</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
-            <source>Image (the raw photo)</source>
-            <translation>影像（原始像片）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
-            <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
-            <translation>地面像素（m；留空：影像的地面采样距离）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
-            <source>Orthophoto</source>
-            <translation>正射影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
-            <source>Columns</source>
-            <translation>列数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
-            <source>Rows</source>
-            <translation>行数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
-            <source>Ground pixel (m)</source>
-            <translation>地面像素 (m)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
-            <source>Map pixels seen</source>
-            <translation>可见的地图像素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
-            <source>Map pixels hidden behind terrain</source>
-            <translation>被地形遮挡的地图像素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
-            <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
-            <translation>已写入 {}：{} × {} 像素，每像素 {} m，{} 可见，{} 被地形遮挡</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="43" />
-            <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
-            <translation>&lt;h3&gt;坐标与高程&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;报告&lt;/b&gt;：&lt;i&gt;由控制点进行空间后方交会&lt;/i&gt; 或 &lt;code&gt;resect solve --format json&lt;/code&gt; 输出的 JSON。地面坐标采用&lt;i&gt;报告的坐标参考系&lt;/i&gt;（东坐标/经度在前）；输出也采用该坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;高程&lt;/b&gt;采用报告的高程系统：二维或三维坐标参考系为椭球高（与解算时相同），复合坐标参考系为正常高/正高（例如 EPSG:32632+5773）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;：GDAL 可读的任意栅格，任意坐标参考系，一个波段存放像元中心处的高程，其间双线性内插。当其坐标参考系说明了高程类型时（复合或三维坐标参考系；缺少大地水准面格网时报错），其高程经 PROJ 转换到报告的高程系统；二维坐标参考系未说明高程类型，此时其高程视为采用报告的高程系统（日志中会说明）。&lt;i&gt;DEM 坐标参考系&lt;/i&gt; 可覆盖文件自身的坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像素&lt;/b&gt; (col, row) 指原始影像上的像素，包含镜头畸变。&lt;/li&gt;&lt;/ul&gt;</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="85" />
-            <source>Image and ground</source>
-            <translation>影像与地面</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
-            <source>DEM (heights; empty: the level surface below)</source>
-            <translation>DEM（高程；留空：使用下方的水准面）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
-            <source>DEM (heights)</source>
-            <translation>DEM（高程）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="93" />
-            <source>Report (JSON from Space resection or resect solve)</source>
-            <translation>报告（空间后方交会或 resect solve 输出的 JSON）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="108" />
-            <source>DEM band</source>
-            <translation>DEM 波段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="111" />
-            <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
-            <translation>DEM 坐标参考系（覆盖文件自身的；复合坐标参考系可说明其高程基准）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="115" />
-            <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
-            <translation>DEM 高程精度（1σ，m；留空：未说明）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/pose_use.py" line="164" />
-            <source>DEM {}: {} × {} posts</source>
-            <translation>DEM {}：{} × {} 个格网点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="36" />
-            <source>Project ground points into the image</source>
-            <translation>将地面点投影到影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="61" />
-            <source>Ground X field (empty: point geometry)</source>
-            <translation>地面 X 字段（留空：点几何）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="62" />
-            <source>Ground Y field (empty: point geometry)</source>
-            <translation>地面 Y 字段（留空：点几何）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="63" />
-            <source>Ground Z field (empty: geometry Z or a Z field)</source>
-            <translation>地面 Z 字段（留空：几何 Z 值或 Z 字段）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="39" />
-            <source>photogrammetry,projection,collinearity,image,pixel,exterior orientation</source>
-            <translation>photogrammetry,projection,collinearity,image,pixel,exterior orientation,摄影测量,投影,共线方程,影像,像素,外方位元素</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="42" />
-            <source>Projects ground points into the raw image through a solved pose (the collinearity equations, lens distortion applied), as &lt;code&gt;resect project&lt;/code&gt; does.&lt;br&gt;&lt;b&gt;Ground points&lt;/b&gt;: a point layer or a table (a CSV file opens as one). Fields left empty are found by name: id; X, Y (also E/N, easting/northing); Z (also h, height, elevation). On a point layer X, Y come from the geometry — reprojected to the report's CRS when the layer is in another (Z is kept as it is: give it in the report's height system) — and Z from the geometry's Z, else a Z field. A table's X, Y, Z are in the report's CRS.&lt;br&gt;&lt;b&gt;Output&lt;/b&gt;: one PointZ feature per ground point, in the report's CRS: id, X, Y, Z, the pixel col, row, &lt;i&gt;status&lt;/i&gt; and depth (the distance along the optical axis). Status: &lt;b&gt;ok&lt;/b&gt; (in the image), &lt;b&gt;behind_camera&lt;/b&gt; (col, row empty), &lt;b&gt;outside_image&lt;/b&gt; (in front of the camera, outside the frame, or where the distortion cannot be inverted).&lt;br&gt;</source>
-            <translation>通过已解算的位姿将地面点投影到原始影像上（共线方程，计入镜头畸变），与 &lt;code&gt;resect project&lt;/code&gt; 的功能相同。&lt;br&gt;&lt;b&gt;地面点&lt;/b&gt;：点图层或表（CSV 文件可作为表打开）。留空的字段按字段名识别：id；X, Y（也可为 E/N、easting/northing）；Z（也可为 h、height、elevation）。对于点图层，X, Y 取自几何——图层采用其他坐标参考系时重投影到报告的坐标参考系（Z 保持不变：请按报告的高程系统给出）——Z 取几何的 Z 值，若无则取 Z 字段。表中的 X, Y, Z 采用报告的坐标参考系。&lt;br&gt;&lt;b&gt;输出&lt;/b&gt;：每个地面点一个 PointZ 要素，采用报告的坐标参考系：id、X, Y, Z、像素 col, row、&lt;i&gt;status&lt;/i&gt; 和 depth（沿光轴的距离）。状态：&lt;b&gt;ok&lt;/b&gt;（位于影像内），&lt;b&gt;behind_camera&lt;/b&gt;（col, row 为空），&lt;b&gt;outside_image&lt;/b&gt;（位于相机前方但在像幅之外，或该处畸变无法反算）。&lt;br&gt;</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="60" />
-            <source>Ground points (point layer or table)</source>
-            <translation>地面点（点图层或表）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="68" />
-            <source>Image points</source>
-            <translation>像点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="69" />
-            <source>Points in the image</source>
-            <translation>影像内的点数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="86" />
-            <source>X, Y reprojected from {} to the report's CRS {}; Z as given</source>
-            <translation>X, Y 已由 {} 重投影到报告的坐标参考系 {}；Z 保持不变</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/processing/project_algorithm.py" line="120" />
-            <source>{} of {} points in the image, {} behind the camera, {} outside it</source>
-            <translation>{} 个点位于影像内（共 {} 个），{} 个在相机后方，{} 个在影像外</translation>
         </message>
     </context>
 </TS>
