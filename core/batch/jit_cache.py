@@ -113,6 +113,15 @@ def is_warm(kernel: str, function_name: str) -> bool:
         return False
 
 
+def kernels_are_warm() -> bool:
+    """True when both the batch kernel and the CSV scanner are in the disk cache (or compiled in
+    this process): a run would load them, not compile them.  No numba import."""
+    solver = sys.modules.get(f"{__package__}.compiled_engine")
+    scanner = sys.modules.get(f"{__package__}.kernel_csv")
+    return ((bool(getattr(solver, "_KERNEL", None)) or is_warm("solver", "compiled_engine._kernel_impl"))
+            and (getattr(scanner, "_SCANNER", None) is not None or is_warm("scanner", "kernel_csv._k_scan")))
+
+
 def _writable(folder: Path):
     """None when ``folder`` can be created and written, else the reason."""
     try:

@@ -12,9 +12,15 @@ optional ``"*"`` entry for all other images.
 Output (``-o``, written atomically; ``.json`` or ``--format json`` for JSON): one row per
 image in input order — ``image, status, message, n_points, n_used, X, Y, Z``, the three angles
 of ``--angles`` in ``--angle-unit``, their σ and the position's, ``sigma0`` (mm),
-``iterations``.  JSON: a list of per-image report-like objects (the report JSON's keys where
-they apply, plus ``image``, ``status`` and ``message``).  The file is read and solved in chunks
-of ``--chunk-size`` images, so memory holds one chunk of input at a time.
+``iterations``.  JSON: a list of per-image report-like objects, one per line (the report
+JSON's keys where they apply, plus ``image``, ``status`` and ``message``).
+
+The file is read (:mod:`..batch_csv`, in bulk), solved and written in chunks of
+``--chunk-size`` images: memory holds one chunk at a time, and the output grows in a temporary
+file beside the target that replaces it at the end.  ``--engine``: the compiled engine (numba,
+the ``fast`` extra; its kernels compiled once per environment into a disk cache) or numpy;
+``auto`` picks by the input's size and whether the kernels are compiled already
+(:func:`choose_engine`).
 Exit 0 when the results are written (failed images are reported in them, and counted on
 stderr); 2 on bad input.
 """
@@ -25,23 +31,24 @@ import csv
 import io
 import json
 import os
-import re
 import sys
+from importlib.util import find_spec
 from pathlib import Path
 
 import numpy as np
 
-from ..atomic import write_text_atomic
+from ..atomic import open_atomic
 from ..batch import DEFAULT_CHUNK, solve_batch
+from ..batch.jit_cache import environment_dir, kernels_are_warm, notice
+from ..batch.statuses import _MESSAGES
+from ..batch_csv import read_chunks
 from ..camera import Camera
-from ..control import parse_csv
+from ..control import ROLES
 from ..errors import ResectError
-from ..report import clean_json, covariance_in_unit
-from ..rotation import angle_names
+from ..report import clean_json
+from ..rotation import angle_names, to_unit
 from ..version import __version__
 from .options import add_angle_options, add_camera_options, camera_from_options
-
-IMAGE_COLUMNS = ("image", "photo", "img", "image_id")
 
 
 def register(subparsers) -> None:
@@ -66,107 +73,11 @@ def register(subparsers) -> None:
     p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK, metavar="N",
                    help=f"images read and solved at a time (default {DEFAULT_CHUNK})")
     p.add_argument("--threads", type=int, metavar="N", help="worker threads (default: the CPU count)")
+    p.add_argument("--engine", choices=("auto", "numpy", "numba"), default="auto",
+                   help="the compiled engine (numba) or numpy; the same results (default: auto, the "
+                        "compiled one for inputs over 256 kB once it is compiled, over 24 MB before)")
     p.add_argument("--no-progress", action="store_true", help="no progress bar (shown on a terminal)")
     p.set_defaults(handler=_command)
-
-
-# ------------------------------------------------------------------------------ input
-def read_blocks(path, chunk_size):
-    """Read a many-image GCP CSV in chunks of whole images.
-
-    Parameters
-    ----------
-    path : str or os.PathLike
-        The GCP CSV with an image column (``image``, ``photo``, ``img`` or ``image_id``); each
-        image's rows form one contiguous block.
-    chunk_size : int
-        The most images per chunk.
-
-    Yields
-    ------
-    chunk : list of (str, ControlPoints)
-        Image names and their control points, in file order.
-    consumed : int
-        Bytes of the file read so far (for a progress bar).
-
-    Raises
-    ------
-    ResectError
-        An unreadable or empty file, no image column, an empty image name, an image's rows
-        split into two blocks, or a bad row (the message keeps the file's line number).
-    """
-    try:
-        fh = open(path, encoding="utf-8-sig", newline="")
-    except OSError as exc:
-        raise ResectError(f"{path}: cannot read control file ({exc.strerror})", path=str(path)) from None
-    with fh:
-        header, header_no, delimiter, col = None, 0, ",", None
-        block, block_lines, name = [], [], None
-        seen = set()
-        chunk = []
-        consumed = 0
-        for lineno, line in enumerate(_lines(fh, path), 1):
-            consumed += len(line.encode("utf-8")) + 1
-            text = line.rstrip("\r\n")
-            if not text.strip() or text.lstrip().startswith("#"):
-                continue
-            if header is None:
-                header, header_no = text, lineno
-                delimiter = max([",", ";", "\t"], key=text.count)
-                cells = [h.strip().lower() for h in next(csv.reader([text], delimiter=delimiter))]
-                col = next((cells.index(c) for c in IMAGE_COLUMNS if c in cells), None)
-                if col is None:
-                    raise ResectError(f"{path}: missing column 'image' (the image each point is measured "
-                                      "in)", path=str(path), field="image")
-                continue
-            cells = next(csv.reader([text], delimiter=delimiter))
-            image = cells[col].strip() if col < len(cells) else ""
-            if not image:
-                raise ResectError(f"{path}, line {lineno}: empty image name", path=str(path), field="image")
-            if image != name:
-                if block:
-                    chunk.append((name, _parse_block(path, header, header_no, block, block_lines, name)))
-                    if len(chunk) >= chunk_size:
-                        yield chunk, consumed
-                        chunk = []
-                if image in seen:
-                    raise ResectError(f"{path}, line {lineno}: image {image!r} appears again after other "
-                                      "images; keep each image's rows in one block", path=str(path),
-                                      field="image")
-                seen.add(image)
-                name, block, block_lines = image, [], []
-            block.append(text)
-            block_lines.append(lineno)
-        if header is None:
-            raise ResectError(f"{path}: the file is empty (no header, no points)", path=str(path))
-        if block:
-            chunk.append((name, _parse_block(path, header, header_no, block, block_lines, name)))
-        if not chunk and not seen:
-            raise ResectError(f"{path}: no points after the header", path=str(path))
-        if chunk:
-            yield chunk, consumed
-
-
-def _lines(fh, path):
-    try:
-        yield from fh
-    except UnicodeDecodeError:
-        raise ResectError(f"{path}: not UTF-8 text", path=str(path)) from None
-
-
-def _parse_block(path, header, header_no, rows, linenos, image):
-    """One image's rows through :func:`.control.parse_csv`; messages keep the file's line numbers."""
-    try:
-        return parse_csv("\n".join([header] + rows), source=f"{path}, image {image}")
-    except ResectError as exc:
-        numbers = [header_no] + linenos
-
-        def fix(m):
-            k = int(m.group(1))
-            return f", line {numbers[k - 1] if 0 < k <= len(numbers) else k}"
-
-        raise ResectError(re.sub(r", line (\d+)", fix, str(exc)), point=exc.point, field=exc.field,
-                          path=str(path), code=exc.code) from None
 
 
 # ---------------------------------------------------------------------------- cameras
@@ -199,6 +110,13 @@ class CameraMap:
         p = Path(spec)
         if p.is_dir():
             self.folder = p
+            # listed once: a lookup per image without a file-system call for every image
+            try:
+                self._listing = set(os.listdir(p))
+            except OSError as exc:
+                raise ResectError(f"--cameras: {spec}: cannot list the folder ({exc.strerror})",
+                                  path=str(spec), field="cameras") from None
+            self._lower = {n.lower() for n in self._listing}
         elif p.is_file():
             try:
                 data = json.loads(p.read_text(encoding="utf-8-sig"))
@@ -218,6 +136,11 @@ class CameraMap:
         else:
             raise ResectError(f"--cameras: {spec}: no such folder or file", path=str(spec), field="cameras")
 
+    @property
+    def single(self):
+        """The camera of every image when nothing names per-image cameras, else None."""
+        return self.default if self.folder is None and not self.mapping else None
+
     def _load(self, path):
         key = os.path.abspath(path)
         if key not in self._cache:
@@ -229,67 +152,143 @@ class CameraMap:
             return self.mapping[image]
         if self.folder is not None:
             for name in (image, Path(image).stem):
-                cand = self.folder / f"{name}.json"
-                if cand.is_file():
-                    return self._load(cand)
+                file = f"{name}.json"
+                # an exact name in the listing, or one differing in case only (a file system that
+                # ignores case finds it, one that does not refuses it)
+                if file in self._listing or file.lower() in self._lower:
+                    cand = self.folder / file
+                    if cand.is_file():
+                        return self._load(cand)
         if self.default is None:
             raise ResectError(f"image {image}: no camera (not in --cameras, and no --camera or "
                               "--focal-length)", field="camera")
         return self.default
 
 
+
+
 # ----------------------------------------------------------------------------- output
-def _csv_header(conv, unit):
+def _csv_header(conv):
     names = angle_names(conv)
     return (["image", "status", "message", "n_points", "n_used", "X", "Y", "Z", *names, "sX", "sY", "sZ",
              *(f"s_{a}" for a in names), "sigma0", "iterations"])
 
 
-def _num(x):
-    x = float(x)
-    return repr(x) if np.isfinite(x) else ""
+def _csv_cell(text):
+    """A cell as csv.writer writes it (quoted where it holds a comma, a quote or a line end)."""
+    if any(c in text for c in ',"\r\n'):
+        out = io.StringIO()
+        csv.writer(out, lineterminator="").writerow([text])
+        return out.getvalue()
+    return text
 
 
-def _csv_rows(images, points, res, conv, unit):
-    out = io.StringIO()
-    w = csv.writer(out, lineterminator="\n")
-    ang = res.angles(conv, unit)
-    ang_s = res.angles_std(conv, unit)
-    pos_s = res.position_std
-    for b, image in enumerate(images):
-        w.writerow([image, res.status[b], res.messages[b], len(points[b]), int(res.n_used[b]),
-                    *map(_num, res.position[b]), *map(_num, ang[b]), *map(_num, pos_s[b]),
-                    *map(_num, ang_s[b]), _num(res.sigma0[b]), int(res.iterations[b])])
-    return out.getvalue()
+def _status_cells(status):
+    """``status,message`` per image: one lookup per distinct status."""
+    names, inverse = np.unique(status, return_inverse=True)
+    cells = np.array([f"{s},{_csv_cell(_MESSAGES[s])}" for s in names.tolist()], dtype=object)
+    return cells[inverse]
 
 
-def _json_items(images, points, cams, res, conv, unit):
+def csv_rows(chunk, res, conv, unit) -> str:
+    """The CSV rows of one chunk (the columns of :func:`_csv_header`), built column-wise.
+
+    Every number is written as ``repr`` writes it (the shortest text that reads back to the same
+    float), non-finite ones as empty cells: the rows of one chunk go through one ``repr`` of a
+    nested list, whose text is then cut into lines (no Python loop per number).
+    """
+    B = len(chunk)
+    if B == 0:
+        return ""
+    table = np.empty((B, 16), dtype=object)
+    table[:, 0] = chunk.n_points.tolist()
+    table[:, 1] = res.n_used.tolist()
+    table[:, 2:15] = np.concatenate([res.position, res.angles(conv, unit), res.position_std,
+                                     res.angles_std(conv, unit), res.sigma0[:, None]], axis=1)
+    table[:, 15] = res.iterations.tolist()
+    text = repr(table.tolist())[2:-2]  # "[[8, 8, 1.5, …], [8, …]]" without the outer brackets
+    text = text.replace(", ", ",").replace("-inf", "").replace("inf", "").replace("nan", "")
+    numbers = text.split("],[")
+    names = chunk.names
+    if any(c in "".join(names) for c in ',"\r\n'):
+        names = [_csv_cell(n) for n in names]
+    return "\n".join(map(",".join, zip(names, _status_cells(res.status).tolist(), numbers))) + "\n"
+
+
+def json_items(chunk, cams, res, conv, unit) -> str:
+    """The JSON objects of one chunk, one per line, each ``,``-separated (the report JSON's keys
+    where they apply, plus ``image``, ``status`` and ``message``; non-finite numbers null)."""
+    B = len(chunk)
+    if B == 0:
+        return ""
     names = angle_names(conv)
-    ang = res.angles(conv, unit)
-    ang_s = res.angles_std(conv, unit)
-    cov = res.elements_covariance(conv)
-    items = []
-    for b, image in enumerate(images):
-        pts = points[b]
-        ok = bool(res.ok[b])
-        residuals = []
-        for k, pid in enumerate(pts.ids):
-            v = res.residuals[b, k]
-            residuals.append({"id": pid, "vx": v[0], "vy": v[1], "v": float(np.hypot(*v)),
-                              "use": pts.roles[k]})
-        items.append(clean_json({
-            "image": image, "status": str(res.status[b]), "message": res.messages[b],
-            "resect_version": __version__, "method": "collinearity", "converged": ok,
-            "iterations": int(res.iterations[b]), "n_points": len(pts), "n_used": int(res.n_used[b]),
-            "position": res.position[b], "position_std": res.position_std[b],
-            "rotation_matrix": res.rotation[b],
+    ang = res.angles(conv, unit).tolist()
+    ang_s = res.angles_std(conv, unit).tolist()
+    ok = res.ok
+    scale = np.ones(6)
+    scale[3:] = to_unit(1.0, unit)
+    cov = (res.elements_covariance(conv) * np.outer(scale, scale)).tolist()
+    pos, pos_s, rot = res.position.tolist(), res.position_std.tolist(), res.rotation.tolist()
+    res_xy = res.residuals
+    v = np.hypot(res_xy[..., 0], res_xy[..., 1]).tolist()
+    vx, vy = res_xy[..., 0].tolist(), res_xy[..., 1].tolist()
+    status, s0 = res.status.tolist(), res.sigma0.tolist()
+    its, n_used = res.iterations.tolist(), res.n_used.tolist()
+    roles = chunk.roles
+    camera_json = {}
+    parameters = ["Xs", "Ys", "Zs", *names]
+    out = []
+    for b in range(B):
+        k = int(chunk.n_points[b])
+        cam = cams[b]
+        if id(cam) not in camera_json:
+            camera_json[id(cam)] = cam.to_dict()
+        ids = chunk.ids(b)
+        item = {
+            "image": chunk.names[b], "status": status[b], "message": _MESSAGES[status[b]],
+            "resect_version": __version__, "method": "collinearity", "converged": bool(ok[b]),
+            "iterations": its[b], "n_points": k, "n_used": n_used[b], "position": pos[b],
+            "position_std": pos_s[b], "rotation_matrix": rot[b],
             "angles": {"convention": conv, "unit": unit, **dict(zip(names, ang[b]))},
             "angles_std": {"convention": conv, "unit": unit, **dict(zip(names, ang_s[b]))},
-            "sigma0": res.sigma0[b], "parameters": ["Xs", "Ys", "Zs", *names],
-            "covariance": covariance_in_unit(cov[b], unit) if ok else None,
-            "residuals": residuals, "camera": cams[b].to_dict(),
-        }))
-    return items
+            "sigma0": s0[b], "parameters": parameters, "covariance": cov[b] if ok[b] else None,
+            "residuals": [{"id": ids[j], "vx": vx[b][j], "vy": vy[b][j], "v": v[b][j],
+                           "use": ROLES[roles[b, j]]} for j in range(k)],
+            "camera": camera_json[id(cam)],
+        }
+        out.append(item)
+    strings = list(chunk.names) + [i for b in range(B) for i in chunk.ids(b)]
+    if any(t in s for s in strings for t in ("NaN", "Infinity")):
+        # a name holding the words json.dumps writes for non-finite numbers: clean them one by one
+        return ",\n".join(json.dumps(clean_json(item), ensure_ascii=False) for item in out)
+    text = ",\n".join(json.dumps(item, ensure_ascii=False) for item in out)
+    # json.dumps writes non-finite floats as NaN / Infinity; the report JSON has null there
+    return text.replace("-Infinity", "null").replace("Infinity", "null").replace("NaN", "null")
+
+
+class _Output:
+    """The results file, written as it grows (atomically: nothing replaces it until the end)."""
+
+    def __init__(self, fh, fmt, conv, unit):
+        self.fh, self.fmt, self.conv, self.unit = fh, fmt, conv, unit
+        self.first = True
+        if fmt == "csv":
+            fh.write((",".join(_csv_header(conv)) + "\n").encode("utf-8"))
+        else:
+            fh.write(b"[\n")
+
+    def add(self, chunk, cams, res):
+        if self.fmt == "csv":
+            self.fh.write(csv_rows(chunk, res, self.conv, self.unit).encode("utf-8"))
+            return
+        text = json_items(chunk, cams, res, self.conv, self.unit)
+        if text:
+            self.fh.write((("" if self.first else ",\n") + text).encode("utf-8"))
+            self.first = False
+
+    def close(self):
+        if self.fmt == "json":
+            self.fh.write(b"\n]\n" if not self.first else b"]\n")
 
 
 # ---------------------------------------------------------------------------- command
@@ -303,40 +302,32 @@ def _command(args) -> int:
     cameras = CameraMap(args.cameras, default)
     if args.chunk_size < 1:
         raise ResectError("--chunk-size: must be at least 1", field="chunk_size")
-    bar = None
-    if not args.no_progress and sys.stderr.isatty():
-        try:
-            from tqdm import tqdm
-
-            bar = tqdm(total=os.path.getsize(args.gcps), unit="B", unit_scale=True, desc="solve-batch",
-                       file=sys.stderr)
-        except ImportError:
-            bar = None
-    parts = [",".join(_csv_header(args.angles, args.angle_unit)) + "\n"] if fmt == "csv" else []
-    items = []
+    engine = choose_engine(args.engine, args.gcps)
+    if engine == "numba" and not kernels_are_warm():
+        notice("compiling the batch kernels for this environment (once; about 30 s) into "
+               f"{environment_dir()}")
+    bar = _progress(args)
     counts = {}
-    done_bytes = 0
     try:
-        for chunk, consumed in read_blocks(args.gcps, args.chunk_size):
-            images = [name for name, _ in chunk]
-            points = [p for _, p in chunk]
-            cams = [cameras(name) for name in images]
-            res = _solve_chunk(points, cams, args.threads)
-            for s in res.status:
-                counts[s] = counts.get(s, 0) + 1
-            if fmt == "csv":
-                parts.append(_csv_rows(images, points, res, args.angles, args.angle_unit))
-            else:
-                items += _json_items(images, points, cams, res, args.angles, args.angle_unit)
-            if bar is not None:
-                bar.update(consumed - done_bytes)
-                bar.set_postfix(images=sum(counts.values()), refresh=False)
-            done_bytes = consumed
+        with open_atomic(args.output) as fh:
+            out = _Output(fh, fmt, args.angles, args.angle_unit)
+            done = 0
+            for chunk in read_chunks(args.gcps, args.chunk_size, compiled=engine == "numba"):
+                one = cameras.single
+                cams = [one] * len(chunk) if one is not None else [cameras(name) for name in chunk.names]
+                res = solve_batch(chunk.image, chunk.ground, one if one is not None else cams,
+                                  mask=chunk.used, unit=chunk.unit, threads=args.threads, engine=engine)
+                for s, c in zip(*np.unique(res.status, return_counts=True)):
+                    counts[str(s)] = counts.get(str(s), 0) + int(c)
+                out.add(chunk, cams, res)
+                if bar is not None:
+                    bar.update(chunk.consumed - done)
+                    bar.set_postfix(images=sum(counts.values()), refresh=False)
+                done = chunk.consumed
+            out.close()
     finally:
         if bar is not None:
             bar.close()
-    text = "".join(parts) if fmt == "csv" else json.dumps(items, indent=1, ensure_ascii=False) + "\n"
-    write_text_atomic(args.output, text)
     total = sum(counts.values())
     failed = total - counts.get("converged", 0)
     summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()) if k != "converged")
@@ -345,24 +336,35 @@ def _command(args) -> int:
     return 0
 
 
-def _solve_chunk(points, cams, threads):
-    """Pad one chunk's images to a common n (NaN, masked) and solve them together."""
-    units = {p.unit for p in points}
-    if len(units) > 1:
-        raise ResectError("control points: mixed image units in one file", field="x")
-    unit = units.pop()
-    n = max(len(p) for p in points)
-    B = len(points)
-    xy = np.full((B, n, 2), np.nan)
-    gr = np.full((B, n, 3), np.nan)
-    mask = np.zeros((B, n), dtype=bool)
-    for b, p in enumerate(points):
-        k = len(p)
-        xy[b, :k], gr[b, :k], mask[b, :k] = p.image, p.ground, p.used
-    if unit == "px":
-        for cam in set(cams):
-            if not cam.has_pixel_geometry:
-                raise ResectError("camera: pixel coordinates (col, row) need pixel_size, width and height",
-                                  field="pixel_size")
-    one = cams[0] if all(c is cams[0] for c in cams) else cams
-    return solve_batch(xy, gr, one, mask=mask, unit=unit, threads=threads, chunk_size=max(1, min(B, 8192)))
+def _progress(args):
+    if args.no_progress or not sys.stderr.isatty():
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:
+        return None
+    return tqdm(total=os.path.getsize(args.gcps), unit="B", unit_scale=True, desc="solve-batch",
+                file=sys.stderr)
+
+
+# the compiled engine for inputs from this size when its kernels are in the disk cache (a fresh
+# process pays ≈ 0.5 s to import numba and load them), and when they would compile first
+# (≈ 30 s once per environment: the size of about 50,000 images of 8 points)
+WARM_FROM_BYTES = 256 << 10
+COLD_FROM_BYTES = 24 << 20
+
+
+def choose_engine(engine, path) -> str:
+    """``--engine``: ``auto`` is the compiled engine (numba) when it is installed and the input
+    is at least :data:`WARM_FROM_BYTES` with the kernels in the disk cache, or
+    :data:`COLD_FROM_BYTES` without (RESECT_BATCH_ENGINE=numpy forces numpy)."""
+    if engine != "auto":
+        return engine
+    if os.environ.get("RESECT_BATCH_ENGINE") == "numpy" or find_spec("numba") is None:
+        return "numpy"
+    try:
+        size = os.path.getsize(path)
+    except OSError:
+        return "numpy"  # the reader names the problem
+    warm = kernels_are_warm()
+    return "numba" if size >= (WARM_FROM_BYTES if warm else COLD_FROM_BYTES) else "numpy"

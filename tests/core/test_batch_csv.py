@@ -127,3 +127,38 @@ def test_open_atomic_streams_and_leaves_nothing_behind_on_failure(tmp_path):
     with pytest.raises(ResectError, match="does not exist"):
         with open_atomic(tmp_path / "missing" / "x.csv"):
             pass
+
+
+@pytest.mark.parametrize("engine", ["numpy", "numba"])
+def test_cli_streams_the_output_atomically(tmp_path, capsys, engine):
+    """Chunks are solved and written as they come; a bad cell in a late chunk leaves no output
+    and no temporary file, the old output untouched; JSON holds one image object per line."""
+    import json
+
+    from resect.core.cli import main
+
+    if engine == "numba":
+        pytest.importorskip("numba")
+    path = _write_csv(tmp_path / "g.csv", images=60, n=6)
+    cam = tmp_path / "cam.json"
+    cam.write_text(json.dumps({"focal_length": 100.0, "pixel_size": [0.01, 0.01], "width": 4000,
+                               "height": 4000}))
+    out = tmp_path / "res.json"
+    args = ["solve-batch", str(path), "--camera", str(cam), "--chunk-size", "8", "--engine", engine]
+    assert main(args + ["-o", str(out)]) == 0
+    lines = out.read_text().splitlines()
+    assert lines[0] == "[" and lines[-1] == "]" and len(lines) == 62
+    items = json.loads(out.read_text())
+    assert [it["image"] for it in items] == [f"IMG_{b:05d}.jpg" for b in range(60)]
+    assert all(json.loads(ln.rstrip(",")) == it for ln, it in zip(lines[1:-1], items))
+    bad = path.read_text().splitlines()
+    cells = bad[-3].split(",")
+    cells[6] = "oops"  # Z of an image in the last chunk
+    bad[-3] = ",".join(cells)
+    path.write_text("\n".join(bad) + "\n")
+    before = out.read_bytes()
+    capsys.readouterr()
+    assert main(args + ["-o", str(out)]) == 2
+    assert "Z is not a number ('oops')" in capsys.readouterr().err
+    assert out.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["cam.json", "g.csv",
+                                                                                         "res.json"]
