@@ -12,6 +12,8 @@ import hashlib
 import os
 import re
 import struct
+import threading
+import zlib
 from contextlib import contextmanager
 from dataclasses import dataclass
 from typing import Optional, Tuple
@@ -59,13 +61,36 @@ def gdal_exceptions():
             g.DontUseExceptions()
 
 
+# GDAL's own messages -------------------------------------------------------------------------
+# One handler object for the life of the process, pushed for every block: GDAL 3.6's bindings keep
+# a raw pointer to whatever Python object was on top of the handler stack when
+# UseExceptions()/DontUseExceptions() switched (they copy it as the global handler's user data),
+# so a handler made per block could be freed while GDAL still points at it.  The collectors
+# of the blocks are a stack per thread, like GDAL's own handler stack.
+_SINKS = threading.local()
+_ADVICE = re.compile(r"\s*\(this warning can be turned as an error by setting \w+ to TRUE\)$")
+
+
+def _collect(level, number, message):
+    """The handler GDAL calls: append one line to the innermost block's list; never raises."""
+    try:
+        stack = getattr(_SINKS, "stack", None)
+        if not stack or level < 2:  # CE_None (0) and CE_Debug (1) are not messages for the user
+            return
+        text = _ADVICE.sub("", " ".join(str(message).split()))
+        stack[-1].append(text)
+    except BaseException:  # noqa: BLE001 - an exception here would be left pending inside GDAL
+        pass
+
+
 @contextmanager
 def gdal_messages():
     """GDAL's own messages (libjpeg's and libtiff's too) collected, not printed, within a block.
 
     GDAL prints its warnings ("Warning 1: libjpeg: Premature end of JPEG file") on stderr
     itself, before and beside the tool's one line.  A handler pushed here takes them instead;
-    errors still raise as exceptions where exceptions are on.  Without GDAL, nothing happens.
+    errors still raise as exceptions where exceptions are on.  Blocks nest (the innermost
+    collects) and are per thread (GDAL's handler stack is).  Without GDAL, nothing happens.
 
     Yields
     ------
@@ -79,18 +104,20 @@ def gdal_messages():
     except ImportError:
         yield collected
         return
-
-    def handler(level, number, message):
-        if level >= _gdal.CE_Warning:
-            text = " ".join(str(message).split())
-            text = re.sub(r"\s*\(this warning can be turned as an error by setting \w+ to TRUE\)$", "", text)
-            collected.append(text)
-
-    _gdal.PushErrorHandler(handler)
+    stack = getattr(_SINKS, "stack", None)
+    if stack is None:
+        stack = _SINKS.stack = []
+    stack.append(collected)
+    try:
+        _gdal.PushErrorHandler(_collect)
+    except BaseException:
+        stack.pop()
+        raise
     try:
         yield collected
     finally:
         _gdal.PopErrorHandler()
+        stack.pop()
 
 
 @dataclass(frozen=True)
@@ -150,18 +177,82 @@ def decoded_hash(path) -> str:
     g = gdal()
     ds = g.Open(os.fspath(path))
     try:
-        h = hashlib.sha256()
-        h.update(struct.pack("<3q", ds.RasterXSize, ds.RasterYSize, ds.RasterCount))
-        for b in range(1, ds.RasterCount + 1):
-            band = ds.GetRasterBand(b)
-            h.update(struct.pack("<q", band.DataType))
-            step = max(1, (1 << 24) // max(1, ds.RasterXSize * 8))
-            for row in range(0, ds.RasterYSize, step):
-                n = min(step, ds.RasterYSize - row)
-                h.update(band.ReadRaster(0, row, ds.RasterXSize, n))
-        return h.hexdigest()
+        return _pixels_hash(ds)
     finally:
         ds = None
+
+
+def _pixels_hash(ds) -> str:
+    h = hashlib.sha256()
+    h.update(struct.pack("<3q", ds.RasterXSize, ds.RasterYSize, ds.RasterCount))
+    for b in range(1, ds.RasterCount + 1):
+        band = ds.GetRasterBand(b)  # used only while ds is held: a band does not keep it open
+        h.update(struct.pack("<q", band.DataType))
+        step = max(1, (1 << 24) // max(1, ds.RasterXSize * 8))
+        for row in range(0, ds.RasterYSize, step):
+            n = min(step, ds.RasterYSize - row)
+            h.update(band.ReadRaster(0, row, ds.RasterXSize, n))
+    return h.hexdigest()
+
+
+def verify_decodes(path, kind: str) -> str:
+    """Decode the whole image before anything is written; return :func:`decoded_hash`.
+
+    A truncated or damaged image is refused, not given metadata: a JPEG's or PNG's structure
+    must run to its end marker (EOI, IEND), and every pixel must decode without GDAL, libjpeg,
+    libpng or libtiff reporting anything — GDAL carries on past libjpeg's "Premature end of
+    JPEG file" with grey rows, so its warnings count as failures here.  What GDAL says while
+    merely opening the file (odd tags of an intact TIFF) is not a decoding problem and is left
+    to the caller's :func:`gdal_messages`.
+
+    Raises
+    ------
+    ResectError
+        Naming the file and the first thing that went wrong.
+    """
+    path = os.fspath(path)
+    problem = None
+    if kind in ("jpeg", "png"):
+        with open(path, "rb") as fh:
+            data = fh.read()
+        from .jpeg import end_problem
+
+        problem = end_problem(data) if kind == "jpeg" else png_problem(data)
+    if problem is None:
+        g = gdal()
+        ds = g.Open(path)
+        try:
+            with gdal_messages() as messages:
+                try:
+                    digest = _pixels_hash(ds)
+                except RuntimeError as exc:
+                    messages.append(" ".join(str(exc).split()))
+        finally:
+            ds = None
+        if not messages:
+            return digest
+        problem = messages[0]
+    raise ResectError(f"{path}: the image does not decode completely ({problem}): truncated or damaged; "
+                      "nothing was changed", path=path, code="damaged_image")
+
+
+def png_problem(data: bytes) -> Optional[str]:
+    """What is wrong with a PNG's chunk structure (a chunk past the end, a bad CRC, no IEND), or None."""
+    if data[:8] != b"\x89PNG\r\n\x1a\n":
+        return "no PNG signature"
+    i = 8
+    while i + 12 <= len(data):
+        (length,) = struct.unpack(">I", data[i:i + 4])
+        ctype = data[i + 4:i + 8]
+        if i + 12 + length > len(data):
+            break
+        (crc,) = struct.unpack(">I", data[i + 8 + length:i + 12 + length])
+        if zlib.crc32(data[i + 4:i + 8 + length]) != crc:
+            return f"the CRC of the {ctype.decode('latin-1')!r} chunk at byte {i} does not match"
+        if ctype == b"IEND":
+            return None
+        i += 12 + length
+    return f"the file ends at byte {len(data)} inside its chunks, before the IEND chunk"
 
 
 def jpeg_codestream_hash(data: bytes) -> str:

@@ -47,6 +47,39 @@ def segments(data: bytes, source: str = "JPEG") -> List[Tuple[int, int, int]]:
     raise ResectError(f"{source}: corrupt JPEG (no scan data); nothing was changed", field="jpeg")
 
 
+def end_problem(data: bytes) -> Optional[str]:
+    """What keeps a JPEG's compressed data from reaching its end-of-image marker, or None.
+
+    Walks the segments and the entropy-coded scans (stuffed 0xFF00 bytes and restart markers
+    belong to a scan; tables, further scans of a progressive image and other segments between
+    them are skipped by their lengths) to the first EOI.  Data after the EOI (an MPF second
+    image, a vendor trailer) is not looked at.
+    """
+    try:
+        segs = segments(data)
+    except ResectError as exc:
+        return str(exc).split(": ", 1)[-1].replace("; nothing was changed", "")
+    i, n = (segs[-1][2] if segs else 2), len(data)
+    while True:
+        j = data.find(b"\xff", i)
+        while j >= 0 and j + 1 < n and data[j + 1] == 0xFF:  # fill bytes before a marker
+            j += 1
+        if j < 0 or j + 1 >= n:
+            return f"the compressed data ends at byte {n} without an end-of-image marker"
+        marker = data[j + 1]
+        if marker == 0xD9:
+            return None
+        if marker == 0x00 or 0xD0 <= marker <= 0xD7 or marker == 0x01:
+            i = j + 2
+            continue
+        if j + 4 > n:
+            return f"the compressed data ends at byte {n} inside a marker"
+        (length,) = struct.unpack(">H", data[j + 2:j + 4])
+        if length < 2 or j + 2 + length > n:
+            return f"a segment at byte {j} runs past the end of the file ({n} bytes)"
+        i = j + 2 + length
+
+
 def _find(data, segs, ident) -> List[Tuple[int, int, int]]:
     return [s for s in segs if s[0] == 0xE1 and data[s[1] + 4:s[1] + 4 + len(ident)] == ident]
 
