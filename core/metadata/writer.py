@@ -51,6 +51,7 @@ from .image import (
     gdal_exceptions,
     georeferencing,
     inspect,
+    verify_decodes,
 )
 from .orientation import ExteriorOrientation, from_report
 from .transaction import Transaction, temp_beside
@@ -152,8 +153,19 @@ def _jpeg_app_hash(path) -> Optional[str]:
     return h.hexdigest()
 
 
-def _exif_stable(pyexiv2, path) -> dict:
-    img = pyexiv2.Image(os.fspath(path))
+def _exiv2_image(pyexiv2, path, source=None):
+    """``pyexiv2.Image(path)``, or a ResectError with exiv2's reason (it parses the XMP on opening:
+    a packet it cannot read is "XMP Toolkit error 201")."""
+    try:
+        return pyexiv2.Image(os.fspath(path))
+    except Exception as exc:  # noqa: BLE001 - exiv2 raises RuntimeError with its own text
+        what = " ".join(str(exc).split()) or type(exc).__name__
+        raise ResectError(f"{source or path}: exiv2 cannot read the image's metadata ({what}); "
+                          "nothing was changed", path=os.fspath(source or path)) from None
+
+
+def _exif_stable(pyexiv2, path, source=None) -> dict:
+    img = _exiv2_image(pyexiv2, path, source)
     try:
         data = img.read_exif()
         icc = img.read_icc() if hasattr(img, "read_icc") else b""
@@ -174,8 +186,11 @@ def _other_xmp(packet) -> dict:
     return ns
 
 
-def _fingerprint(path, info, pyexiv2, with_exif):
-    """Everything that must be the same before and after (besides what Resect writes)."""
+def _fingerprint(path, info, pyexiv2, with_exif, pixels=None):
+    """Everything that must be the same before and after (besides what Resect writes).
+
+    ``pixels``: :func:`.image.decoded_hash` of ``path`` when already known.
+    """
     with gdal_domain.pam_disabled() as g:
         ds = g.Open(os.fspath(path))
         try:
@@ -190,13 +205,13 @@ def _fingerprint(path, info, pyexiv2, with_exif):
                         del doms[d]
         finally:
             ds = None
-    fp = {"pixels": decoded_hash(path), "codestream": codestream_hash(path, info.kind), "georef": geo,
-          "domains": doms}
+    fp = {"pixels": pixels or decoded_hash(path), "codestream": codestream_hash(path, info.kind),
+          "georef": geo, "domains": doms}
     if info.kind == "jpeg":
         fp["app"] = _jpeg_app_hash(path)
     if info.kind == "jpeg" and pyexiv2 is not None:
         if with_exif:  # exiv2 rebuilds the EXIF block: compare what it reads
-            fp.update(_exif_stable(pyexiv2, path))
+            fp.update(_exif_stable(pyexiv2, path, info.path))
     elif info.kind in ("jpeg", "tiff"):
         fp["exif"] = _exif_stable_pure(path)
     return fp
@@ -212,9 +227,11 @@ def _exif_stable_pure(path) -> dict:
     if tags is None:
         return {}
     owned = {t for t, _ in exif_mod.GPS_TAGS.values()}
-    return {"ifd0": {t: (e.type, e.raw) for t, e in tags["ifd0"].items() if t not in _IFD0_VOLATILE},
-            "exif": {t: (e.type, e.raw) for t, e in tags["exif"].items()},
-            "gps": {t: (e.type, e.raw) for t, e in tags["gps"].items() if t not in owned}}
+    out = {"ifd0": {t: (e.type, e.raw) for t, e in tags["ifd0"].items() if t not in _IFD0_VOLATILE},
+           "exif": {t: (e.type, e.raw) for t, e in tags["exif"].items()},
+           "gps": {t: (e.type, e.raw) for t, e in tags["gps"].items() if t not in owned}}
+    # a JPEG without EXIF gets a block holding only the GPS IFD: no other tag has changed
+    return {k: v for k, v in out.items() if v}
 
 
 def _diff(a: dict, b: dict) -> Optional[str]:
@@ -296,6 +313,7 @@ def _write_metadata(image, report, backup, only) -> dict:
     aux_path = gdal_domain.pam_path(image)
     xmp_path = image + ".xmp"
     before = {p: _state(p) for p in (image, aux_path, xmp_path)}
+    pixels = verify_decodes(image, info.kind)  # a truncated or damaged image gets nothing
 
     summary = {"image": image, "written": [], "skipped": [], "notes": [], "changed": [], "backup": None,
                "frame": eo.frame, "pyexiv2": pyexiv2 is not None,
@@ -316,13 +334,15 @@ def _write_metadata(image, report, backup, only) -> dict:
     try:
         # 1. the image itself, as a private copy ------------------------------------------------
         if plan.modify_image:
-            work = txn.copy_of(image)
-            reference = _fingerprint(image, info, pyexiv2, plan.exif)
+            # the present metadata first: an unreadable XMP packet is refused by the project's own
+            # parser, with its cause, before exiv2 would stop at it with an XMP Toolkit error
             state = infile.in_file_state(image, info.kind)
             if info.kind == "png":
                 state["packet"] = gdal_domain.read_xmp_in_file(image)
             ed = edits_mod.compose(state, eo, props, remove, height, plan.xmp_in_file, plan.exif,
                                    info.kind, image)
+            work = txn.copy_of(image)
+            reference = _fingerprint(image, info, pyexiv2, plan.exif, pixels=pixels)
             packet, file_props = ed.packet, ed.props
             if info.kind == "tiff":
                 md = None
@@ -339,10 +359,10 @@ def _write_metadata(image, report, backup, only) -> dict:
                 # re-serialises a packet (simple element-form properties become attributes, which
                 # OpenDroneMap then no longer finds, e.g. MicaSense's DLS:Yaw)
                 if plan.exif and pyexiv2 is not None:
-                    _exiv2_edit(pyexiv2, work, ed.gps, None)
+                    _exiv2_edit(pyexiv2, work, ed.gps, None, image)
                 infile.edit_jpeg(work, packet, ed.gps if plan.exif and pyexiv2 is None else None)
             elif packet is not None:
-                _exiv2_edit(pyexiv2, work, None, packet)
+                _exiv2_edit(pyexiv2, work, None, packet, image)
             changed = _diff(reference, _fingerprint(work, info, pyexiv2, plan.exif))
             if changed:
                 raise ResectError(f"{image}: writing the metadata would change {changed}; "
@@ -443,9 +463,9 @@ def _backup(image) -> Optional[str]:
     return target
 
 
-def _exiv2_edit(pyexiv2, path, gps, packet):
+def _exiv2_edit(pyexiv2, path, gps, packet, source=None):
     """GPS tags ({key: text | None}) and the raw XMP packet through exiv2 (JPEG, PNG)."""
-    img = pyexiv2.Image(os.fspath(path))
+    img = _exiv2_image(pyexiv2, path, source)
     try:
         if gps:
             present = img.read_exif()
@@ -456,8 +476,8 @@ def _exiv2_edit(pyexiv2, path, gps, packet):
     except ResectError:
         raise
     except Exception as exc:  # noqa: BLE001 - exiv2 raises RuntimeError with its own text
-        raise ResectError(f"{path}: exiv2 could not write the metadata ({exc}); nothing was changed",
-                          path=str(path)) from None
+        raise ResectError(f"{source or path}: exiv2 could not write the metadata ({exc}); "
+                          "nothing was changed", path=str(source or path)) from None
     finally:
         img.close()
 
@@ -488,7 +508,7 @@ def _verify_work(work, info, plan, items, packet, file_props, pyexiv2, gps):
                               path=info.path)
     if plan.exif:
         if pyexiv2 is not None and info.kind == "jpeg":
-            img = pyexiv2.Image(os.fspath(work))
+            img = _exiv2_image(pyexiv2, work, info.path)
             try:
                 have = img.read_exif()
             finally:
