@@ -59,7 +59,9 @@ def _read(args) -> int:
     if args.format == "json":
         sys.stdout.write(json.dumps(result, indent=2, ensure_ascii=False) + "\n")
     else:
-        sys.stdout.write(to_text(result) + "\n")
+        sys.stdout.write(to_text(result, problems=False) + "\n")
+    for problem in result["problems"]:  # what was there but ignored, and why: one line each
+        print(f"resect: warning: {problem}", file=sys.stderr)
     return 0
 
 

@@ -42,6 +42,7 @@ DISTORTION, CAMERA_NAME
 from __future__ import annotations
 
 import datetime as _dt
+import math
 from collections import OrderedDict
 from typing import Dict, Optional
 
@@ -166,11 +167,16 @@ def encode(eo: ExteriorOrientation, timestamp: Optional[str] = None, height=None
 def _floats(text, n, key, source):
     parts = text.split()
     if len(parts) != n:
-        raise ResectError(f"{source}: key {key} must hold {n} numbers, found {len(parts)}", field=key)
+        numbers = f"{n} number{'s' if n != 1 else ''}"
+        raise ResectError(f"{source}: key {key} must hold {numbers}, found {len(parts)}", field=key)
     try:
-        return [float(p) for p in parts]
+        values = [float(p) for p in parts]
     except ValueError:
         raise ResectError(f"{source}: key {key} holds a value that is not a number", field=key) from None
+    bad = [p for p, v in zip(parts, values) if not math.isfinite(v)]
+    if bad:  # Resect never writes one: a hand edit or damage
+        raise ResectError(f"{source}: key {key} holds {bad[0]!r}, not a finite number", field=key)
+    return values
 
 
 def _float(text, key, source):
@@ -194,7 +200,7 @@ def decode(items: Dict[str, str], source: str = "metadata") -> Optional[dict]:
     The result has the report's own shapes: ``position``, ``rotation_matrix``, ``angles``
     {convention, unit, names…}, ``camera`` {…}, ``crs`` {wkt, epsg, name}, ``attitude.enu``…
     """
-    if not items or "X" not in items:
+    if not items:
         return None
     g = items.get
     for key in ("X", "Y", "Z", "ROTATION_MATRIX", "ANGLES", "ANGLES_CONVENTION", "ANGLES_UNIT",

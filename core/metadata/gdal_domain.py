@@ -33,6 +33,9 @@ def pam_with_domain(existing: Optional[str], items: Optional[Dict[str, str]], so
                     domain: str = DOMAIN) -> Optional[str]:
     """The sidecar text with ``domain`` replaced by ``items`` (removed when None); None = no file left."""
     if existing is not None and existing.strip():
+        if xmp.has_dtd(existing):
+            raise ResectError(f"{source}: the sidecar has a document type declaration (GDAL writes none; "
+                              "its entities are not expanded); nothing was changed", path=source)
         try:
             doc = minidom.parseString(existing.encode("utf-8"))
         except ExpatError as exc:
@@ -77,21 +80,35 @@ def pam_with_domain(existing: Optional[str], items: Optional[Dict[str, str]], so
 
 
 def pam_domain(text: Optional[str], domain: str = DOMAIN) -> Optional[Dict[str, str]]:
-    """{key: value} of ``domain`` in a sidecar's text (None when absent)."""
-    if not text:
-        return None
+    """{key: value} of ``domain`` in a sidecar's text (None when absent or unreadable)."""
+    return pam_read(text, domain)[0]
+
+
+def pam_read(text: Optional[str], domain: str = DOMAIN):
+    """(``domain``'s {key: value} or None, why the sidecar cannot be read or None).
+
+    A document type declaration is refused before parsing: no entity is ever expanded.
+    """
+    if not text or not text.strip():
+        return None, None
+    if xmp.has_dtd(text):
+        return None, ("it has a document type declaration, which GDAL never writes (its entities were "
+                      "not expanded)")
     try:
         doc = minidom.parseString(text.encode("utf-8"))
-    except ExpatError:
-        return None
+    except ExpatError as exc:
+        return None, f"not well-formed XML ({exc})"
+    root = doc.documentElement
+    if root.tagName != "PAMDataset":
+        return None, f"not a GDAL PAM sidecar (its root element is {root.tagName})"
     for md in doc.getElementsByTagName("Metadata"):
-        if md.getAttribute("domain") == domain and md.parentNode is doc.documentElement:
+        if md.getAttribute("domain") == domain and md.parentNode is root:
             out = {}
             for mdi in md.getElementsByTagName("MDI"):
                 out[mdi.getAttribute("key")] = "".join(t.data for t in mdi.childNodes if t.nodeType in
                                                        (t.TEXT_NODE, t.CDATA_SECTION_NODE))
-            return out
-    return None
+            return out, None
+    return None, None
 
 
 @contextmanager

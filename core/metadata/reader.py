@@ -112,10 +112,12 @@ def _pix4d(props: dict, written_by_resect: bool, sensefly: bool = False) -> Opti
     return out
 
 
-def _exif_tags(image, info) -> dict:
+def _exif_tags(image, info, problems, exiv2=True) -> dict:
     """EXIF GPS by exiv2, else by the project's reader (GDAL's GTiff driver does not read the GPS
-    IFD), else GDAL's ``EXIF_*`` items."""
-    pyexiv2 = pyexiv2_module()
+    IFD), else GDAL's ``EXIF_*`` items.  A damaged EXIF block is named in ``problems``.
+    ``exiv2`` False: not through exiv2 (the file's XMP packet is unreadable: exiv2 parses it on
+    opening, and refuses it)."""
+    pyexiv2 = pyexiv2_module() if exiv2 else None
     if pyexiv2 is not None and info.kind in ("jpeg", "tiff", "png"):
         try:
             img = pyexiv2.Image(os.fspath(image))
@@ -128,7 +130,9 @@ def _exif_tags(image, info) -> dict:
     if info.kind in ("jpeg", "tiff"):
         try:
             tags = exif_mod.gps_text(exif_mod.file_tags(image))
-        except ResectError:  # a damaged EXIF block: what GDAL makes of it
+        except ResectError as exc:  # a damaged EXIF block: what GDAL makes of it
+            why = str(exc).split(": ", 1)[-1].replace("; nothing was changed", "")
+            problems.append(f"EXIF (in {os.path.basename(image)}) ignored: {why}")
             tags = {}
         if tags:
             return tags
@@ -147,8 +151,10 @@ def read_metadata(image) -> dict:
 
     Keys: ``image``, ``format``; ``resect`` (the report subset of :func:`fields.decode`, or None)
     with ``resect_source``; ``copies`` {source: report subset} of every copy found and
-    ``consistent`` (all copies equal); ``problems``: copies that could not be read (one line
-    each); ``approximate``: a list of orientations from drone/camera metadata, each with ``source``.
+    ``consistent`` (all copies equal); ``problems``: what is there but was ignored, and why, one
+    line each — a copy with invalid or missing values, an XMP packet or sidecar that is not
+    well-formed or declares entities (never expanded), a damaged EXIF block; ``approximate``: a
+    list of orientations from drone/camera metadata, each with ``source``.
     """
     image = os.fspath(image)
     try:
@@ -166,10 +172,18 @@ def _read_metadata(image) -> dict:
         try:
             decoded = fields.decode(items, where)
         except ResectError as exc:  # an incomplete or hand-edited copy: say so, read the others
-            problems.append(f"{name}: {exc}")
+            problems.append(f"{name} ignored: {exc}")
             return
         if decoded is not None:
             copies[name] = decoded
+
+    def packet_ns(packet, what):
+        """The namespaces of a packet, or {} with the reason it was skipped in ``problems``."""
+        why = xmp.problem(packet)
+        if why is not None:
+            problems.append(f"{what} ignored: {why}")
+            return {}
+        return xmp.parse(packet) if packet else {}
 
     in_file = gdal_domain.read_domain(image, pam=False)
     if in_file:
@@ -177,11 +191,13 @@ def _read_metadata(image) -> dict:
     aux = gdal_domain.pam_path(image)
     if os.path.exists(aux):
         with open(aux, encoding="utf-8", errors="replace") as fh:
-            items = gdal_domain.pam_domain(fh.read())
+            items, why = gdal_domain.pam_read(fh.read())
+        if why is not None:
+            problems.append(f"the GDAL sidecar {os.path.basename(aux)} ignored: {why}")
         if items:
             add(f"GDAL {fields.DOMAIN} domain (in {os.path.basename(aux)})", items, aux)
     packet = gdal_domain.read_xmp_in_file(image)
-    ns = xmp.parse(packet) if packet else {}
+    ns = packet_ns(packet, f"XMP packet (in {os.path.basename(image)})")
     items = xmp.resect_items(ns)
     if items:
         add(f"XMP resect: (in {os.path.basename(image)})", items, image)
@@ -189,7 +205,7 @@ def _read_metadata(image) -> dict:
     side_ns = {}
     if os.path.exists(side):
         with open(side, encoding="utf-8", errors="replace") as fh:
-            side_ns = xmp.parse(fh.read())
+            side_ns = packet_ns(fh.read(), f"XMP sidecar {os.path.basename(side)}")
         items = xmp.resect_items(side_ns)
         if items:
             add(f"XMP resect: (in {os.path.basename(side)})", items, side)
@@ -218,7 +234,7 @@ def _read_metadata(image) -> dict:
             if cam:
                 cam["source"] += f" in {where}"
                 approx.append(cam)
-    gps = exif_mod.parse_gps(_exif_tags(image, info))
+    gps = exif_mod.parse_gps(_exif_tags(image, info, problems, exiv2=xmp.problem(packet) is None))
     if gps:
         entry = {"source": "EXIF GPS",
                  "position_wgs84": {"lat": gps["lat"], "lon": gps["lon"], "h": gps["h"]}}
@@ -241,8 +257,9 @@ def _same(a, b) -> bool:
     return {k: v for k, v in a.items() if k not in skip} == {k: v for k, v in b.items() if k not in skip}
 
 
-def to_text(result: dict) -> str:
-    """A short human summary of :func:`read_metadata`'s result."""
+def to_text(result: dict, problems: bool = True) -> str:
+    """A short human summary of :func:`read_metadata`'s result (``problems``: with a WARNING line
+    for each thing ignored; the command line prints those on stderr instead)."""
     lines = [f"{result['image']} ({result['format']})"]
     r = result["resect"]
     if r is None:
@@ -264,7 +281,7 @@ def to_text(result: dict) -> str:
         lines.append(f"    written {r.get('timestamp')} by Resect {r.get('resect_version')}")
         for extra in list(result["copies"])[1:]:
             lines.append(f"    also in {extra}")
-    for p in result.get("problems", []):
+    for p in result.get("problems", []) if problems else ():
         lines.append(f"  WARNING: {p}")
     for a in result["approximate"]:
         line = f"  approximate: {a['source']}"

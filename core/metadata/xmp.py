@@ -164,6 +164,29 @@ def has_dtd(text) -> bool:
     return re.search(rb"<!DOCTYPE|<!ENTITY", text, re.I) is not None
 
 
+def problem(packet) -> Optional[str]:
+    """Why a packet that is there cannot be read (the reason in a few words), or None if it can.
+
+    Read-only callers skip such a packet; a write refuses it (:func:`merge`).
+    """
+    if packet is None:
+        return None
+    text = packet.decode("utf-8", "replace") if isinstance(packet, bytes) else packet
+    if not text.strip("\x00 \t\r\n"):
+        return None
+    if has_dtd(text):
+        return ("it has a document type declaration, which XMP does not allow (its entities were not "
+                "expanded and nothing it names was read)")
+    body = extract(text)
+    if body is None:
+        return "not a complete XMP packet (no x:xmpmeta or rdf:RDF element)"
+    try:
+        ET.fromstring(body.encode("utf-8"))
+    except ET.ParseError as exc:
+        return f"not well-formed XML ({exc})"
+    return None
+
+
 def _parse_dom(body: str, source: str):
     if has_dtd(body):
         raise ResectError(f"{source}: the existing XMP has a document type declaration (XMP allows none); "
