@@ -205,19 +205,27 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
     Raises
     ------
     ResectError
-        GDAL missing, a file GDAL cannot open, a missing band, a raster with no geotransform.
+        GDAL missing, a file GDAL cannot open, a missing band, a raster with no geotransform,
+        heights that do not decode completely (a truncated or damaged file: GDAL would carry on
+        with made-up rows).
+
+    GDAL's own messages never reach stderr: what it says while opening the file becomes a note,
+    what it says while decoding the heights a refusal.
     """
     try:
         from osgeo import gdal
     except ImportError:
         raise ResectError("reading a DEM needs GDAL (python3-gdal), which is not installed here",
                           path=str(path)) from None
+    from .metadata.image import gdal_messages
+
     gdal.UseExceptions()
     name = str(path)
-    try:
-        ds = gdal.Open(name, gdal.GA_ReadOnly)
-    except RuntimeError as exc:
-        raise ResectError(f"{name}: cannot open the DEM ({_gdal_reason(exc)})", path=name) from None
+    with gdal_messages() as opening:
+        try:
+            ds = gdal.Open(name, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise ResectError(f"{name}: cannot open the DEM ({_gdal_reason(exc)})", path=name) from None
     if ds is None:
         raise ResectError(f"{name}: cannot open the DEM", path=name)
     if not 1 <= band <= ds.RasterCount:
@@ -226,10 +234,15 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
     if gt is None:
         raise ResectError(f"{name}: the DEM has no georeferencing (no geotransform)", path=name)
     b = ds.GetRasterBand(band)
-    try:
-        z = b.ReadAsArray(buf_type=gdal.GDT_Float32)
-    except (RuntimeError, MemoryError) as exc:
-        raise ResectError(f"{name}: cannot read the DEM's heights ({_gdal_reason(exc)})", path=name) from None
+    with gdal_messages() as decoding:
+        try:
+            z = b.ReadAsArray(buf_type=gdal.GDT_Float32)
+        except (RuntimeError, MemoryError) as exc:
+            raise ResectError(f"{name}: cannot read the DEM's heights ({_gdal_reason(exc)})",
+                              path=name) from None
+    if decoding:  # libjpeg's "Premature end of JPEG file", a libtiff read warning: rows made up
+        raise ResectError(f"{name}: the DEM's heights do not decode completely ({decoding[0]}): truncated "
+                          "or damaged", path=name)
     nd = b.GetNoDataValue()
     if nd is not None:
         z[z == np.float32(nd)] = np.nan
@@ -240,7 +253,7 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
         srs = ds.GetSpatialRef()
         if srs is not None:
             crs = srs.ExportToWkt(["FORMAT=WKT2_2019"])
-    notes = []
+    notes = [("dem_gdal", f"{name}: GDAL: {text}") for text in dict.fromkeys(opening)]
     if sigma is None:
         sigma = 0.0
         notes.append(("dem_sigma_unknown", f"{name}: no vertical accuracy stated for the DEM; "
