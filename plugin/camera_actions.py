@@ -68,7 +68,10 @@ class CameraActions:
         try:
             camera = Camera.from_json(path)
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            text = str(exc)
+            if os.path.basename(path) not in text:  # a value the camera refuses: say which file holds it
+                text = f"{path}: {text}"
+            self._notify(text, MSG_CRITICAL)
             return False
         size = self._image_size()
         if size and camera.width and (camera.width, camera.height) != tuple(size):

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import os
 
+from qgis.core import QgsCsException
 from qgis.PyQt.QtWidgets import QFileDialog
 
 from ..core import ResectError
@@ -57,9 +58,19 @@ class ExchangeActions:
         """Pairs from a Georeferencer .points file, matched by position to the control layer."""
         control = self._control()
         features = control.features() if control is not None else []
+
+        def to_control_crs(wkt, xy):
+            try:
+                return control.from_crs(wkt, xy)
+            except QgsCsException as exc:  # coordinates outside what the CRSs cover: one line, no dialog
+                crs = control.crs.authid() or crs_wkt(control.crs)
+                # English, as the core's own reading errors of the file are
+                raise ResectError(f"{path}: cannot transform its map coordinates into the control layer's "
+                                  f"CRS {crs} ({' '.join(str(exc).split())})", path=path) from None
+
         try:
             pairs, unmatched = exchange.import_points(path, features, self._model.new_key,
-                                                      control.from_crs if control is not None else None)
+                                                      to_control_crs if control is not None else None)
         except ResectError as exc:
             self._notify(str(exc), MSG_CRITICAL)
             return False
