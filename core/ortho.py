@@ -8,20 +8,23 @@ ones, NaN for floats; a seen pixel of that value is moved by one) wherever that 
 
 Per block of the map grid (bounded memory, whatever the image's size):
 
-1. the DEM's height under each map pixel's centre (bilinear, :mod:`.dem`), the ground point
-   in the pose's working frame (:mod:`.terrain`) and its pixel in the raw image
-   (:func:`.projection.project_work`: the collinearity equations and the inverse of the
-   distortion, exact for every map pixel);
+1. the source pixel of each map pixel: the DEM's height under its centre (bilinear,
+   :mod:`.dem`), the ground point in the pose's working frame (:mod:`.terrain`), its pixel in
+   the raw image (:func:`.projection.project_work`: the collinearity equations and the inverse
+   of the distortion) — exact on a lattice of every 8th, 4th, 2nd map pixel or every one, the
+   coarsest whose bilinear interpolation stays within 0.1 image pixel of the exact values
+   (checked at the lattice cells' centres; rough terrain needs the finer ones);
 2. visibility: the image's depth map — the distance to the first intersection of the rays of a
    lattice of image pixels (:mod:`.raycast`) — says, for most map pixels, whether the ground
    point is what the image sees there (its distance matches the depth) or lies behind it; where
    the lattice cannot tell (near silhouettes, where the depth jumps), the ground point's own ray
    is cast.  Ground behind a hill is marked occluded instead of receiving the hill's pixels a
    second time;
-3. the resampling is GDAL's: the block's source coordinates go to GDAL's warper as a
-   destination geolocation array (``DST_METHOD=GEOLOC_ARRAY``, exact transformation), and the
-   warper interpolates the image bilinearly at exactly those points (``XSCALE=YSCALE=1``: no
-   widening of the kernel where a map pixel spans several image pixels).
+3. the resampling is GDAL's: the lattice goes to GDAL's warper as a destination geolocation
+   array (``DST_METHOD=GEOLOC_ARRAY``, exact transformation, interpolated between the nodes as
+   above), which reads an in-memory copy of the image window the block needs and interpolates
+   the image bilinearly at exactly those points (``XSCALE=YSCALE=1``: no widening of the
+   kernel where a map pixel spans several image pixels).
 
 Why not the alternatives: GDAL's RPC transformer with a DEM would need rational polynomials
 fitted to the frame camera, which cannot follow a wide-angle oblique view with distortion to a
@@ -48,9 +51,11 @@ from .errors import ResectError
 
 SEEN, HIDDEN = 1, 2
 BLOCK = 512
-_DEPTH_NODES = 400_000  # the depth map's lattice, at most
+_DEPTH_NODES = 1_600_000  # the depth map's lattice, at most
 _LATTICE = 16  # map pixels between exact PROJ transformations of a block (DEM in another CRS)
-_GEOLOC_TOL = 0.05  # image pixels: the geolocation lattice's interpolation error at most
+# image pixels: the geolocation lattice's interpolation error at most (GDAL's own default for
+# the transformations it approximates is 0.125 px)
+_GEOLOC_TOL = 0.1
 _MAX_PIXELS = 2_000_000_000
 
 
@@ -84,7 +89,7 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
     dem : Terrain, DEM or path
     resolution : float, optional
         Ground pixel in metres; default the image's median ground sampling distance, coarser
-        where needed to keep the map within twice the image's pixel count.
+        where needed to keep the footprint within the image's pixel count of map pixels.
     out_path : str or os.PathLike
         The GeoTIFF to write (atomically: a failure leaves nothing behind).
     compress : str
@@ -156,7 +161,6 @@ class _DepthMap:
 
 def _plan(terrain, resolution) -> _Grid:
     from .footprint import footprint
-    from .monoplot import intersect_rays
     from .projection import ray
 
     pose = terrain.pose
@@ -166,17 +170,23 @@ def _plan(terrain, resolution) -> _Grid:
     # a uniform lattice: its last row and column may lie just past the border (rays all the same)
     cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
     rays = ray(pose, np.column_stack([cc.ravel(), rr.ravel()]))
-    hits = intersect_rays(terrain, rays.origin, rays.directions, with_sigma=False)
-    D = np.where(hits.ok, hits.distance, np.inf).reshape(cc.shape)
-    ok = hits.ok.reshape(cc.shape)
+    t, node, code, _ = terrain.cast(rays.origin, rays.directions, refine=False)  # a depth map: cm do
+    ok = (code == 0) & np.isfinite(t)  # raycast.HIT
     if not ok.any():
         raise ResectError("orthorectify: no part of the image meets the DEM", field="dem")
+    D = np.where(ok, t, np.inf).reshape(cc.shape)
+    # the map's extent: the footprint and the hits (every 4th node of the lattice each way)
     fp = footprint(pose, terrain, samples=64)
-    pts = np.vstack([hits.xyz[hits.ok], fp.polygon])
+    few = np.zeros(cc.shape, dtype=bool)
+    few[::4, ::4] = True
+    few = few.ravel() & ok
+    z = terrain.dem.sample(node[few, 0], node[few, 1])
+    pts = np.vstack([terrain.to_control(node[few, 0], node[few, 1], z), fp.polygon])
+    pts = pts[np.all(np.isfinite(pts), axis=1)]
     xmin, ymin = pts[:, 0].min(), pts[:, 1].min()
     xmax, ymax = pts[:, 0].max(), pts[:, 1].max()
     # ground sampling distance between neighbouring lattice hits, per image pixel
-    Wk = hits.work.reshape(cc.shape + (3,))
+    Wk = (rays.origin + np.where(ok, t, np.nan)[:, None] * rays.directions).reshape(cc.shape + (3,))
     gx = np.linalg.norm(Wk[:, 1:] - Wk[:, :-1], axis=-1) / step
     gy = np.linalg.norm(Wk[1:] - Wk[:-1], axis=-1) / step
     g = np.concatenate([gx[np.isfinite(gx)], gy[np.isfinite(gy)]])
@@ -184,7 +194,7 @@ def _plan(terrain, resolution) -> _Grid:
     per_m = _units_per_metre(pose, 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
     area_m2 = _polygon_area(fp.polygon) / (per_m[0] * per_m[1])
     if resolution is None:
-        res = max(gsd, math.sqrt(max(area_m2, 0.0) / (2.0 * W * H)))
+        res = max(gsd, math.sqrt(max(area_m2, 0.0) / (W * H)))
         res = float(f"{res:.2g}") if res > 0 else terrain.cell_size
     else:
         res = float(resolution)
@@ -230,8 +240,8 @@ def _exact_sources(terrain, grid: _Grid, jx, iy):
     """Exact source coordinates of the map pixels (row iy[i], column jx[j]) of the grid.
 
     Returns src (n, m, 2) — smooth everywhere: hidden ground and ground outside the image
-    keep their projections, pixels without a DEM height take the DEM's mean height — and
-    ``front`` (n, m): in front of the camera.
+    keep their projections, pixels without a DEM height take the DEM's mean height — the
+    distance from the projection centre (n, m) and ``front`` (n, m): in front of the camera.
     """
     from .projection import project_work
 
@@ -247,7 +257,32 @@ def _exact_sources(terrain, grid: _Grid, jx, iy):
     src = np.where(np.isfinite(pr.pixels), pr.pixels, pr.ideal)
     src[:, 0] = np.clip(src[:, 0], -cam.width, 2.0 * cam.width)
     src[:, 1] = np.clip(src[:, 1], -cam.height, 2.0 * cam.height)
-    return src.reshape(u.shape + (2,)), (pr.status != "behind_camera").reshape(u.shape)
+    dist = np.linalg.norm(Wp - pose.position, axis=-1)
+    return src.reshape(u.shape + (2,)), dist, (pr.status != "behind_camera").reshape(u.shape)
+
+
+def _lattice(terrain, grid, bx, by, w, h, step):
+    # nodes from the first pixel to at least the last (a node past it when it falls on one)
+    nw, nh = (w - 1) // step + 2, (h - 1) // step + 2
+    jx, iy = bx + np.arange(nw) * step, by + np.arange(nh) * step
+    return _exact_sources(terrain, grid, jx, iy) + (jx, iy)
+
+
+def _lattice_error(terrain, grid, S, front, jx, iy, step, every=1) -> float:
+    """The lattice's interpolation error (image pixels) at its cells' centres (at every
+    ``every``-th cell each way), where they see the image."""
+    if step == 1:
+        return 0.0
+    cam = terrain.pose.camera
+    half = step // 2
+    M, _, mfront = _exact_sources(terrain, grid, jx[:-1:every] + half, iy[:-1:every] + half)
+    lo, hi = slice(None, -1, every), slice(1, None, every)  # the cells' first and last nodes
+    avg = 0.25 * (S[lo, lo] + S[hi, lo] + S[lo, hi] + S[hi, hi])
+    corners = front[lo, lo] & front[hi, lo] & front[lo, hi] & front[hi, hi]
+    near = (mfront & corners & (M[..., 0] > -2) & (M[..., 0] < cam.width + 2)
+            & (M[..., 1] > -2) & (M[..., 1] < cam.height + 2))
+    err = np.abs(M - avg).max(axis=-1)[near]
+    return float(err.max()) if err.size else 0.0
 
 
 def _block_sources(terrain, grid: _Grid, bx, by, w, h):
@@ -256,63 +291,89 @@ def _block_sources(terrain, grid: _Grid, bx, by, w, h):
     Source coordinates are exact on a lattice of every ``step``-th map pixel, the coarsest
     step (8, 4, 2 or 1) at which bilinear interpolation between its nodes reproduces the exact
     coordinates at the lattice cells' centres to :data:`_GEOLOC_TOL` pixel — GDAL's warper
-    interpolates the lattice the same way.  Returns (step, col, row, cls): col and row
-    (nh, nw) at the nodes, cls (h, w).
+    interpolates the lattice the same way.  The error of the 8-step lattice predicts the step
+    (it shrinks with the step's square).  Returns (step, col, row, cls): col and row (nh, nw)
+    at the nodes, cls (h, w).
     """
-    from .monoplot import intersect_rays
-
     pose = terrain.pose
     cam = pose.camera
-    for step in (8, 4, 2, 1):
-        nw, nh = -(-(w - 1) // step) + 1, -(-(h - 1) // step) + 1
-        jx, iy = bx + np.arange(nw) * step, by + np.arange(nh) * step
-        S, front = _exact_sources(terrain, grid, jx, iy)
-        if step == 1:
-            break
-        half = step // 2
-        M, mfront = _exact_sources(terrain, grid, jx[:-1] + half, iy[:-1] + half)
-        avg = 0.25 * (S[:-1, :-1] + S[1:, :-1] + S[:-1, 1:] + S[1:, 1:])
-        near = (mfront & front[:-1, :-1] & front[1:, :-1] & front[:-1, 1:] & front[1:, 1:]
-                & (M[..., 0] > -2) & (M[..., 0] < cam.width + 2)
-                & (M[..., 1] > -2) & (M[..., 1] < cam.height + 2))
-        err = np.abs(M - avg).max(axis=-1)[near]
-        if not err.size or float(err.max()) <= _GEOLOC_TOL:
-            break
-    # per pixel: the lattice interpolated (as GDAL will), the DEM's own height, the class
-    fx = (np.arange(w) % step) / step
-    fy = (np.arange(h) % step) / step
-    j0, i0 = np.arange(w) // step, np.arange(h) // step
-    allfront = front[:-1, :-1] & front[1:, :-1] & front[:-1, 1:] & front[1:, 1:] if step > 1 else front
-    col = _interp(S[..., 0], i0, j0, fy, fx, step)
-    row = _interp(S[..., 1], i0, j0, fy, fx, step)
-    ok = (col >= 0.5) & (col <= cam.width - 0.5) & (row >= 0.5) & (row <= cam.height - 0.5)
-    if step > 1:
-        ok &= allfront[np.minimum(i0, allfront.shape[0] - 1)][:, np.minimum(j0, allfront.shape[1] - 1)]
-    else:
-        ok &= front
+    step = 8
+    S, D, front, jx, iy = _lattice(terrain, grid, bx, by, w, h, step)
+    err = _lattice_error(terrain, grid, S, front, jx, iy, step)
+    while err > _GEOLOC_TOL and step > 1:
+        step = max(1, min(step // 2, 2 ** int(math.floor(math.log2(max(step * math.sqrt(_GEOLOC_TOL / err),
+                                                                        1.0))))))
+        S, D, front, jx, iy = _lattice(terrain, grid, bx, by, w, h, step)
+        err = _lattice_error(terrain, grid, S, front, jx, iy, step, every=2)  # the step predicted: a check
     X = grid.x0 + (bx + np.arange(w) + 0.5) * grid.rx
     Y = grid.y1 - (by + np.arange(h) + 0.5) * grid.ry
     u, v = _node_coords(terrain, X, Y)
+    u, v = np.broadcast_arrays(u, v)
+    from . import ortho_engine
+
+    k = ortho_engine.kernel(terrain.engine, w * h)
+    if k is not None:
+        cls = np.empty((h, w), dtype=np.uint8)
+        k(np.ascontiguousarray(S), np.ascontiguousarray(D), np.ascontiguousarray(front), step,
+          np.ascontiguousarray(u), np.ascontiguousarray(v), terrain.dem.heights, grid.depth.D,
+          float(grid.depth.step), float(grid.tol), float(cam.width), float(cam.height), cls)
+        amb = np.flatnonzero(cls.ravel() == ortho_engine.AMBIGUOUS)
+        if amb.size:
+            uu, vv = u.ravel()[amb], v.ravel()[amb]
+            cls.ravel()[amb] = np.where(_own_ray_sees(terrain, grid, uu, vv, terrain.dem.sample(uu, vv)),
+                                        SEEN, HIDDEN)
+        return step, _finite(S)[..., 0], _finite(S)[..., 1], cls
+    # per pixel (numpy): the lattice interpolated (as GDAL will), the DEM's own height, the class
+    fx = (np.arange(w) % step) / step
+    fy = (np.arange(h) % step) / step
+    j0, i0 = np.arange(w) // step, np.arange(h) // step
+    col = _interp(S[..., 0], i0, j0, fy, fx, step)
+    row = _interp(S[..., 1], i0, j0, fy, fx, step)
+    dist = _interp(D, i0, j0, fy, fx, step)
+    ok = (col > 0.5) & (col < cam.width - 0.5) & (row > 0.5) & (row < cam.height - 0.5)
+    if step > 1:
+        allfront = front[:-1, :-1] & front[1:, :-1] & front[:-1, 1:] & front[1:, 1:]
+        ok &= allfront[np.minimum(i0, allfront.shape[0] - 1)][:, np.minimum(j0, allfront.shape[1] - 1)]
+    else:
+        ok &= front[:h, :w]
     z = terrain.dem.sample(u, v)
     ok &= np.isfinite(z)
     cls = np.zeros((h, w), dtype=np.uint8)
     on = np.flatnonzero(ok.ravel())
     if on.size:
-        Wp = terrain.to_work(u.ravel()[on], v.ravel()[on], z.ravel()[on])
-        d = Wp - pose.position
-        dist = np.linalg.norm(d, axis=1)
         px = np.column_stack([col.ravel()[on], row.ravel()[on]])
-        seen = _visible(grid, px, dist)
+        seen = _visible(grid, px, dist.ravel()[on])
         amb = np.flatnonzero(seen < 0)
         if amb.size:
-            hits = intersect_rays(terrain, pose.position, d[amb] / dist[amb, None], with_sigma=False)
-            t = np.where(np.isfinite(hits.distance), hits.distance, np.inf)
-            seen[amb] = t >= dist[amb] - grid.tol
+            a = on[amb]
+            seen[amb] = _own_ray_sees(terrain, grid, u.ravel()[a], v.ravel()[a], z.ravel()[a])
         cls.ravel()[on] = np.where(seen.astype(bool), SEEN, HIDDEN)
-    fin = np.all(np.isfinite(S), axis=-1)
-    if not fin.all():
-        S[~fin] = np.median(S[fin], axis=0) if fin.any() else 0.0  # behind the camera: masked anyway
+    S = _finite(S)
     return step, S[..., 0], S[..., 1], cls
+
+
+def _own_ray_sees(terrain, grid, u, v, z):
+    """Whether the ray from the camera to each ground point (DEM grid space) first meets the
+    ground there, within the tolerance."""
+    from .monoplot import intersect_rays
+
+    pose = terrain.pose
+    d = terrain.to_work(u, v, z) - pose.position
+    dist = np.linalg.norm(d, axis=1)
+    hits = intersect_rays(terrain, pose.position, d / dist[:, None], with_sigma=False)
+    t = np.where(np.isfinite(hits.distance), hits.distance, np.inf)
+    return t >= dist - grid.tol
+
+
+def _finite(S):
+    """The lattice with the nodes behind the camera given some finite value (GDAL interpolates
+    every node; those pixels are masked anyway)."""
+    fin = np.all(np.isfinite(S), axis=-1)
+    if fin.all():
+        return S
+    S = S.copy()
+    S[~fin] = np.median(S[fin], axis=0) if fin.any() else 0.0
+    return S
 
 
 def _interp(V, i0, j0, fy, fx, step):
@@ -361,7 +422,10 @@ def _visible(grid: _Grid, px, dist):
         dint = (d00 * (1 - fx) + d10 * fx) * (1 - fy) + (d01 * (1 - fx) + d11 * fx) * fy
     tol = grid.tol + 1e-4 * dist
     out = np.full(len(dist), -1, dtype=np.int8)
-    smooth = np.isfinite(dmax) & (dmax - dmin <= 4 * tol)
+    # a smooth depth (the four nodes on one plane, to the tolerance) is interpolated well however
+    # steeply it changes across the image; a silhouette between the nodes twists it
+    with np.errstate(invalid="ignore"):
+        smooth = np.isfinite(dmax) & (np.abs(d00 + d11 - d10 - d01) <= 2 * tol)
     out[smooth & (np.abs(dist - dint) <= tol)] = 1
     out[dist < dmin - tol] = 1
     out[np.isfinite(dmax) & (dist > dmax + tol)] = 0
@@ -382,6 +446,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
     os.close(fd)
     fd, tmp_cog = tempfile.mkstemp(prefix=".resect-cog-", suffix=".tif", dir=folder)
     os.close(fd)
+    temps = [tmp]
     counts = {"outside": 0, "seen": 0, "hidden": 0}
     gt = (grid.x0, grid.rx, 0.0, grid.y1, 0.0, -grid.ry)
     wkt = None
@@ -415,6 +480,16 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
         lock = threading.Lock()
         local = threading.local()  # a GDAL dataset is not to be shared between threads
         image_name = src.GetDescription()
+        if _strips_without_random_access(gdal, src):
+            # a JPEG (or a compressed strip TIFF) decodes from its start for every window read
+            # out of order: a tiled copy beside the output, once, reads any window directly
+            fd, tmp_src = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=folder)
+            os.close(fd)
+            temps.append(tmp_src)
+            gdal.Translate(tmp_src, src, options=gdal.TranslateOptions(
+                format="GTiff", creationOptions=["TILED=YES", "COMPRESS=ZSTD", "ZSTD_LEVEL=1",
+                                                 "BIGTIFF=IF_SAFER", "NUM_THREADS=ALL_CPUS"]))
+            image_name = tmp_src
 
         def run(job):
             bx, by, w, h = job
@@ -449,13 +524,15 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                                                           gdal.GDT_CFloat64) else "2")
         cog_opts = [f"COMPRESS={compress}", f"BLOCKSIZE={block}", "BIGTIFF=IF_SAFER", "RESAMPLING=AVERAGE",
                     "NUM_THREADS=ALL_CPUS", "OVERVIEWS=AUTO"]
+        if compress.upper() == "DEFLATE":
+            cog_opts.append("LEVEL=1")  # four times faster than the default 6, files about 15 % larger
         if compress.upper() in ("DEFLATE", "ZSTD", "LZW", "LZMA"):
             cog_opts.append(f"PREDICTOR={predictor}")
         gdal.Translate(tmp_cog, tmp, options=gdal.TranslateOptions(format="COG", creationOptions=cog_opts))
         os.chmod(tmp_cog, 0o666 & ~_umask())
         os.replace(tmp_cog, out_path)
     except BaseException as exc:
-        for p in (tmp, tmp_cog):
+        for p in temps + [tmp_cog]:
             try:
                 os.unlink(p)
             except OSError:
@@ -466,10 +543,11 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                               path=out_path) from None
         raise
     finally:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
+        for p in temps:
+            try:
+                os.unlink(p)
+            except OSError:
+                pass
     return Orthophoto(path=out_path, size=(grid.nx, grid.ny), geotransform=gt, resolution=(grid.rx, grid.ry),
                       resolution_m=grid.res_m, counts=counts, crs=wkt, notes=terrain.notes)
 
@@ -477,21 +555,31 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
 def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
     """GDAL's bilinear resampling of the image through the block's geolocation lattice.
 
-    The warper reads from an in-memory copy of just the image window the seen pixels need:
-    it finds its source window by sampling the transformation, which can miss the extremes
-    of a lattice that folds (an oblique view, a hill); with the window made exactly, nothing is
-    missed and memory stays bounded by the window.
+    Only the part of the block that holds seen pixels is warped (its rows and columns from the
+    lattice node before the first to the last), from an in-memory copy of just the image window
+    those pixels need: the warper finds its source window by sampling the transformation,
+    which can miss the extremes of a lattice that folds (an oblique view, a hill); with the
+    window made exactly, nothing is missed and memory stays bounded by the window.
     """
     seen = cls == SEEN
     np_type = _numpy_type(gdal, dtype)
+    out = np.full((nb, h, w), nodata, dtype=np_type)
     if not seen.any():
-        return np.full((nb, h, w), nodata, dtype=np_type)
+        return out
+    rows_any, cols_any = np.flatnonzero(seen.any(axis=1)), np.flatnonzero(seen.any(axis=0))
+    r0, c0 = int(rows_any[0] // step) * step, int(cols_any[0] // step) * step  # on a lattice node
+    r1, c1 = int(rows_any[-1]) + 1, int(cols_any[-1]) + 1
+    sh, sw = r1 - r0, c1 - c0
+    n0, m0 = r0 // step, c0 // step
+    nh, nw = max(2, -(-(sh - 1) // step) + 1), max(2, -(-(sw - 1) // step) + 1)
+    col, row = col[n0:n0 + nh, m0:m0 + nw], row[n0:n0 + nh, m0:m0 + nw]
+    sub = seen[r0:r1, c0:c1]
     W, H = src.RasterXSize, src.RasterYSize
-    fx = (np.arange(w) % step) / step
-    fy = (np.arange(h) % step) / step
-    j0, i0 = np.arange(w) // step, np.arange(h) // step
-    pc = _interp(col, i0, j0, fy, fx, step)[seen]
-    pr = _interp(row, i0, j0, fy, fx, step)[seen]
+    fx = (np.arange(sw) % step) / step
+    fy = (np.arange(sh) % step) / step
+    j0, i0 = np.arange(sw) // step, np.arange(sh) // step
+    pc = _interp(col, i0, j0, fy, fx, step)[sub]
+    pr = _interp(row, i0, j0, fy, fx, step)[sub]
     x0 = max(0, int(math.floor(pc.min() - 0.5)) - 1)
     y0 = max(0, int(math.floor(pr.min() - 0.5)) - 1)
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
@@ -507,21 +595,21 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
             d.GetRasterBand(1).WriteArray(a)
             d = None
             paths.append(p)
-        dst = gdal.GetDriverByName("MEM").Create("", w, h, nb, dtype)
+        dst = gdal.GetDriverByName("MEM").Create("", sw, sh, nb, dtype)
         # node k of the lattice is map pixel k·step's centre: pixel coordinate 0.5 + k·step
         # (GDAL's PIXEL_CENTER convention would put it at the centre of a step × step cell)
         dst.SetMetadata({"X_DATASET": paths[0], "X_BAND": "1", "Y_DATASET": paths[1], "Y_BAND": "1",
                          "PIXEL_OFFSET": "0.5", "LINE_OFFSET": "0.5", "PIXEL_STEP": str(step),
                          "LINE_STEP": str(step), "GEOREFERENCING_CONVENTION": "TOP_LEFT_CORNER"},
                         "GEOLOCATION")
-        for k in range(nb):
-            dst.GetRasterBand(k + 1).Fill(nodata)
-        extra = max(x1 - x0, y1 - y0)  # the whole window, whatever GDAL's sampling finds
+        # no destination no-data: GDAL's fast bilinear kernel (the pixels not seen are masked
+        # below); its source window sampled over the whole block and widened by 64 pixels,
+        # within the exact window copied above
         gdal.Warp(dst, win, options=gdal.WarpOptions(
-            resampleAlg="bilinear", errorThreshold=0, dstNodata=nodata, multithread=False,
+            resampleAlg="bilinear", errorThreshold=0, multithread=False,
             transformerOptions=["SRC_METHOD=NO_GEOTRANSFORM", "DST_METHOD=GEOLOC_ARRAY"],
-            warpOptions=["INIT_DEST=NO_DATA", "XSCALE=1", "YSCALE=1", f"SOURCE_EXTRA={extra}"]))
-        out = dst.ReadAsArray().reshape(nb, h, w)
+            warpOptions=["INIT_DEST=0", "XSCALE=1", "YSCALE=1", "SAMPLE_GRID=YES", "SOURCE_EXTRA=64"]))
+        out[:, r0:r1, c0:c1] = dst.ReadAsArray().reshape(nb, sh, sw)
         dst = None
     finally:
         for p in paths:
@@ -533,6 +621,17 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
         out[clash] = out[clash] + bump
     out[:, ~seen] = nodata
     return out
+
+
+def _strips_without_random_access(gdal, ds) -> bool:
+    """True for an image read in whole-width strips that must be decoded in order (JPEG, PNG,
+    WebP, a compressed strip TIFF)."""
+    bw, bh = ds.GetRasterBand(1).GetBlockSize()
+    if bh >= 64:
+        return False
+    driver = ds.GetDriver().ShortName
+    compressed = (ds.GetMetadata("IMAGE_STRUCTURE") or {}).get("COMPRESSION", "NONE").upper() != "NONE"
+    return driver in ("JPEG", "PNG", "WEBP") or (driver == "GTiff" and compressed)
 
 
 def _nodata_for(gdal, dtype):

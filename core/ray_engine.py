@@ -65,7 +65,7 @@ def map_params(terrain):
             terrain._cells, float(terrain._su), float(terrain._sv), int(terrain._nu), int(terrain._nv))
 
 
-def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None):
+def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=True):
     """Run the compiled cast over chunks of rays: (t, node, code, rising) like Terrain.cast."""
     n = len(d)
     t = np.full(n, np.nan)
@@ -83,7 +83,8 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None):
     def run(b):
         i, j = b
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
-               bool(terrain.affine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j], rising[i:j])
+               bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j],
+               rising[i:j])
 
     _run_chunks(run, n, threads)
     return t, node, code, rising
@@ -260,7 +261,8 @@ def _k_dem(Z, u, v):
 def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,  # noqa: C901
             Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, affine, cell_size, out_t, out_g, out_code,
             out_rising):
-    """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass."""
+    """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass (``affine``: no
+    refinement, the chords are exact or their hits are enough)."""
     kn = np.empty((max_chords + 1, 3))
     tk = np.empty(max_chords + 1)
     sc = np.empty((2, 8))

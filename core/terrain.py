@@ -237,7 +237,7 @@ class Terrain:
         return g
 
     # ------------------------------------------------------------------ rays
-    def cast(self, origin, directions):
+    def cast(self, origin, directions, refine: bool = True):
         """First intersections of rays (W) with the DEM.
 
         Returns (t, node, code): distance along each ray (NaN without a hit), the hit in
@@ -245,6 +245,8 @@ class Terrain:
         march's code per ray
         (:data:`.raycast.HIT` …; ``MISS`` also for rays that never reach the DEM), plus
         ``rising`` (n,) bool: whether the ray climbs in the DEM's heights where it ends.
+        ``refine=False`` keeps the chords' hits (off the exact curve by their sag, at most
+        :data:`_CHORD_SAG`): enough for a depth map.
         """
         from . import ray_engine
 
@@ -254,17 +256,18 @@ class Terrain:
         kernels = ray_engine.kernels(self.engine, n)
         if kernels is not None:
             lo, hi = self._box()
-            return ray_engine.cast(self, kernels[0], C, d, lo, hi, self._chord_length(), _MAX_CHORDS)
+            return ray_engine.cast(self, kernels[0], C, d, lo, hi, self._chord_length(), _MAX_CHORDS,
+                                   refine=refine)
         t = np.full(n, np.nan)
         node = np.full((n, 3), np.nan)
         code = np.full(n, 1, dtype=np.int8)
         rising = np.zeros(n, dtype=bool)
         for s in range(0, n, _RAY_CHUNK):
             e = min(n, s + _RAY_CHUNK)
-            t[s:e], node[s:e], code[s:e], rising[s:e] = self._cast_chunk(C, d[s:e])
+            t[s:e], node[s:e], code[s:e], rising[s:e] = self._cast_chunk(C, d[s:e], refine)
         return t, node, code, rising
 
-    def _cast_chunk(self, C, d):
+    def _cast_chunk(self, C, d, refine=True):
         from . import raycast
 
         n = len(d)
@@ -308,7 +311,7 @@ class Terrain:
             th = ta + s[h] * (tb - ta)
             ga, gb = knots[h, k], knots[h, k + 1]
             g = ga + s[h][:, None] * (gb - ga)  # on the chord
-            if not self.affine:
+            if refine and not self.affine:
                 th, g = self._refine(C, d[h], th, g)
             t[h] = th
             node[h] = g  # (u, v) of the hit; its height is the surface's there

@@ -252,3 +252,23 @@ def test_a_terrain_can_be_reused(world, tmp_path):
     ter = terrain_for(rep, read_dem(tmp / "dem.tif"))
     res = orthorectify(tmp / "photo.tif", rep, ter, 4.0, tmp_path / "coarse.tif")
     assert res.resolution == (4.0, 4.0) and res.counts["seen"] > 3000
+
+
+def test_the_per_pixel_engines_agree(world):
+    """The compiled per-pixel step and the numpy one classify every map pixel alike."""
+    from resect.core import ortho
+
+    tmp, rep = world
+    dem = read_dem(tmp / "dem.tif")
+    ter_np = terrain_for(rep, dem, engine="numpy")
+    grid = ortho._plan(ter_np, 2.0)
+    a = ortho._block_sources(ter_np, grid, 0, 0, 300, 260)
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        assert ortho._block_sources(terrain_for(rep, dem, engine="auto"), grid, 0, 0, 300, 260)[3].tolist() \
+            == a[3].tolist()
+        return
+    b = ortho._block_sources(terrain_for(rep, dem, engine="numba"), grid, 0, 0, 300, 260)
+    assert a[0] == b[0] and np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2])
+    assert np.array_equal(a[3], b[3]) and (a[3] == SEEN).sum() > 10000 and (a[3] == HIDDEN).sum() > 100
