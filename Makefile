@@ -72,6 +72,7 @@ bench: setup
 		"numpy==$$($(PY) -c 'import numpy; print(numpy.__version__)')"
 	$(PY) bench/bench_single.py
 	$(PY) bench/bench_solve.py
+	$(PY) bench/bench_pose_use.py
 
 # the plugin window with the textbook example loaded and solved, rendered offscreen
 screenshot: setup
