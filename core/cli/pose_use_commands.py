@@ -85,8 +85,8 @@ def register(subparsers) -> None:
     p.add_argument("report", metavar="REPORT.json", help="the pose: resect solve --format json")
     _dem_options(p, required=True)
     p.add_argument("--resolution", type=float, metavar="M", help="ground pixel in metres (default: the "
-                   "image's median ground sampling distance, coarser if the map would exceed twice the "
-                   "image's pixel count)")
+                   "image's median ground sampling distance, coarser if the footprint would take more "
+                   "map pixels than the image has)")
     p.add_argument("--compress", default="DEFLATE", metavar="NAME",
                    help="GeoTIFF compression: DEFLATE (default), ZSTD, LZW, …")
     p.add_argument("-o", "--output", metavar="ortho.tif", required=True, help="the GeoTIFF to write")
