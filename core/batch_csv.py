@@ -63,7 +63,7 @@ class ImageChunk:
     ground_sigma: Optional[np.ndarray]
     lines: np.ndarray
     consumed: int
-    _ids: np.ndarray  # (rows,) the point ids, bytes (ASCII-safe) or str, image after image
+    _ids: _Ids  # the point ids, image after image, decoded when asked for
     _starts: np.ndarray  # (B + 1,) each image's first row in _ids
 
     def __len__(self):
@@ -76,7 +76,7 @@ class ImageChunk:
 
     def ids(self, b: int) -> Tuple[str, ...]:
         """The point ids of image ``b``."""
-        return tuple(_text(i) for i in self._ids[self._starts[b]:self._starts[b + 1]].tolist())
+        return self._ids.text(int(self._starts[b]), int(self._starts[b + 1]))
 
     def control_points(self, b: int) -> ControlPoints:
         """Image ``b`` as the single-image reader returns it."""
@@ -87,8 +87,48 @@ class ImageChunk:
                              ground_sigma=None if self.ground_sigma is None else self.ground_sigma[b, :k])
 
 
-def _text(v):
-    return v.decode("utf-8") if isinstance(v, bytes) else v
+class _Ids:
+    """Point ids as byte ranges into buffers (a piece of the file, or the ids the line-by-line
+    reader encoded), decoded only when asked for: the CSV output never asks."""
+
+    __slots__ = ("bufs", "which", "rng")
+
+    def __init__(self, bufs, which, rng):
+        self.bufs, self.which, self.rng = bufs, which, rng
+
+    @classmethod
+    def of(cls, buf, rng):
+        return cls([buf], np.zeros(len(rng), dtype=np.int64), rng)
+
+    @classmethod
+    def from_strings(cls, ids):
+        data = [i.encode("utf-8") for i in ids]
+        ends = np.cumsum([len(d) for d in data], dtype=np.int64)
+        return cls.of(b"".join(data), np.stack([ends - [len(d) for d in data], ends], axis=1)
+                      if data else np.zeros((0, 2), dtype=np.int64))
+
+    def __getitem__(self, sl):
+        return _Ids(self.bufs, self.which[sl], self.rng[sl])
+
+    @staticmethod
+    def concat(parts):
+        bufs, which = [], []
+        for p in parts:
+            which.append(p.which + len(bufs))
+            bufs += p.bufs
+        return _Ids(bufs, np.concatenate(which), np.concatenate([p.rng for p in parts]))
+
+    def text(self, r0, r1):
+        bufs = self.bufs
+        return tuple(bufs[w][s:e].decode("utf-8")
+                     for w, (s, e) in zip(self.which[r0:r1].tolist(), self.rng[r0:r1].tolist()))
+
+    def replace(self, r0, r1, ids):
+        """Rows r0 … r1 − 1 get ``ids`` (str)."""
+        new = _Ids.from_strings(ids)
+        self.which[r0:r1] = len(self.bufs)
+        self.rng[r0:r1] = new.rng
+        self.bufs.append(new.bufs[0])
 
 
 def read_chunks(path, chunk_size: int, compiled: Optional[bool] = None) -> Iterator[ImageChunk]:
@@ -192,7 +232,7 @@ class _Blocks:
             parts = [get(p) for _, _, _, p in items]
             return np.concatenate(parts) if parts else np.zeros((0, width))
 
-        ids = np.array([i for *_, p in items for i in p.ids] or [], dtype=object)
+        ids = _Ids.from_strings([i for *_, p in items for i in p.ids])
         roles = np.array([_ROLE_CODE[r] for *_, p in items for r in p.roles], dtype=np.int8)
         lines = np.array([ln for _, ln, _, _ in items], dtype=np.int64)
         return cls([n for n, _, _, _ in items], starts, lines,
@@ -213,10 +253,6 @@ class _Blocks:
         if len(parts) == 1:
             return parts[0]
         offsets = np.cumsum([0] + [int(p.starts[-1]) for p in parts])
-        ids = [p.ids for p in parts]
-        if len({i.dtype.kind for i in ids}) > 1:
-            ids = [i.astype(object) if i.dtype.kind == "O" else np.array([_text(v) for v in i.tolist()],
-                                                                           dtype=object) for i in ids]
 
         def cat(name):
             arrs = [getattr(p, name) for p in parts]
@@ -225,7 +261,7 @@ class _Blocks:
         return _Blocks([n for p in parts for n in p.names],
                        np.concatenate([[0]] + [p.starts[1:] + o for p, o in zip(parts, offsets)]),
                        cat("lines"), cat("ends"), cat("image"), cat("ground"), cat("roles"),
-                       np.concatenate(ids), cat("isig"), cat("gsig"))
+                       _Ids.concat([p.ids for p in parts]), cat("isig"), cat("gsig"))
 
     def chunk(self, unit):
         B = len(self.names)
@@ -438,7 +474,7 @@ class _Scanner:
 
         from .batch import kernel_csv as kc
 
-        self.kc, self.reader = kc, reader
+        self.kc, self.reader, self.numba = kc, reader, numba
         self.scan = kc.scanner(numba)
         h = reader.header
         roles = np.full(h.width, kc.ROLE_SKIP, dtype=np.int64)
@@ -459,7 +495,7 @@ class _Scanner:
         kc, reader = self.kc, self.reader
         header = reader.header
         b = np.frombuffer(piece, dtype=np.uint8)
-        cap = piece.count(b"\n") + 1
+        cap = kc.line_count(self.numba, b) + 1
         k = len(self.num_cols)
         i64 = np.int64
         o = dict(line=np.empty(cap, i64), ls=np.empty(cap, i64), le=np.empty(cap, i64), nf=np.empty(cap, i64),
@@ -514,7 +550,7 @@ class _Scanner:
         flagged.update(np.unique(block[order][1:][same]).tolist())
         names = [piece[s:e].decode("utf-8") for s, e in a["img"][first].tolist()]
         roles = a["use"].astype(np.int8)
-        ids = _id_array(b, a["id"])
+        ids = _Ids.of(piece, a["id"].copy())
         # each image's end: past its last line's \n (or \r\n), for the progress bar
         le = a["le"][starts[1:] - 1]
         ends = np.minimum(le + 1 + (b[np.minimum(le, len(b) - 1)] == 13), len(b))
@@ -594,23 +630,8 @@ class _Scanner:
             # a cautious flag (an id hash shared by two ids): the single-image reader's points
             blocks.image[s:e], blocks.ground[s:e] = pts.image, pts.ground
             blocks.roles[s:e] = [_ROLE_CODE[r] for r in pts.roles]
-            if blocks.ids.dtype.kind != "O":
-                blocks.ids = blocks.ids.astype(object)
-            blocks.ids[s:e] = pts.ids
+            blocks.ids.replace(s, e, pts.ids)
             if blocks.isig is not None:
                 blocks.isig[s:e] = pts.image_sigma
             if blocks.gsig is not None:
                 blocks.gsig[s:e] = pts.ground_sigma
-
-
-def _id_array(b, rng, max_width=64):
-    """The point ids as a fixed-width bytes array (one gather), or objects if one is very long."""
-    lengths = rng[:, 1] - rng[:, 0]
-    W = int(lengths.max()) if len(lengths) else 1
-    if W > max_width:
-        return np.array([bytes(b[s:e]) for s, e in rng.tolist()], dtype=object)
-    W = max(W, 1)
-    cols = np.arange(W)
-    M = b[np.minimum(rng[:, :1] + cols, len(b) - 1)]
-    M[cols >= lengths[:, None]] = 0
-    return np.ascontiguousarray(M).view(f"S{W}").ravel()

@@ -12,7 +12,7 @@ calls.  So the cache lives in a folder of its own:
 
 (``<user cache>`` is ``$RESECT_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME`` or ``~/.cache``;
 ``~/Library/Caches`` on macOS, ``%LOCALAPPDATA%`` on Windows); ``<kernel>`` is ``solver`` (the
-batch kernel) or ``scanner`` (the CSV scanner).  The sources' hash covers every file the
+batch kernel) or ``csv`` (the CSV scanner and row writer).  The sources' hash covers every file the
 kernel's compiled code is made of (:func:`kernel_files`): an edited kernel gets a new folder,
 and the folders of its earlier sources in the same environment are removed.
 
@@ -63,16 +63,16 @@ def _version(name: str) -> str:
 
 # the compiled code of each kernel and the files it is made of: an edit in one of them gives
 # that kernel a new cache folder (numba's own freshness test looks only at the decorated
-# function's file).  The solver: every module here but the scanner's, and the constants it
-# takes from the thresholds and from minimal.py; the scanner: its module.
-_SCANNER_FILES = ("kernel_csv.py",)
+# function's file).  The solver: every module here but the CSV ones, and the constants it
+# takes from the thresholds and from minimal.py; csv: the scanner and the row writer.
+_CSV_FILES = ("kernel_csv.py", "kernel_repr.py")
 
 
 def kernel_files(kernel: str):
-    """The sources the compiled code of ``kernel`` ("solver" or "scanner") is made of."""
-    if kernel == "scanner":
-        return [_HERE / name for name in _SCANNER_FILES]
-    return ([p for p in sorted(_HERE.glob("*.py")) if p.name not in _SCANNER_FILES]
+    """The sources the compiled code of ``kernel`` ("solver" or "csv") is made of."""
+    if kernel == "csv":
+        return [_HERE / name for name in _CSV_FILES]
+    return ([p for p in sorted(_HERE.glob("*.py")) if p.name not in _CSV_FILES]
             + [_HERE.parent / "thresholds.py", _HERE.parent / "minimal.py"])
 
 
@@ -114,12 +114,13 @@ def is_warm(kernel: str, function_name: str) -> bool:
 
 
 def kernels_are_warm() -> bool:
-    """True when both the batch kernel and the CSV scanner are in the disk cache (or compiled in
-    this process): a run would load them, not compile them.  No numba import."""
+    """True when the batch kernel and the CSV kernels are in the disk cache (or compiled in this
+    process): a run would load them, not compile them.  No numba import."""
     solver = sys.modules.get(f"{__package__}.compiled_engine")
-    scanner = sys.modules.get(f"{__package__}.kernel_csv")
+    csv = sys.modules.get(f"{__package__}.kernel_csv")
     return ((bool(getattr(solver, "_KERNEL", None)) or is_warm("solver", "compiled_engine._kernel_impl"))
-            and (getattr(scanner, "_SCANNER", None) is not None or is_warm("scanner", "kernel_csv._k_scan")))
+            and (getattr(csv, "_SCANNER", None) is not None
+                 or (is_warm("csv", "kernel_csv._k_scan") and is_warm("csv", "kernel_csv._k_csv_rows"))))
 
 
 def _writable(folder: Path):

@@ -20,7 +20,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import jit_cache
+from . import jit_cache, kernel_repr
+from .kernel_repr import _k_repr
 
 # cell states (``vst``)
 NUM_OK, NUM_EMPTY, NUM_PYTHON, NUM_MISSING = 0, 1, 2, 3
@@ -47,23 +48,49 @@ def use_table():
 # exact powers of ten (float(10**k) is exact up to 10**22)
 POW10 = np.array([float(10**k) for k in range(23)])
 
-_SCANNER = None
+_SCANNER = _WRITER = _LINES = None
+_NAME = __name__.rpartition(".")[2]
+
+
+def _compile(numba):
+    """Compile (or load from the disk cache) the scanner and the row writer, once per process."""
+    global _SCANNER, _WRITER, _LINES
+    if _SCANNER is None:
+        jit = jit_cache.jit(numba, "csv", nogil=True)
+        # the helpers first: compiled code resolves them as module globals when it is compiled
+        for name in ("_pow5bits", "_k_umul128_hi", "_k_mul_shift", "_k_pow5_factor", "_k_shortest",
+                     "_k_put_digits", "_k_repr"):
+            setattr(kernel_repr, name, jit(getattr(kernel_repr, name)))
+        here = globals()
+        here["_k_repr"] = kernel_repr._k_repr
+        for name in ("_k_not_plain", "_k_int"):
+            here[name] = jit(here[name])
+        _SCANNER, _WRITER, _LINES = jit(_k_scan), jit(_k_csv_rows), jit(_k_lines)
+
+
+def line_count(numba, b) -> int:
+    """The ``\\n`` bytes of the uint8 array b (compiled: a vectorised loop)."""
+    _compile(numba)
+    return int(_LINES(b))
 
 
 def scanner(numba):
-    """The compiled :func:`_k_scan` (compiled, or loaded from the disk cache, once per process)."""
-    global _SCANNER
-    if _SCANNER is None:
-        jit = jit_cache.jit(numba, "scanner", nogil=True)
-        # the one rare helper first: compiled code resolves it as a module global when compiled
-        globals()["_k_not_plain"] = jit(_k_not_plain)
-        _SCANNER = jit(_k_scan)
+    """The compiled :func:`_k_scan`."""
+    _compile(numba)
     return _SCANNER
 
 
+def writer(numba):
+    """The compiled :func:`_k_csv_rows`."""
+    _compile(numba)
+    return _WRITER
+
+
 def scanner_is_warm() -> bool:
-    """True when the compiled scanner is in this process or in the disk cache (no numba import)."""
-    return _SCANNER is not None or jit_cache.is_warm("scanner", f"{__name__.rpartition('.')[2]}._k_scan")
+    """True when the compiled scanner and writer are in this process or in the disk cache (no
+    numba import)."""
+    return _SCANNER is not None or (jit_cache.is_warm("csv", f"{_NAME}._k_scan")
+                                    and jit_cache.is_warm("csv", f"{_NAME}._k_csv_rows"))
 
 
 def _k_scan(buf, start, stop, delim, roles, words, wlen, wcode, pow10, line0, out_line, out_ls, out_le,
@@ -276,3 +303,53 @@ def _k_not_plain(buf, i, stop):
     if c == 0xE3:
         return c1 == 0x80 and c2 == 0x80
     return False
+
+
+def _k_int(v, out, p):
+    """Write the decimal digits of v ≥ 0 into out from p; returns the position after them."""
+    n = 1
+    d = v
+    while d >= 10:
+        n += 1
+        d //= 10
+    for k in range(n - 1, -1, -1):
+        out[p + k] = 48 + v % 10
+        v //= 10
+    return p + n
+
+
+def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, out):
+    """The results CSV's rows: per image ``name,cell,i0,i1,num…,i2\\n`` — the name's bytes
+    ``names[name_s[b]:name_e[b]]`` (already CSV-quoted where needed), the status and message
+    cell ``cells[cell_off[code[b]]:cell_off[code[b] + 1]]``, n_points and n_used (``ints[b, :2]``),
+    every number of ``num[b]`` as ``repr`` writes it (empty where not finite; ``bits`` their IEEE
+    bits), the iterations ``ints[b, 2]``.  Returns the bytes written."""
+    p = 0
+    for b in range(num.shape[0]):
+        for k in range(name_s[b], name_e[b]):
+            out[p] = names[k]
+            p += 1
+        out[p] = 44
+        p += 1
+        for k in range(cell_off[code[b]], cell_off[code[b] + 1]):
+            out[p] = cells[k]
+            p += 1
+        out[p] = 44
+        p = _k_int(ints[b, 0], out, p + 1)
+        out[p] = 44
+        p = _k_int(ints[b, 1], out, p + 1)
+        for j in range(num.shape[1]):
+            out[p] = 44
+            p = _k_repr(num[b, j], bits[b, j], out, p + 1)
+        out[p] = 44
+        p = _k_int(ints[b, 2], out, p + 1)
+        out[p] = 10
+        p += 1
+    return p
+
+
+def _k_lines(b):
+    n = 0
+    for i in range(b.shape[0]):
+        n += b[i] == 10
+    return n

@@ -162,3 +162,39 @@ def test_cli_streams_the_output_atomically(tmp_path, capsys, engine):
     assert "Z is not a number ('oops')" in capsys.readouterr().err
     assert out.read_bytes() == before and sorted(p.name for p in tmp_path.iterdir()) == ["cam.json", "g.csv",
                                                                                          "res.json"]
+
+
+def test_compiled_row_writer_writes_what_repr_writes():
+    """Ryū in the compiled row writer against Python's repr: random bit patterns (subnormals,
+    huge and tiny values), typical results, integers, powers of two and ten, signed zeros, and
+    non-finite numbers as empty cells; the integers and the prefix cells as given."""
+    numba = pytest.importorskip("numba")
+    from resect.core.batch import kernel_csv
+
+    writer = kernel_csv.writer(numba)
+    rng = np.random.default_rng(7)
+    k = 13 * 4000
+    values = np.concatenate([
+        rng.integers(0, 2**64, k, dtype=np.uint64, endpoint=False).view(np.float64),
+        rng.standard_normal(k) * 10.0 ** rng.integers(-30, 30, k),
+        np.round(rng.uniform(-1e6, 1e6, k), 3), rng.integers(-10**17, 10**17, k).astype(float),
+        2.0 ** rng.integers(-1074, 1024, k), 10.0 ** rng.integers(-323, 309, k),
+        np.nextafter(10.0 ** rng.integers(-300, 300, k), np.inf),
+        rng.choice([0.0, -0.0, np.nan, np.inf, -np.inf, 5e-324, 1e16, 1e-5, 1e-4, 9007199254740993.0], k)])
+    num = values.reshape(-1, 13)
+    B = len(num)
+    ints = rng.integers(0, 10**6, (B, 3))
+    names = "\n".join(f"img{b}" for b in range(B)).encode()
+    nb = np.frombuffer(names, np.uint8)
+    nl = np.flatnonzero(nb == 10)
+    cells = np.frombuffer(b'convergedno_solution,"a, b"', np.uint8)
+    out = np.empty(len(nb) + B * 400, np.uint8)
+    n = writer(num, num.view(np.uint64), ints, nb, np.r_[0, nl + 1], np.r_[nl, len(nb)],
+               np.arange(B) % 2, cells, np.array([0, 9, len(cells)]), out)
+    lines = out[:n].tobytes().decode().splitlines()
+    assert len(lines) == B
+    for b in range(0, B, 7):
+        cell = "converged" if b % 2 == 0 else 'no_solution,"a, b"'
+        expect = [f"img{b}", cell, str(ints[b, 0]), str(ints[b, 1]),
+                  *(repr(v) if np.isfinite(v) else "" for v in num[b].tolist()), str(ints[b, 2])]
+        assert lines[b] == ",".join(expect)
