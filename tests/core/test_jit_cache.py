@@ -1,0 +1,80 @@
+"""The compiled kernels' disk cache: a second process loads them instead of compiling them, two
+environments never share a folder, and a cache that cannot be written never fails a solve.
+
+The cache folder comes from RESECT_CACHE_DIR; the CSV kernels (seconds to compile, not the
+batch kernel's half minute) stand for the mechanism, in a fresh folder.
+"""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("numba")
+
+SCAN = r"""
+import json, sys
+from pathlib import Path
+from resect.core.batch_csv import read_chunks
+from resect.core.batch import kernel_csv, jit_cache
+path = Path(sys.argv[1])
+n = sum(len(c) for c in read_chunks(path, 100, compiled=True))
+stats = kernel_csv._SCANNER.stats
+print(json.dumps({"images": n, "hits": sum(stats.cache_hits.values()),
+                  "misses": sum(stats.cache_misses.values()), "folder": str(jit_cache.cache_dir("csv"))}))
+"""
+
+def _run(code, *args, env=None):
+    import json
+
+    p = subprocess.run([sys.executable, "-c", code, *map(str, args)], capture_output=True, text=True,
+                       timeout=1800, env={**os.environ, **(env or {})})
+    assert p.returncode == 0, p.stderr
+    return json.loads(p.stdout.strip().splitlines()[-1]), p.stderr
+
+
+def _csv(tmp_path):
+    path = tmp_path / "g.csv"
+    rows = [f"IMG_{b},p{k},{k}.5,{b}.25,{k * 10},{b * 7},1.{k}" for b in range(5) for k in range(4)]
+    path.write_text("image,id,col,row,X,Y,Z\n" + "\n".join(rows) + "\n")
+    return path
+
+
+def test_second_process_loads_the_scanner_instead_of_compiling(tmp_path):
+    env = {"RESECT_CACHE_DIR": str(tmp_path / "cache")}
+    path = _csv(tmp_path)
+    first, _ = _run(SCAN, path, env=env)
+    assert first["images"] == 5 and first["misses"] == 1 and first["hits"] == 0
+    folder = Path(first["folder"])
+    assert folder.is_relative_to(tmp_path / "cache") and list(folder.glob("*/kernel_csv._k_scan-*.nbi"))
+    second, _ = _run(SCAN, path, env=env)
+    assert second["images"] == 5 and second["hits"] == 1 and second["misses"] == 0
+
+
+def test_folder_per_environment_and_versions(tmp_path, monkeypatch):
+    from resect.core.batch import jit_cache
+
+    monkeypatch.setenv("RESECT_CACHE_DIR", str(tmp_path))
+    here = jit_cache.environment_dir()
+    assert here.parent == tmp_path
+    name = here.name
+    assert name.startswith("numba-") and f"-py{sys.version_info[0]}.{sys.version_info[1]}-" in name
+    import numba
+    import numpy
+
+    assert f"numba-{numba.__version__}-numpy-{numpy.__version__}-" in name
+    monkeypatch.setattr(sys, "prefix", str(tmp_path / "another-venv"))
+    assert jit_cache.environment_dir() != here  # another venv, another folder
+    assert jit_cache.kernel_files("csv") != jit_cache.kernel_files("solver")
+
+
+def test_unwritable_cache_compiles_for_the_process_with_one_notice(tmp_path):
+    blocker = tmp_path / "a-file"
+    blocker.write_text("not a folder")
+    env = {"RESECT_CACHE_DIR": str(blocker / "cache")}  # cannot be created, even by root
+    out, err = _run(SCAN, _csv(tmp_path), env=env)
+    assert out["images"] == 5 and out["hits"] == 0
+    lines = [ln for ln in err.splitlines() if ln.strip()]
+    assert len(lines) == 1 and lines[0].startswith("resect: cannot write the compiled-kernel cache"), err
