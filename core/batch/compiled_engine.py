@@ -30,7 +30,7 @@ from ..thresholds import (
     PRECISION_RATIO,
     SAME_BASIN,
 )
-from . import kernel_adjust, kernel_linalg, kernel_p3p, kernel_seeds
+from . import jit_cache, kernel_adjust, kernel_linalg, kernel_p3p, kernel_seeds
 from .cameras import _camera_table
 from .kernel_adjust import _k_cov, _k_front, _k_gn, _k_gn_normal
 from .kernel_p3p import _k_p3p
@@ -39,14 +39,19 @@ from .numpy_engine import _FAST_MAX_ITER
 from .statuses import _CODE, _PENDING, CONVERGED, STATUSES, TOO_FEW
 
 _KERNEL = None
+_DISPATCHERS = []  # the kernel and its helpers, compiled (for jit_cache.call_uncached_on_failure)
 
 # status codes as module globals, which the compiled code takes as constants
 _CONVERGED_CODE = _CODE[CONVERGED]
 _TOO_FEW_CODE = _CODE[TOO_FEW]
 _STATUS_NAMES = np.asarray(STATUSES)
 
-# "auto" compiles the kernel (about 30 s, once per process) only for batches this large
+# "auto": the compiled kernel for batches from AUTO_NUMBA_WARM_FROM images when the disk cache
+# holds it (a fresh process pays ≈ 0.3 s to import numba and ≈ 0.3 s to load the kernel: the
+# numpy engine's time for about a thousand images), and from AUTO_NUMBA_FROM when it would
+# compile first (≈ 30 s, once per environment: the cache keeps it for every later process)
 AUTO_NUMBA_FROM = 50_000
+AUTO_NUMBA_WARM_FROM = 1_000
 
 # the kernel's scratch arrays for images of at most n points, allocated once per chunk
 _Workspace = namedtuple("_Workspace", "u cosm D2 S Nm gm Lm Q cands N6 g6 L6 st Q6 E Rt Ct Rc H Sc lam V N4 "
@@ -58,7 +63,8 @@ def _engine_kernel(engine, B=None):
     global _KERNEL
     if engine == "numpy" or (engine == "auto" and os.environ.get("RESECT_BATCH_ENGINE") == "numpy"):
         return None
-    if engine == "auto" and _KERNEL is None and B is not None and B < AUTO_NUMBA_FROM:
+    if engine == "auto" and _KERNEL is None and B is not None and (
+            B < AUTO_NUMBA_WARM_FROM or (B < AUTO_NUMBA_FROM and not kernel_is_warm())):
         return None
     if _KERNEL is None:
         try:
@@ -70,11 +76,18 @@ def _engine_kernel(engine, B=None):
             _KERNEL = False
         else:
             # contract: fused multiply-adds (rounding-level differences only; 20–30 % faster
-            # normal equations); no other fast-math flag (NaN/∞ tests must keep working)
-            jit = numba.njit(cache=False, nogil=True, fastmath={"contract"})
+            # normal equations); no other fast-math flag (NaN/∞ tests must keep working).
+            # Cached on disk (jit_cache): compiled once per machine and environment.
+            jit = jit_cache.jit(numba, "solver", nogil=True, fastmath={"contract"})
             _compile_helpers(jit)  # first: the kernel resolves them when it is compiled
             _KERNEL = jit(_kernel_impl)
+            _DISPATCHERS.append(_KERNEL)
     return _KERNEL or None
+
+
+def kernel_is_warm() -> bool:
+    """True when this process has the kernel already, or the disk cache holds it (no numba import)."""
+    return bool(_KERNEL) or jit_cache.is_warm("solver", f"{__name__.rpartition('.')[2]}._kernel_impl")
 
 
 # the modules whose _k_* functions the kernel calls, this one last
@@ -91,6 +104,7 @@ def _compile_helpers(jit):
             if name.startswith("_k_") and isinstance(fn, types.FunctionType):
                 if fn not in compiled:
                     compiled[fn] = jit(fn)
+                    _DISPATCHERS.append(compiled[fn])
                 setattr(module, name, compiled[fn])
 
 
@@ -109,10 +123,11 @@ class _Compiled:
         """Solve images s … e − 1 into ``out``; returns the rows left to the numpy exact path."""
         out = self.out
         status = np.empty(e - s, dtype=np.int8)
-        self.kernel(self.xy[s:e], self.P[s:e], self.mask[s:e], self.table, self.cam_of[s:e], self.pixels,
-                    self.max_iter, PRECISION_RATIO, self.check_up_to, self.tri, self.ntri,
-                    out.position[s:e], out.rotation[s:e], out.covariance[s:e], out.sigma0[s:e],
-                    out.residuals[s:e], status, out.iterations[s:e], out.n_used[s:e])
+        jit_cache.call_uncached_on_failure(_DISPATCHERS, lambda: self.kernel(
+            self.xy[s:e], self.P[s:e], self.mask[s:e], self.table, self.cam_of[s:e], self.pixels,
+            self.max_iter, PRECISION_RATIO, self.check_up_to, self.tri, self.ntri, out.position[s:e],
+            out.rotation[s:e], out.covariance[s:e], out.sigma0[s:e], out.residuals[s:e], status,
+            out.iterations[s:e], out.n_used[s:e]))
         left = np.flatnonzero(status == _PENDING)
         status[left] = _CODE[TOO_FEW]  # a placeholder, overwritten by the exact path
         out.status[s:e] = _STATUS_NAMES[status]

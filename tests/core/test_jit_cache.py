@@ -2,7 +2,8 @@
 environments never share a folder, and a cache that cannot be written never fails a solve.
 
 The cache folder comes from RESECT_CACHE_DIR; the CSV kernels (seconds to compile, not the
-batch kernel's half minute) stand for the mechanism, in a fresh folder.
+batch kernel's half minute) stand for the mechanism in a fresh folder, the batch kernel is
+loaded from the session's folder.
 """
 
 import os
@@ -25,6 +26,22 @@ stats = kernel_csv._SCANNER.stats
 print(json.dumps({"images": n, "hits": sum(stats.cache_hits.values()),
                   "misses": sum(stats.cache_misses.values()), "folder": str(jit_cache.cache_dir("csv"))}))
 """
+
+SOLVE = r"""
+import json
+import numpy as np
+from resect.core import Camera, solve_batch
+from resect.core.synthetic import make_scene
+from resect.core.batch import compiled_engine
+rng = np.random.default_rng(3)
+scenes = [make_scene(rng, "oblique", 8, noise=0.005) for _ in range(40)]
+res = solve_batch(np.array([s[4] for s in scenes]), np.array([s[3] for s in scenes]),
+                  Camera(focal_length=100.0), engine="numba")
+stats = compiled_engine._KERNEL.stats
+print(json.dumps({"ok": bool(res.ok.all()), "hits": sum(stats.cache_hits.values()),
+                  "misses": sum(stats.cache_misses.values())}))
+"""
+
 
 def _run(code, *args, env=None):
     import json
@@ -51,6 +68,13 @@ def test_second_process_loads_the_scanner_instead_of_compiling(tmp_path):
     assert folder.is_relative_to(tmp_path / "cache") and list(folder.glob("*/kernel_csv._k_scan-*.nbi"))
     second, _ = _run(SCAN, path, env=env)
     assert second["images"] == 5 and second["hits"] == 1 and second["misses"] == 0
+
+
+def test_second_process_loads_the_batch_kernel():
+    """In the session's cache (the tests of the compiled engine compile it there once)."""
+    _run(SOLVE)
+    second, _ = _run(SOLVE)
+    assert second["ok"] and second["hits"] == 1 and second["misses"] == 0
 
 
 def test_folder_per_environment_and_versions(tmp_path, monkeypatch):
