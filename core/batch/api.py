@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Callable, Optional, Sequence, Union
 
 import numpy as np
@@ -94,10 +95,15 @@ class BatchResult(PoseAccessors):
         """(B,) bool: True where the image converged to an accepted pose."""
         return self.status == CONVERGED
 
-    @property
+    @cached_property
     def messages(self):
-        """One sentence per image saying why it failed ("" where it converged)."""
-        return tuple(_MESSAGES[s] for s in self.status)
+        """One sentence per image saying why it failed ("" where it converged): a tuple made
+        once, one comparison per status over the batch (reading ``messages[b]`` for every b
+        stays linear in the batch)."""
+        out = np.full(len(self.status), "", dtype=object)
+        for status, message in _MESSAGES.items():
+            out[self.status == status] = message
+        return tuple(out.tolist())
 
 
 def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], mask=None, *,

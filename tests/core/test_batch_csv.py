@@ -198,3 +198,21 @@ def test_compiled_row_writer_writes_what_repr_writes():
         expect = [f"img{b}", cell, str(ints[b, 0]), str(ints[b, 1]),
                   *(repr(v) if np.isfinite(v) else "" for v in num[b].tolist()), str(ints[b, 2])]
         assert lines[b] == ",".join(expect)
+
+
+def test_batch_messages_made_once_in_linear_time():
+    """BatchResult.messages: one tuple for the batch, made on first use (reading messages[b]
+    for every b was quadratic), each the status's sentence."""
+    from resect.core import Camera, solve_batch
+    from resect.core.batch.statuses import _MESSAGES
+    from resect.core.synthetic import make_scene
+
+    rng = np.random.default_rng(4)
+    scenes = [make_scene(rng, "vertical", 6, noise=0.005) for _ in range(6)]
+    xy, gr = np.array([s[4] for s in scenes]), np.array([s[3] for s in scenes])
+    mask = np.ones(xy.shape[:2], dtype=bool)
+    mask[2, 2:] = False  # too few points
+    res = solve_batch(xy, gr, Camera(focal_length=100.0), mask=mask, engine="numpy")
+    assert res.messages is res.messages
+    assert res.messages == tuple(_MESSAGES[s] for s in res.status)
+    assert res.messages[2] and not res.messages[0]
