@@ -272,3 +272,39 @@ def test_the_per_pixel_engines_agree(world):
     b = ortho._block_sources(terrain_for(rep, dem, engine="numba"), grid, 0, 0, 300, 260)
     assert a[0] == b[0] and np.array_equal(a[1], b[1]) and np.array_equal(a[2], b[2])
     assert np.array_equal(a[3], b[3]) and (a[3] == SEEN).sum() > 10000 and (a[3] == HIDDEN).sum() > 100
+
+
+def test_a_solved_pose_in_a_geographic_crs_with_a_utm_dem(world, tmp_path):
+    """End to end across CRSs: control in EPSG:4326 (lon, lat, ellipsoidal h) solved in its
+    local frame, the DEM in UTM: the orthophoto is on a longitude/latitude grid (its pixels
+    the asked metres, in degrees) and still shows the texture where it should."""
+    from pyproj import Transformer
+    from resect.core import ControlPoints, solve
+
+    tmp, rep = world
+    rng = np.random.default_rng(11)
+    px = np.column_stack([rng.uniform(40, CAM.width - 40, 10), rng.uniform(120, CAM.height - 20, 10)])
+    d = my_rays(px)
+    t = my_cast(C, d, step=1.0)
+    assert np.isfinite(t).all()
+    G = C + t[:, None] * d  # UTM 32N, the same ellipsoidal heights
+    to_ll = Transformer.from_crs("EPSG:32632", "EPSG:4326", always_xy=True)
+    lon, lat = to_ll.transform(G[:, 0], G[:, 1])
+    pts = ControlPoints(ids=[str(k) for k in range(10)], image=px,
+                        ground=np.column_stack([lon, lat, G[:, 2]]), unit="px")
+    res = solve(pts, CAM, crs="EPSG:4326")
+    out = tmp_path / "geo.tif"
+    o = orthorectify(tmp / "photo.tif", res, tmp / "dem.tif", 2.0, out)
+    ds = gdal.Open(str(out))
+    assert ds.GetSpatialRef().GetAuthorityCode(None) == "4326"
+    gt = ds.GetGeoTransform()
+    assert 1.5e-5 < gt[1] < 3.5e-5 and 1.5e-5 < -gt[5] < 2.5e-5  # 2 m in degrees at 45°N
+    vis = ds.GetRasterBand(4).ReadAsArray()
+    band = ds.GetRasterBand(1).ReadAsArray().astype(float)
+    LON, LAT = _centres(ds)
+    seen = vis == SEEN
+    assert seen.sum() > 20000 and o.counts["seen"] == seen.sum()
+    X, Y = Transformer.from_crs("EPSG:4326", "EPSG:32632", always_xy=True).transform(LON[seen], LAT[seen])
+    ref = texture(X, Y)
+    a, b = band[seen] - band[seen].mean(), ref - ref.mean()
+    assert a @ b / np.sqrt((a @ a) * (b @ b)) > 0.9
