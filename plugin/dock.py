@@ -229,6 +229,10 @@ class ResectDock(QDockWidget):
             self.picking.cancel()
         self.marker_sync.set_shown(visible)
         self.aids.set_shown(visible)
+        if visible:
+            self._draw_overlay(self.current_outcome())
+        else:
+            self.overlay.clear()
         if visible and self._picking_when_closed:
             self._picking_when_closed = False
             self.pick_action.setChecked(True)

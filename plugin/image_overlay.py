@@ -66,22 +66,33 @@ class ImageOverlay:
     def __init__(self, image_canvas):
         self.canvas = image_canvas
         self.layer = None
-        self.points_band = QgsRubberBand(image_canvas, _POINT)
-        self.points_band.setColor(COLOR)  # noqa: QGS202 - QgsRubberBand returns nothing
-        self.points_band.setIcon(QgsRubberBand.IconType.ICON_CIRCLE)
-        self.points_band.setIconSize(7)
-        self.lines_band = QgsRubberBand(image_canvas, _LINE)
-        self.lines_band.setColor(COLOR)  # noqa: QGS202 - QgsRubberBand returns nothing
-        self.lines_band.setWidth(2)
+        # the rubber bands exist only while something is drawn: a closed window leaves no item
+        # on the image canvas
+        self.points_band: Optional[QgsRubberBand] = None
+        self.lines_band: Optional[QgsRubberBand] = None
         self.pixels = np.empty((0, 2))  # the last drawn vertices' pixels (col, row), for tests
         self.status = np.empty(0, dtype=object)
+
+    def _bands(self) -> Tuple[QgsRubberBand, QgsRubberBand]:
+        if self.points_band is None:
+            self.points_band = QgsRubberBand(self.canvas, _POINT)
+            self.points_band.setColor(COLOR)  # noqa: QGS202 - QgsRubberBand returns nothing
+            self.points_band.setIcon(QgsRubberBand.IconType.ICON_CIRCLE)
+            self.points_band.setIconSize(7)
+            self.lines_band = QgsRubberBand(self.canvas, _LINE)
+            self.lines_band.setColor(COLOR)  # noqa: QGS202 - QgsRubberBand returns nothing
+            self.lines_band.setWidth(2)
+        return self.points_band, self.lines_band
 
     def set_layer(self, layer) -> None:
         self.layer = layer
 
     def clear(self) -> None:
-        self.points_band.reset(_POINT)
-        self.lines_band.reset(_LINE)
+        """Nothing drawn: the rubber bands leave the image canvas."""
+        for band in (self.points_band, self.lines_band):
+            if band is not None and band.scene() is not None:
+                band.scene().removeItem(band)
+        self.points_band = self.lines_band = None
         self.pixels, self.status = np.empty((0, 2)), np.empty(0, dtype=object)
 
     def update(self, outcome, crs, height: Optional[float]) -> None:
@@ -120,7 +131,8 @@ class ImageOverlay:
         self.pixels, self.status = np.asarray(proj.pixels, dtype=float), np.asarray(proj.status)
         ok = np.isfinite(self.pixels).all(axis=1)
         n = len(points)
-        self.points_band.setToGeometry(QgsGeometry.fromMultiPointXY(
+        points_band, lines_band = self._bands()
+        points_band.setToGeometry(QgsGeometry.fromMultiPointXY(
             [self.canvas.to_map(c, r) for (c, r), good in zip(self.pixels[:n], ok[:n]) if good]), None)
         lines, start = [], n
         for size in sizes:
@@ -136,12 +148,9 @@ class ImageOverlay:
             start += size
         lines = [line for line in lines if len(line) > 1]
         if lines:
-            self.lines_band.setToGeometry(QgsGeometry.fromMultiPolylineXY(lines), None)
+            lines_band.setToGeometry(QgsGeometry.fromMultiPolylineXY(lines), None)
 
     def remove(self) -> None:
-        """The window's unload: the rubber bands leave the canvas."""
-        for band in (self.points_band, self.lines_band):
-            scene = band.scene()
-            if scene is not None:
-                scene.removeItem(band)
+        """The window's unload: the rubber bands leave the canvas, the layer is forgotten."""
+        self.clear()
         self.layer = None

@@ -95,9 +95,12 @@ def _items_on(canvas):
     return [i for i in canvas.scene().items() if isinstance(i, QgsMapCanvasItem)]
 
 
-def test_closing_the_window_leaves_nothing_on_the_map_and_reopening_restores_it(picked, plugin, qtbot):
+def test_closing_the_window_leaves_nothing_on_the_map_and_reopening_restores_it(picked, plugin, qtbot,
+                                                                               control_layer):
     dock = picked[0]
     canvas = dock.map_canvas
+    dock.overlay_combo.setLayer(control_layer)  # the control drawn in the image through the pose
+    assert dock.overlay.points_band in _items_on(dock.image_canvas)
     pan = QgsMapToolPan(canvas)
     canvas.setMapTool(pan)
     dock.start_picking()
@@ -128,6 +131,7 @@ def test_closing_the_window_leaves_nothing_on_the_map_and_reopening_restores_it(
     QCoreApplication.processEvents()
     assert len(_items_on(canvas)) == base + 4
     assert {k: (ms[1].style(), ms[1].point()) for k, ms in dock.markers().items()} == styles
+    assert dock.overlay.points_band in _items_on(dock.image_canvas)  # drawn again
     assert dock.aids.magnifier.isVisible()
     dock.magnifier_action.setChecked(False)
     assert dock.pick_action.isChecked() and canvas.mapTool() is dock.control_tool

@@ -96,7 +96,7 @@ def _band_points(band):
     return np.array([(v.x(), v.y()) for v in geometry.vertices()])
 
 
-def test_the_control_layer_drawn_in_the_image_through_the_pose(picked, control_layer):
+def test_the_control_layer_drawn_in_the_image_through_the_pose(picked, control_layer, plugin, flush):
     from resect.core.projection import project
 
     dock, pts, cam, _ = picked
@@ -112,12 +112,22 @@ def test_the_control_layer_drawn_in_the_image_through_the_pose(picked, control_l
     np.testing.assert_allclose(_band_points(dock.overlay.points_band), want, atol=1e-9)
     colrow = np.array([(p.col, p.row) for p in dock.model.pairs()])
     assert np.abs(expected[:len(colrow)] - colrow).max() < 0.5
-    # no layer: nothing drawn
+    # no layer: nothing drawn, no rubber band left on the image canvas
+    bands = (dock.overlay.points_band, dock.overlay.lines_band)
     dock.overlay_combo.setLayer(None)
-    assert dock.overlay.points_band.asGeometry().isEmpty() and not len(dock.overlay.pixels)
+    assert dock.overlay.points_band is None and not len(dock.overlay.pixels)
+    assert all(b.scene() is None for b in bands)
+    # unload: the rubber bands of a drawn layer leave the image canvas
+    dock.overlay_combo.setLayer(control_layer)
+    bands = (dock.overlay.points_band, dock.overlay.lines_band)
+    assert all(b.scene() is image.scene() for b in bands)
+    plugin.unload()
+    flush()
+    assert all(b.scene() is None for b in bands)
+    plugin.initGui()
 
 
-def test_a_line_layer_without_z_is_drawn_on_the_mean_control_height(picked, plugin, flush):
+def test_a_line_layer_without_z_is_drawn_on_the_mean_control_height(picked):
     from qgis.core import QgsFeature, QgsGeometry, QgsPointXY, QgsVectorLayer
     from resect.core.projection import project
 
@@ -146,14 +156,9 @@ def test_a_line_layer_without_z_is_drawn_on_the_mean_control_height(picked, plug
     np.testing.assert_allclose(dock.overlay.pixels, project(outcome.result, ground).pixels, atol=1e-9)
     dock.table.selectRow(0)
     dock.delete_selected()
-    dock.solve_now()
-    assert dock.overlay.lines_band.asGeometry().isEmpty()
-    # unload: the rubber bands leave the image canvas
     bands = (dock.overlay.points_band, dock.overlay.lines_band)
-    plugin.unload()
-    flush()
-    assert all(b.scene() is None for b in bands)
-    plugin.initGui()
+    dock.solve_now()
+    assert dock.overlay.lines_band is None and all(b.scene() is None for b in bands)
 
 
 # ---------------------------------------------------------------------- orthorectify
