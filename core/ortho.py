@@ -78,7 +78,7 @@ class Orthophoto:
 
 def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=None, *,
                  engine: str = "auto", block: int = BLOCK, compress: str = "DEFLATE",
-                 threads: Optional[int] = None) -> Orthophoto:
+                 threads: Optional[int] = None, progress=None) -> Orthophoto:
     """Orthorectify ``image`` through ``pose`` onto ``dem``; write a COG to ``out_path``.
 
     Parameters
@@ -94,12 +94,18 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
         The GeoTIFF to write (atomically: a failure leaves nothing behind).
     compress : str
         GeoTIFF compression (DEFLATE, ZSTD, LZW, …).
+    threads : int, optional
+        Worker threads over the map's blocks (default the CPU count).
+    progress : callable, optional
+        ``progress(fraction)`` after each block, in the calling thread (0 … 1); returning
+        False cancels: nothing is written, :class:`ResectError` ("cancelled") is raised.
 
     Raises
     ------
     ResectError
         GDAL missing; an unreadable image or one whose size is not the camera's; a pose with a
-        geocentric CRS (no map grid); a bad resolution; nothing of the image on the DEM.
+        geocentric CRS (no map grid); a bad resolution; nothing of the image on the DEM;
+        cancelled through ``progress``.
     """
     try:
         from osgeo import gdal, osr
@@ -133,7 +139,7 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
         raise ResectError("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS",
                           field="crs")
     grid = _plan(terrain, resolution)
-    return _write(gdal, osr, src, terrain, grid, os.fspath(out_path), block, compress, threads)
+    return _write(gdal, osr, src, terrain, grid, os.fspath(out_path), block, compress, threads, progress)
 
 
 # ---------------------------------------------------------------------------- the map grid
@@ -433,7 +439,7 @@ def _visible(grid: _Grid, px, dist):
 
 
 # ---------------------------------------------------------------------------- writing
-def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads):
+def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads, progress=None):
     pose = terrain.pose
     nb = src.RasterCount
     b1 = src.GetRasterBand(1)
@@ -510,13 +516,26 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                 counts["outside"] += int(np.sum(cls == 0))
 
         workers = max(1, min(int(threads or os.cpu_count() or 1), len(jobs)))
+
+        def done(k):  # in the calling thread: the caller's feedback, and its cancel
+            if progress is not None and progress((k + 1) / len(jobs)) is False:
+                raise ResectError("orthorectify: cancelled", field="progress", code="cancelled")
+
         if workers == 1:
-            for job in jobs:
+            for k, job in enumerate(jobs):
                 run(job)
+                done(k)
         else:
             with ThreadPoolExecutor(max_workers=workers) as pool:
-                for _ in pool.map(run, jobs):
-                    pass
+                futures = [pool.submit(run, job) for job in jobs]
+                try:
+                    for k, fut in enumerate(futures):
+                        fut.result()
+                        done(k)
+                except BaseException:
+                    for fut in futures:
+                        fut.cancel()
+                    raise
         out.FlushCache()
         out = None
         floats = dtype in (gdal.GDT_Float32, gdal.GDT_Float64)

@@ -111,6 +111,17 @@ class Terrain:
         x, y = self._inverse_h.transform(X, Y)
         return self.dem.map_to_node(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
 
+    def height_at(self, X, Y) -> np.ndarray:
+        """The DEM's height under horizontal coordinates of the control's CRS, in the control's
+        height system (converted as :meth:`to_control` does); NaN off the DEM or in no data."""
+        u, v = self.control_to_node(X, Y)
+        z = self.dem.sample(u, v)
+        out = np.full(np.shape(z), np.nan)
+        ok = np.isfinite(z)
+        if ok.any():
+            out[ok] = self.to_control(np.asarray(u)[ok], np.asarray(v)[ok], z[ok])[..., 2]
+        return out
+
     def _exact_work(self, u, v, z) -> np.ndarray:
         return self.pose.to_work(self.to_control(u, v, z).reshape(-1, 3)).reshape(np.shape(u) + (3,))
 

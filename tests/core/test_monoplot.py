@@ -403,3 +403,13 @@ def test_footprint_needs_a_height_without_dem():
     rep = report(R_OBL, C_OBL, crs=None)
     with pytest.raises(ResectError, match="height"):
         footprint(rep)
+
+
+def test_height_at_map_coordinates(dem):
+    """The DEM's height under control-CRS coordinates (what a click on the map asks for), in
+    the control's height system."""
+    ter = terrain_for(report(R_OBL, C_OBL), dem)
+    X = np.array([500301.0, 500650.5, 499000.0])
+    Y = np.array([5000401.0, 5000800.25, 5000500.0])
+    z = ter.height_at(X, Y)
+    assert np.abs(z[:2] - terrain(X[:2], Y[:2])).max() < 0.05 and np.isnan(z[2])

@@ -308,3 +308,14 @@ def test_a_solved_pose_in_a_geographic_crs_with_a_utm_dem(world, tmp_path):
     ref = texture(X, Y)
     a, b = band[seen] - band[seen].mean(), ref - ref.mean()
     assert a @ b / np.sqrt((a @ a) * (b @ b)) > 0.9
+
+
+def test_progress_and_cancel(world, tmp_path):
+    tmp, rep = world
+    seen = []
+    orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 1.0, tmp_path / "p.tif", progress=seen.append)
+    assert len(seen) >= 4 and seen == sorted(seen) and seen[-1] == 1.0
+    with pytest.raises(ResectError, match="cancelled"):
+        orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 1.0, tmp_path / "c.tif",
+                     progress=lambda f: f < 0.3)
+    assert sorted(os.listdir(tmp_path)) == ["p.tif"]
