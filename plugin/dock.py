@@ -62,6 +62,7 @@ class ResectDock(QDockWidget):
     """The plugin's window (a dock; it can float)."""
 
     message_pushed = pyqtSignal(str, str, int)  # title, text, level (for tests and the log)
+    dem_changed = pyqtSignal(object)  # the chosen DEM layer (a QgsRasterLayer) or None
 
     # the plugin's iface (a test double in the tests), not qgis.utils.iface: one interface for all
     def __init__(self, iface, parent=None):  # noqa: QGS105
@@ -162,6 +163,7 @@ class ResectDock(QDockWidget):
         self.image_canvas.extentsChanged.connect(self._update_scale_bar)
         self.solver.solved.connect(self._solved)
         self.overlay_combo.layerChanged.connect(self._overlay_chosen)
+        self.dem_combo.layerChanged.connect(self._dem_chosen)
         self.ortho_action.triggered.connect(self.ortho.ask)
         self.solver.offered.connect(self._offered)
         self.solver.failed.connect(self._failed)
@@ -477,6 +479,19 @@ class ResectDock(QDockWidget):
         self.overlay.set_layer(layer)
         self._draw_overlay(self.current_outcome())
 
+    def dem_layer(self):
+        """The DEM chosen in the window (a QgsRasterLayer), or None."""
+        layer = self.dem_combo.currentLayer()
+        return layer if layer is not None and layer.isValid() else None
+
+    def set_dem_layer(self, layer):
+        self.dem_combo.setLayer(layer)
+
+    def _dem_chosen(self, layer):
+        """Another DEM (or none): what is drawn from it again, and the project told."""
+        self.dem_changed.emit(self.dem_layer())
+        self.project.save()
+
     def current_outcome(self):
         """The last solve of the image shown, or None."""
         outcome = self.solver.last_outcome
@@ -526,6 +541,7 @@ class ResectDock(QDockWidget):
         self.cancel_pending()
         self.inputs.set_control(None)
         self.control.clear()
+        self.dem_combo.setLayer(None)
         self.picks.clear()
         self.model.set_pairs([])
         self.undo_stack.clear()

@@ -28,6 +28,7 @@ from qgis.PyQt.QtWidgets import (
     QWidget,
 )
 
+from .compat import RASTER_LAYER_FILTER
 from .i18n import tr
 from .image_canvas import ImageCanvas
 from .image_overlay import VECTOR_LAYER_FILTER
@@ -153,6 +154,19 @@ def setup_ui(dock, undo_stack, model):
                                      "solved pose: heights from its Z, else the control's mean height"))
     overlay.addWidget(dock.overlay_combo, 1)
     lv.addLayout(overlay)
+    dem = QHBoxLayout()
+    dem.addWidget(QLabel(tr("Heights from the DEM")))
+    dock.dem_combo = QgsMapLayerComboBox()
+    dock.dem_combo.setObjectName("ResectDemLayer")
+    dock.dem_combo.setFilters(RASTER_LAYER_FILTER)
+    dock.dem_combo.setAllowEmptyLayer(True)
+    dock.dem_combo.setLayer(None)
+    dock.dem_combo.setToolTip(tr("A raster of ground heights (band 1, in the control's height system): the "
+                                 "heights of points without Z drawn on the image, the footprint on the "
+                                 "terrain, and Z of ground points clicked on the map; none: the control's "
+                                 "mean height"))
+    dem.addWidget(dock.dem_combo, 1)
+    lv.addLayout(dem)
     dock.pick_status = QLabel(tr("Open the image and choose the control layer, then pick pairs."))
     dock.pick_status.setObjectName("ResectPickStatus")
     dock.pick_status.setWordWrap(True)

@@ -93,7 +93,8 @@ class ProjectSync:
     when a project is read, :meth:`cleared` when it is closed.
 
     ``window`` is the dock: its ``inputs``, ``model``, ``picks``, ``undo_stack``, ``solver``,
-    ``image_path()``, ``image_canvas``, ``set_image()``, ``refresh_control()``,
+    ``image_path()``, ``image_canvas``, ``set_image()``, ``refresh_control()``, ``dem_layer()``,
+    ``set_dem_layer()``,
     ``cancel_pending()`` and ``reset()``.  While the window is being set from the project
     nothing is written back.
     """
@@ -114,12 +115,14 @@ class ProjectSync:
         w = self._window
         layer, id_field, z_field = w.inputs.control()
         image_layer = w.inputs.image_layer.currentLayer()
+        dem = w.dem_layer()
         return {
             "image": w.image_path(),
             "image_layer": image_layer.id() if image_layer is not None else None,
             "control": {"layer": layer.id() if layer is not None else None,
                         "source": layer.source() if layer is not None else None,
                         "id_field": id_field, "z_field": z_field},
+            "dem": {"layer": dem.id(), "source": dem.source()} if dem is not None else None,
             "camera": w.inputs.camera_dict(w.image_canvas.image_size()),
             "camera_source": w.inputs.camera_source.text(),
             "options": w.inputs.options(),
@@ -144,6 +147,8 @@ class ProjectSync:
             w.inputs.set_control(layer, control.get("id_field"), control.get("z_field"))
             w.refresh_control()
             w.inputs.set_options(state.get("options") or {})
+            dem = state.get("dem") or {}
+            w.set_dem_layer(find_layer(dem.get("layer"), dem.get("source")) if dem else None)
             image_layer = QgsProject.instance().mapLayer(state.get("image_layer") or "")
             with w.inputs.quiet():
                 w.inputs.image_layer.setLayer(image_layer)
