@@ -39,6 +39,7 @@ from .control_layer import ControlChoice
 from .dock_ui import setup_ui
 from .exchange_actions import ExchangeActions
 from .i18n import tr
+from .image_canvas import ImageOpenError
 from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
 from .map_tools import PickingTools
@@ -307,12 +308,17 @@ class ResectDock(QDockWidget):
 
         The pairs go with the image they were picked on: the table's are put away and the new
         image's come back (``switch_pairs`` False: the caller sets them, as a project read does).
+        False, with a message naming the file and the cause, when the image cannot be opened or
+        decoded: the image shown, its pairs, their undo history and the camera stay as they were.
         """
         old = self.image_path()
-        if path and not self.image_canvas.set_image(path):
-            self.push_message(tr("Cannot open the image {0}").format(path), MSG_CRITICAL)
-            path = ""
-        elif not path:
+        if path:
+            try:
+                self.image_canvas.set_image(path)
+            except ImageOpenError as exc:  # the image shown, its pairs and their history stay
+                self.push_message(tr("Cannot open the image {0}: {1}").format(path, exc), MSG_CRITICAL)
+                return False
+        else:
             self.image_canvas.clear_image()
         if switch_pairs and (path or old):
             self._switch_pairs(old, path)
@@ -325,6 +331,7 @@ class ResectDock(QDockWidget):
         self.marker_sync.sync()
         self._update_scale_bar()
         self._changed()
+        return True
 
     def _switch_pairs(self, old, new):
         pairs = self.picks.switch(old, self.model.pairs(), new)

@@ -19,25 +19,84 @@ from qgis.core import QgsCoordinateReferenceSystem, QgsPointXY, QgsRasterLayer, 
 from qgis.gui import QgsMapCanvas
 from qgis.PyQt.QtGui import QColor
 
-from .exif import quiet_gdal
+from ..core.errors import ResectError
+from ..core.metadata.image import gdal_exceptions, gdal_messages, verify_decodes
 
 _COUNTER = itertools.count(1)
+_DECODE_KINDS = {"JPEG": "jpeg", "PNG": "png"}  # drivers whose file structure is checked to its end
+
+
+class ImageOpenError(ValueError):
+    """An image the canvas cannot show; ``str()`` is the cause (the caller names the file)."""
+
+
+def _one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+def _cause(path: str, text, said=()) -> str:
+    """GDAL's or the core's message without the path it starts with; GDAL's own words if none."""
+    text = _one_line(text) or next((_one_line(s) for s in said if s), "")
+    for prefix in (path + ": ", os.path.basename(path) + ": "):
+        if text.startswith(prefix):
+            text = text[len(prefix):]
+    # GDAL quotes the path ("`/a/b.jpg' not recognized as …"); the core adds its metadata writers'
+    # "nothing was changed"; the caller names the file and says what stays itself
+    text = text.replace(f"`{path}' ", "").replace(f"'{path}' ", "").replace("; nothing was changed", "")
+    return text.rstrip(".") or "GDAL cannot read it"
+
+
+def open_checked(path: str):
+    """``path`` opened by GDAL and decoded in full: (dataset, GDAL module); ImageOpenError if not.
+
+    GDAL opens an image cut short (a truncated JPEG, PNG or TIFF) without complaint and later
+    renders it with grey or missing rows, printing "IReadBlock failed" for every render; the
+    core's :func:`verify_decodes` reads every pixel now (and a JPEG's or PNG's structure to its
+    end marker), so such a file is refused here, once, with the cause.  GDAL's exceptions are on
+    only inside this call, the caller's setting restored (QGIS runs without them), and its
+    messages are collected instead of printed.
+    """
+    if not os.path.exists(path):
+        raise ImageOpenError("no such file")
+    if os.path.isdir(path):
+        raise ImageOpenError("a folder, not an image")
+    with gdal_exceptions() as gdal, gdal_messages() as said:
+        try:
+            ds = gdal.OpenEx(path, gdal.OF_RASTER | gdal.OF_READONLY)
+        except (RuntimeError, ValueError) as exc:
+            raise ImageOpenError(_cause(path, exc, said)) from None
+        if ds is None or ds.RasterCount == 0:
+            raise ImageOpenError("not an image GDAL can read (no raster bands)")
+        try:
+            verify_decodes(path, _DECODE_KINDS.get(ds.GetDriver().ShortName, "other"))
+        except (ResectError, RuntimeError, ValueError) as exc:
+            raise ImageOpenError(_cause(path, exc, said)) from None
+        return ds, gdal
 
 
 def pixel_vrt(path: str) -> Optional[str]:
-    """A /vsimem VRT of ``path`` in pixel coordinates (x = col, y = −row); None if GDAL cannot."""
+    """A /vsimem VRT of ``path`` in pixel coordinates (x = col, y = −row).
+
+    ImageOpenError (with the cause) when GDAL cannot open or decode the file; None only when
+    GDAL's Python bindings are missing (QGIS then opens the file itself).
+    """
     try:
-        from osgeo import gdal
+        import osgeo.gdal  # noqa: F401
     except ImportError:  # pragma: no cover - QGIS ships GDAL
         return None
     target = f"/vsimem/resect_image_{os.getpid()}_{next(_COUNTER)}.vrt"
-    with quiet_gdal():
+    source, _ = open_checked(path)
+    with gdal_exceptions() as gdal, gdal_messages() as said:
+        # the dataset, not the path: gdal.Translate given a path it cannot open hands None on
+        # (a ValueError "Received a NULL pointer" with exceptions off)
         try:
-            ds = gdal.Translate(target, path, format="VRT")
-        except RuntimeError:
-            ds = None
-        if ds is None:
-            return None
+            ds = gdal.Translate(target, source, format="VRT")
+        except (RuntimeError, ValueError) as exc:
+            raise ImageOpenError(_cause(path, exc, said)) from None
+        finally:
+            source = None
+        if ds is None:  # pragma: no cover - exceptions are on
+            raise ImageOpenError(_cause(path, "", said))
         ds.SetGCPs([], "")
         ds.SetProjection("")
         ds.SetGeoTransform((0.0, 1.0, 0.0, 0.0, 0.0, -1.0))
@@ -65,23 +124,27 @@ class ImageCanvas(QgsMapCanvas):
         self._vrt = None
 
     # -- the image ------------------------------------------------------------------
-    def set_image(self, path: str) -> bool:
-        """Show the raster file at ``path``; False (and no image) when it cannot be opened."""
-        self.clear_image()
-        if not path:
-            return False
+    def set_image(self, path: str) -> None:
+        """Show the raster file at ``path``; ImageOpenError (the cause) when it cannot be shown.
+
+        The new layer is opened before the old one goes: an image that fails leaves the one
+        shown, its view and its VRT as they were.
+        """
         vrt = pixel_vrt(path)
-        with quiet_gdal():
-            layer = QgsRasterLayer(vrt or path, os.path.basename(path), "gdal")
-        if not layer.isValid():
+        try:
+            with gdal_messages():
+                layer = QgsRasterLayer(vrt or path, os.path.basename(path), "gdal")
+            if not layer.isValid():
+                raise ImageOpenError(_one_line(layer.error().summary()) or "QGIS cannot open it as a raster")
+        except BaseException:
             drop_vrt(vrt)
-            return False
+            raise
+        self.clear_image()
         self._layer, self._path, self._vrt = layer, path, vrt
         self.setDestinationCrs(layer.crs())
         self.setLayers([layer])
         self.zoom_full()
         self.clearExtentHistory()  # zoom previous never goes back to another image's view
-        return True
 
     def clear_image(self):
         # Let a render in flight finish first: cancelling it (stopRendering) and dropping the

@@ -151,18 +151,9 @@ def test_a_bad_camera_json(loaded, full_iface, tmp_path, name, content, causes):
 
 
 # ------------------------------------------------------------------------------ the image
-# Known failures, kept strict so that the fix shows (the image is opened by dock.py and
-# image_canvas.py).  With GDAL's exceptions off, as QGIS runs it, pixel_vrt() lets a ValueError
-# through ("Received a NULL pointer": gdal.Translate given the None of a failed Open; it catches
-# RuntimeError only) into QGIS's error dialog; with them on, the failed open has already cleared
-# the image shown and switched the pair table away from its pairs, and the message names no
-# cause.  An image GDAL opens but cannot decode (cut short) is shown without a word while every
-# render prints GDAL's "ERROR 1: … IReadBlock failed".
-CANNOT_OPEN = pytest.mark.xfail(strict=True, reason="a failed open raises (exceptions off) or clears the "
-                                "image and its pairs (exceptions on)")
-CANNOT_DECODE = pytest.mark.xfail(strict=True, reason="an image cut short opens without a message")
-
-
+# With GDAL's exceptions off, as QGIS runs it, and on, as the core's readers leave them inside
+# their calls: a file GDAL cannot open, and one it opens but cannot decode to its end (cut short,
+# which GDAL would otherwise show with missing rows and an "IReadBlock failed" on every render).
 @pytest.fixture(params=[False, True], ids=["gdal-exceptions-off", "gdal-exceptions-on"])
 def gdal_mode(request):
     """GDAL's exception mode during the test (QGIS runs without; the core's DEM reading switches
@@ -175,27 +166,60 @@ def gdal_mode(request):
     (gdal.UseExceptions if before else gdal.DontUseExceptions)()
 
 
+def _cut(path, fraction=3):
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) // fraction])
+    return path
+
+
 def _hostile_image(example, tmp_path, name):
+    """The file called ``name`` and a word its message must say about the cause."""
     if name == "text.jpg":
-        return write(tmp_path, name, "this is not an image\n")
+        return write(tmp_path, name, "this is not an image\n"), "not recognized"
     if name == "empty.png":
-        return write(tmp_path, name, b"")
+        return write(tmp_path, name, b""), "not recognized"
+    if name == "folder.tif":
+        (tmp_path / name).mkdir()
+        return tmp_path / name, "folder"
     if name == "cut.png":
-        data = (example / "photo.png").read_bytes()
-        return write(tmp_path, name, data[: len(data) // 3])
-    return tmp_path / name
+        return _cut(write(tmp_path, name, (example / "photo.png").read_bytes())), "does not decode"
+    if name in ("cut.jpg", "cut.tif"):
+        from osgeo import gdal
+
+        driver = "JPEG" if name.endswith(".jpg") else "GTiff"
+        options = ["COMPRESS=DEFLATE"] if driver == "GTiff" else []
+        gdal.Translate(str(tmp_path / name), str(example / "photo.png"), format=driver,
+                       creationOptions=options)
+        return _cut(tmp_path / name), "does not decode"
+    return tmp_path / name, "no such file"
 
 
-@pytest.mark.parametrize("name", [pytest.param("missing.tif", marks=CANNOT_OPEN),
-                                  pytest.param("text.jpg", marks=CANNOT_OPEN),
-                                  pytest.param("empty.png", marks=CANNOT_OPEN),
-                                  pytest.param("cut.png", marks=CANNOT_DECODE)])
+@pytest.mark.parametrize("name", ["missing.tif", "folder.tif", "text.jpg", "empty.png", "cut.png", "cut.jpg",
+                                  "cut.tif"])
 def test_an_image_that_cannot_be_used(loaded, full_iface, example, tmp_path, name, gdal_mode):
-    """The image shown, its pairs and its camera stay; the message names the file."""
-    path = _hostile_image(example, tmp_path, name)
+    """The image shown, its pairs and its camera stay; the message names the file and the cause,
+    and GDAL's exception mode is the one QGIS (or the caller) had."""
+    from osgeo import gdal
+
+    path, cause = _hostile_image(example, tmp_path, name)
     before = state(loaded)
-    loaded.set_image(str(path))
+    assert loaded.set_image(str(path)) is False
     messages = full_iface.messages()
     assert len(messages) == 1 and messages[0][2] == CRITICAL, messages
-    assert name in messages[0][1]
+    text = messages[0][1]
+    assert name in text and cause in text, text
+    assert "Traceback" not in text and "\n" not in text
     assert state(loaded) == before
+    assert bool(gdal.GetUseExceptions()) == gdal_mode
+    assert loaded.set_image(str(example / "photo.png")) is True  # the good image still opens
+
+
+def test_a_failed_image_keeps_the_undo_history(loaded, full_iface, tmp_path):
+    """An undo after a refused image still takes back the last pair made on the image shown."""
+    undo = loaded.undo_stack
+    undo.clear()
+    loaded.clear_pairs()
+    assert undo.canUndo() and loaded.model.rowCount() == 0
+    assert loaded.set_image(str(write(tmp_path, "text.jpg", "no image"))) is False
+    undo.undo()
+    assert len(loaded.model.pairs()) == 4
