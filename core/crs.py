@@ -27,6 +27,7 @@ from pyproj.transformer import TransformerGroup
 
 from .errors import ResectError
 from .geodesy import Ellipsoid
+from .i18n import N_
 
 # EPSG:4326, IAU_2015:49900, compound EPSG:32632+5773
 _AUTH_CODE = re.compile(r"^[A-Za-z][A-Za-z0-9_]*:[A-Za-z0-9_.]+(\+[A-Za-z0-9_.:]+)?$")
@@ -45,17 +46,18 @@ def parse_crs(value, field: str = "crs") -> CRS:
     if isinstance(value, CRS):
         return value
     if isinstance(value, bool) or value is None:
-        raise ResectError(f"{field}: no CRS given ({value!r})", field=field)
+        raise ResectError(N_("{field}: no CRS given ({value!r})").format(field=field, value=value),
+                          field=field)
     if isinstance(value, int):
         return _from_user_input(f"EPSG:{value}", value, field)
     if isinstance(value, os.PathLike):
         return _from_file(Path(value), field)
     if not isinstance(value, str):
-        raise ResectError(f"{field}: cannot read a CRS from a {type(value).__name__} ({_short(value)})",
-                          field=field)
+        raise ResectError(N_("{field}: cannot read a CRS from a {type} ({value})").format(
+            field=field, type=type(value).__name__, value=_short(value)), field=field)
     text = value.strip()
     if not text:
-        raise ResectError(f"{field}: empty CRS", field=field)
+        raise ResectError(N_("{field}: empty CRS").format(field=field), field=field)
     if text.isdigit():
         return _from_user_input(f"EPSG:{text}", value, field)
     if (_AUTH_CODE.match(text) or text.lower().startswith("urn:ogc:def:crs") or text.startswith("{")
@@ -70,8 +72,9 @@ def parse_crs(value, field: str = "crs") -> CRS:
     except CRSError:
         crs = None
     if crs is None or crs.name.lower() != text.lower():
-        raise ResectError(f"{field}: {_short(value)!r} is not a CRS (give an EPSG code such as EPSG:4326, "
-                          "WKT, a PROJ string or a .prj file)", field=field)
+        raise ResectError(N_("{field}: {value!r} is not a CRS (give an EPSG code such as EPSG:4326, WKT, a "
+                             "PROJ string or a .prj file)").format(field=field, value=_short(value)),
+                          field=field)
     return crs
 
 
@@ -79,27 +82,29 @@ def _from_user_input(text: str, original, field: str) -> CRS:
     try:
         return CRS.from_user_input(text)
     except CRSError as exc:
-        raise ResectError(f"{field}: {_short(original)!r} is not a valid CRS ({_proj_reason(exc)})",
-                          field=field) from None
+        raise ResectError(N_("{field}: {value!r} is not a valid CRS ({reason})").format(
+            field=field, value=_short(original), reason=_proj_reason(exc)), field=field) from None
 
 
 def _from_file(path: Path, field: str) -> CRS:
     try:
         raw = path.read_bytes()
     except OSError as exc:
-        raise ResectError(f"{path}: cannot read the CRS file ({exc.strerror})", field=field,
-                          path=str(path)) from None
+        raise ResectError(N_("{path}: cannot read the CRS file ({reason})").format(
+            path=path, reason=exc.strerror),
+                          field=field, path=str(path)) from None
     try:
         text = raw.decode("utf-8-sig").strip()
     except UnicodeDecodeError:
         text = raw.decode("latin-1").strip()  # old ESRI .prj files are not always UTF-8
     if not text:
-        raise ResectError(f"{path}: the CRS file is empty", field=field, path=str(path))
+        raise ResectError(N_("{path}: the CRS file is empty").format(path=path), field=field, path=str(path))
     try:
         return CRS.from_user_input(text)
     except CRSError as exc:
-        raise ResectError(f"{path}: not a valid CRS ({_proj_reason(exc)})", field=field,
-                          path=str(path)) from None
+        raise ResectError(N_("{path}: not a valid CRS ({reason})").format(
+            path=path, reason=_proj_reason(exc)),
+                          field=field, path=str(path)) from None
 
 
 def _proj_reason(exc: Exception) -> str:
@@ -148,7 +153,7 @@ def ellipsoid_of(crs: CRS) -> Ellipsoid:
     """The ellipsoid of ``crs``'s datum (semi-major axis in metres, flattening)."""
     ell = crs.ellipsoid
     if ell is None:
-        raise ResectError(f"crs: {label(crs)} has no ellipsoid", field="crs")
+        raise ResectError(N_("crs: {crs} has no ellipsoid").format(crs=label(crs)), field="crs")
     a = float(ell.semi_major_metre)
     inv_f = float(ell.inverse_flattening or 0.0)
     f = 1.0 / inv_f if inv_f > 0 else 1.0 - float(ell.semi_minor_metre) / a
@@ -163,8 +168,9 @@ def horizontal_kind(crs: CRS) -> str:
         return "projected"
     if horizontal.is_geographic:
         return "geographic"
-    raise ResectError(f"crs: {label(crs)} is of type {crs.type_name}; ground control needs a geographic, "
-                      "projected, compound or geocentric CRS", field="crs")
+    raise ResectError(N_("crs: {crs} is of type {type}; ground control needs a geographic, projected, "
+                         "compound or geocentric CRS").format(crs=label(crs), type=crs.type_name),
+                      field="crs")
 
 
 def require_metres(crs: CRS, axes, what: str):
@@ -174,8 +180,9 @@ def require_metres(crs: CRS, axes, what: str):
     if crs.is_compound:
         bad += [a for a in crs.sub_crs_list[1].axis_info if a.unit_conversion_factor != 1.0]
     if bad:
-        raise ResectError(f"{what}: {label(crs)} has axes in {bad[0].unit_name}; solving in them needs "
-                          "metres (use frame 'local')", field="frame")
+        raise ResectError(N_("{what}: {crs} has axes in {unit}; solving in them needs metres (use frame "
+                             "'local')").format(what=what, crs=label(crs), unit=bad[0].unit_name),
+                          field="frame")
 
 
 def check_ranges(crs: CRS, ground, ids) -> None:
@@ -211,11 +218,12 @@ def check_ranges(crs: CRS, ground, ids) -> None:
         r = np.linalg.norm(G, axis=1)
         k = int(np.argmin(r))
         if r[k] < 0.9 * a:
-            raise ResectError(f"point {ids[k]}: ({', '.join(f'{v:.6g}' for v in G[k])}) lies "
-                              f"{(a - r[k]) / 1e3:.0f} km below the surface of the earth: not geocentric "
-                              f"coordinates, but {label(crs)} is geocentric (X, Y, Z from the earth's "
-                              "centre, metres); give the CRS the coordinates are in", point=ids[k], field="X",
-                              code="crs_range")
+            raise ResectError(N_("point {id}: ({values}) lies {depth:.0f} km below the surface of the earth: "
+                                 "not geocentric coordinates, but {crs} is geocentric (X, Y, Z from the "
+                                 "earth's centre, metres); give the CRS the coordinates are in").format(
+                id=ids[k], values=", ".join(f"{v:.6g}" for v in G[k]), depth=(a - r[k]) / 1e3,
+                crs=label(crs)),
+                point=ids[k], field="X", code="crs_range")
     elif horizontal.is_geographic:
         axis = next((x for x in horizontal.axis_info if x.direction.lower() in ("east", "west")),
                     horizontal.axis_info[0])
@@ -227,24 +235,26 @@ def check_ranges(crs: CRS, ground, ids) -> None:
         if not bad.any():
             return
         k = int(np.flatnonzero(bad)[0])
-        where = f"point {ids[k]}: "
-        what = f"{label(crs)} is geographic, X longitude and Y latitude in {unit}s"
+        what = N_("{crs} is geographic, X longitude and Y latitude in {unit}s").format(
+            crs=label(crs), unit=unit)
+        values = dict(id=ids[k], X=X[k], Y=Y[k], what=what, unit=unit, lat_max=lat_max, lon_min=lon_min,
+                      lon_max=lon_max)
         if bad.all() and np.all(np.abs(np.c_[X, Y]) > lon_max):
-            raise ResectError(f"{where}X = {X[k]:.10g}, Y = {Y[k]:.10g} are not longitude and latitude: "
-                              f"they look like projected coordinates (metres), but {what}; give the CRS they "
-                              "are in (a UTM zone, EPSG:326xx, or the national grid)", point=ids[k],
-                              field="X", code="crs_range")
+            raise ResectError(N_("point {id}: X = {X:.10g}, Y = {Y:.10g} are not longitude and latitude: "
+                                 "they look like projected coordinates (metres), but {what}; give the CRS "
+                                 "they are in (a UTM zone, EPSG:326xx, or the national grid)"
+                                 ).format(**values), point=ids[k], field="X", code="crs_range")
         # most points out of range, and all in range when swapped: a swap, not a typo
         if (2 * bad.sum() > len(G) and np.all(np.abs(X) <= lat_max)
                 and np.all((Y >= lon_min) & (Y <= lon_max))):
-            raise ResectError(f"{where}latitude Y = {Y[k]:.10g} is beyond ±{lat_max:g} {unit}s: latitude and "
-                              f"longitude look swapped ({what}: longitude first)", point=ids[k], field="Y",
-                              code="crs_range")
-        if bad_lat[k]:
-            raise ResectError(f"{where}latitude Y = {Y[k]:.10g} is beyond ±{lat_max:g} {unit}s ({what})",
+            raise ResectError(N_("point {id}: latitude Y = {Y:.10g} is beyond ±{lat_max:g} {unit}s: latitude "
+                                 "and longitude look swapped ({what}: longitude first)").format(**values),
                               point=ids[k], field="Y", code="crs_range")
-        raise ResectError(f"{where}longitude X = {X[k]:.10g} is outside {lon_min:g}…{lon_max:g} {unit}s "
-                          f"({what})", point=ids[k], field="X", code="crs_range")
+        if bad_lat[k]:
+            raise ResectError(N_("point {id}: latitude Y = {Y:.10g} is beyond ±{lat_max:g} {unit}s ({what})"
+                                 ).format(**values), point=ids[k], field="Y", code="crs_range")
+        raise ResectError(N_("point {id}: longitude X = {X:.10g} is outside {lon_min:g}…{lon_max:g} {unit}s "
+                             "({what})").format(**values), point=ids[k], field="X", code="crs_range")
     elif horizontal.is_projected and horizontal.area_of_use is not None:
         w, s, e, n = horizontal.area_of_use.bounds
         margin = 0.5
@@ -261,10 +271,12 @@ def check_ranges(crs: CRS, ground, ids) -> None:
         inside = np.isfinite(lon) & np.isfinite(lat) & (lon >= w - margin) & (lon <= e + margin) & (
             lat >= s - margin) & (lat <= n + margin)
         if not inside.any():
-            raise ResectError(f"point {ids[0]}: X = {X[0]:.10g}, Y = {Y[0]:.10g} look like longitude and "
-                              f"latitude in degrees (inside the area of {label(crs)} read so, far outside it "
-                              "as map coordinates); give their geographic CRS (EPSG:4326 or the datum's "
-                              "own), or the projected coordinates", point=ids[0], field="X", code="crs_range")
+            raise ResectError(N_("point {id}: X = {X:.10g}, Y = {Y:.10g} look like longitude and latitude in "
+                                 "degrees (inside the area of {crs} read so, far outside it as map "
+                                 "coordinates); give their geographic CRS (EPSG:4326 or the datum's own), or "
+                                 "the projected coordinates").format(id=ids[0], X=X[0], Y=Y[0],
+                                                                     crs=label(crs)),
+                              point=ids[0], field="X", code="crs_range")
 
 
 def geometry_transformer(crs: CRS, geod3: CRS) -> Transformer:
@@ -277,8 +289,8 @@ def geometry_transformer(crs: CRS, geod3: CRS) -> Transformer:
             warnings.simplefilter("ignore")  # pyproj warns about missing grids; we say it better
             group = TransformerGroup(crs, geod3, always_xy=True, allow_ballpark=False)
     except ProjError as exc:
-        raise ResectError(f"crs: PROJ cannot transform {src} to {dst} ({_first_line(exc)})",
-                          field="crs", code="crs_transform") from None
+        raise ResectError(N_("crs: PROJ cannot transform {source} to {target} ({reason})").format(
+            source=src, target=dst, reason=_first_line(exc)), field="crs", code="crs_transform") from None
     usable = [t for t in group.transformers if "ballpark" not in t.description.lower()]
     if usable:
         return usable[0]
@@ -289,16 +301,22 @@ def geometry_transformer(crs: CRS, geod3: CRS) -> Transformer:
                 grids.append(g.short_name)
     vertical = crs.sub_crs_list[1].name if crs.is_compound else None
     if grids:
-        what = f"the heights ({vertical}) need" if vertical else "it needs"
-        raise ResectError(f"crs: {src}: {what} the grid {' or '.join(grids)}, which PROJ does not have "
-                          "(no network here); install it in a PROJ data directory, or give the control "
-                          "with ellipsoidal heights", field="crs", code="crs_grid_missing")
+        template = (N_("crs: {source}: the heights ({vertical}) need the grid {grids}, which PROJ does not "
+                       "have (no network here); install it in a PROJ data directory, or give the control "
+                       "with ellipsoidal heights") if vertical else
+                    N_("crs: {source}: it needs the grid {grids}, which PROJ does not have (no network "
+                       "here); install it in a PROJ data directory, or give the control with ellipsoidal "
+                       "heights"))
+        raise ResectError(template.format(source=src, vertical=vertical, grids=" or ".join(grids)),
+                          field="crs", code="crs_grid_missing")
     if vertical:
-        raise ResectError(f"crs: PROJ knows no transformation from {src} to {dst}: nothing converts "
-                          f"'{vertical}' heights to ellipsoidal heights (PROJ would only treat them as "
-                          "ellipsoidal); give ellipsoidal heights, or the horizontal CRS alone to take "
-                          "Z as ellipsoidal", field="crs", code="crs_transform")
-    raise ResectError(f"crs: PROJ cannot transform {src} to {dst}", field="crs", code="crs_transform")
+        raise ResectError(N_("crs: PROJ knows no transformation from {source} to {target}: nothing converts "
+                             "'{vertical}' heights to ellipsoidal heights (PROJ would only treat them as "
+                             "ellipsoidal); give ellipsoidal heights, or the horizontal CRS alone to take Z "
+                             "as ellipsoidal").format(source=src, target=dst, vertical=vertical),
+                          field="crs", code="crs_transform")
+    raise ResectError(N_("crs: PROJ cannot transform {source} to {target}").format(source=src, target=dst),
+                      field="crs", code="crs_transform")
 
 
 def wgs84_transformer(src: CRS, probe_point):
@@ -322,12 +340,14 @@ def wgs84_transformer(src: CRS, probe_point):
             warnings.simplefilter("ignore")
             loose = Transformer.from_crs(src, dst, always_xy=True)
     except ProjError as exc:
-        notes.append(("crs_no_wgs84", f"PROJ cannot transform {label(src)} to {label(dst)} "
-                      f"({_first_line(exc)}): position_wgs84 is null"))
+        notes.append(("crs_no_wgs84", N_("PROJ cannot transform {source} to {target} ({reason}): "
+                                         "position_wgs84 is null").format(
+            source=label(src), target=label(dst), reason=_first_line(exc))))
         return None, notes
-    notes.append(("crs_wgs84_ballpark", f"PROJ knows no datum transformation from {label(src)} to WGS 84: "
-                  "position_wgs84 takes the two datums as coinciding (a ballpark value: decimetres "
-                  "to metres off, depending on the datum)"))
+    notes.append(("crs_wgs84_ballpark", N_(
+        "PROJ knows no datum transformation from {source} to WGS 84: position_wgs84 takes the two datums as "
+        "coinciding (a ballpark value: decimetres to metres off, depending on the datum)").format(
+        source=label(src))))
     return loose, notes
 
 

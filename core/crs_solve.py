@@ -15,6 +15,7 @@ import numpy as np
 from .crs import describe, label
 from .errors import ResectError
 from .ground_frame import GroundFrame
+from .i18n import N_
 from .plausibility import check_ground
 from .results import Note
 from .rotation import angle_jacobian, angle_names, angles_from_matrix, yaw_pitch_roll, yaw_pitch_roll_jacobian
@@ -94,7 +95,7 @@ def _in_frame(points, crs, frame):
         inner = replace(inner, ground_sigma=np.sqrt(points.ground_sigma**2 @ (gf._enu0**2).T))
     active = points.used | points.check
     check_ground([pid for pid, a in zip(points.ids, active) if a], inner.ground[active],
-                 frame=f"the metric frame of {label(gf.crs)}")
+                 frame=N_("the metric frame of {crs}").format(crs=label(gf.crs)))
     return gf, inner
 
 
@@ -112,9 +113,10 @@ def _refuse_if_swapped(gf, solve_cartesian, points, camera, frame, options):
         return
     if any(n.code == "poor_fit" for n in result.warnings):
         return
-    raise ResectError(f"control points: no pose fits them as given, but one does with X and Y swapped "
-                      f"(σ0 = {result.sigma0:.3g} mm): latitude and longitude look swapped ({label(gf.crs)} "
-                      "takes X as the longitude, Y as the latitude)", field="X", code="crs_swapped")
+    raise ResectError(N_("control points: no pose fits them as given, but one does with X and Y swapped "
+                         "(σ0 = {sigma0:.3g} mm): latitude and longitude look swapped ({crs} takes X as the "
+                         "longitude, Y as the latitude)").format(sigma0=result.sigma0, crs=label(gf.crs)),
+                      field="X", code="crs_swapped")
 
 
 def express(gf: GroundFrame, result, points):
@@ -162,12 +164,12 @@ def express(gf: GroundFrame, result, points):
         extras["grid_approximation"] = ga.to_dict()
         if cov is not None and ga.exceeds(cov):
             dC, dth = ga.centre_shift, ga.rotation_shift
-            notes.append(Note("grid_approximation", (
-                f"solving in the map grid of {label(gf.crs)} shifts the centre by "
-                f"({dC[0]:.3f}, {dC[1]:.3f}, {dC[2]:.3f}) m and the attitude by "
-                f"{1e3 * np.linalg.norm(dth):.3f} mrad (scale error, turning grid north, earth curvature: "
-                f"up to {ga.max_deformation:.2f} m of deformation over the block), more than the result's "
-                "own σ; solve in frame 'local'")))
+            notes.append(Note("grid_approximation", N_(
+                "solving in the map grid of {crs} shifts the centre by ({dx:.3f}, {dy:.3f}, {dz:.3f}) m and "
+                "the attitude by {dtheta:.3f} mrad (scale error, turning grid north, earth curvature: up to "
+                "{deformation:.2f} m of deformation over the block), more than the result's own σ; solve in "
+                "frame 'local'").format(crs=label(gf.crs), dx=dC[0], dy=dC[1], dz=dC[2],
+                                        dtheta=1e3 * np.linalg.norm(dth), deformation=ga.max_deformation)))
     pyr = result.pyramid
     if pyr is not None:
         Cp, Rp, covp = _express_pose(gf, pyr.position, pyr.rotation,

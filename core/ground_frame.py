@@ -62,6 +62,7 @@ from .crs import (
 )
 from .errors import ResectError
 from .geodesy import Ellipsoid, ecef_to_geodetic, enu_matrix, geodetic_to_ecef, rotation_about_up
+from .i18n import N_
 from .rotation import skew
 
 FRAMES = ("local", "grid")
@@ -168,12 +169,12 @@ class GroundFrame:
         [[-516.1, -483.4, -10.0], [516.1, 483.4, 10.0]]
         """
         if frame not in FRAMES:
-            raise ResectError(f"frame: unknown value {frame!r} (use one of {', '.join(FRAMES)})",
-                              field="frame")
+            raise ResectError(N_("frame: unknown value {value!r} (use one of {choices})").format(
+                value=frame, choices=", ".join(FRAMES)), field="frame")
         crs = parse_crs(crs)
         ground = np.asarray(ground, dtype=float).reshape(-1, 3)
         if len(ground) == 0:
-            raise ResectError("control points: no ground coordinates to place in a CRS", field="X")
+            raise ResectError(N_("control points: no ground coordinates to place in a CRS"), field="X")
         ids = list(ids) if ids is not None else [str(k + 1) for k in range(len(ground))]
         check_ranges(crs, ground, ids)  # degrees beyond ±90°, metres declared degrees, …
         notes = []
@@ -186,25 +187,27 @@ class GroundFrame:
             kind = horizontal_kind(crs)
             geod = crs.geodetic_crs
             if geod is None:
-                raise ResectError(f"crs: {label(crs)} has no geodetic datum; cannot place it on the earth",
-                                  field="crs")
+                raise ResectError(N_("crs: {crs} has no geodetic datum; cannot place it on the earth").format(
+                    crs=label(crs)), field="crs")
             geod3 = geod.to_3d()
             ell = ellipsoid_of(geod3)
             transformer = geometry_transformer(crs, geod3)
             operation = transformer.description
             if crs.is_compound:
                 heights = "geoid"
-                notes.append(("crs_heights_geoid", f"heights converted to ellipsoidal heights on "
-                              f"{geod3.name} by PROJ: {operation}"))
+                notes.append(("crs_heights_geoid", N_(
+                    "heights converted to ellipsoidal heights on {datum} by PROJ: {operation}").format(
+                    datum=geod3.name, operation=operation)))
             elif len(crs.axis_info) == 2:
                 heights = "assumed ellipsoidal"
                 axis = crs.axis_info[0]
                 if kind == "projected" and axis.unit_conversion_factor != 1.0:
                     # PROJ would read the Z of a 2-D CRS in metres; a map in feet has heights in feet
                     z_factor, z_unit = float(axis.unit_conversion_factor), axis.unit_name
-                notes.append(("crs_heights_ellipsoidal", f"{label(crs)} is 2-D: Z is taken as the "
-                              f"ellipsoidal height on {geod3.name}, in {z_unit}s (give a compound CRS "
-                              "for heights above a geoid)"))
+                notes.append(("crs_heights_ellipsoidal", N_(
+                    "{crs} is 2-D: Z is taken as the ellipsoidal height on {datum}, in {unit}s (give a "
+                    "compound CRS for heights above a geoid)").format(crs=label(crs), datum=geod3.name,
+                                                                       unit=z_unit)))
             else:
                 heights = "ellipsoidal"
         proto = cls(crs=crs, frame=frame, kind=kind, ellipsoid=ell, geodetic_crs=geod3,
@@ -232,14 +235,14 @@ class GroundFrame:
 
     def _check_grid_frame(self):
         if self.kind == "geographic":
-            raise ResectError(f"frame 'grid': {label(self.crs)} is geographic (degrees), not a map grid; "
-                              "use frame 'local'", field="frame")
+            raise ResectError(N_("frame 'grid': {crs} is geographic (degrees), not a map grid; use frame "
+                                 "'local'").format(crs=label(self.crs)), field="frame")
         if self.kind == "projected":
             require_metres(self.crs, self.crs.axis_info, "frame 'grid'")
             J = self._grid_jacobian(self.origin_ecef)
             if np.linalg.det(J[:2, :2]) <= 0:
-                raise ResectError(f"frame 'grid': the axes of {label(self.crs)} are left-handed in "
-                                  "easting-first order; use frame 'local'", field="frame")
+                raise ResectError(N_("frame 'grid': the axes of {crs} are left-handed in easting-first "
+                                     "order; use frame 'local'").format(crs=label(self.crs)), field="frame")
 
     # ---------------------------------------------------------------- coordinate maps
     def to_geodetic(self, xyz, ids=None):
@@ -478,11 +481,14 @@ class GroundFrame:
         bad = np.flatnonzero(~np.all(np.isfinite(out), axis=-1))
         if bad.size:
             k = int(bad[0])
-            where = f"point {ids[k]}" if ids is not None else "a point"
-            raise ResectError(f"{where}: PROJ cannot transform ({', '.join(f'{v:.10g}' for v in inp[k])}) "
-                              f"from {label(src)} to {label(dst)} (outside the CRS's area, or a grid "
-                              "it needs is missing)", point=ids[k] if ids is not None else None,
-                              field="X", code="crs_transform")
+            template = (N_("point {id}: PROJ cannot transform ({values}) from {source} to {target} (outside "
+                           "the CRS's area, or a grid it needs is missing)") if ids is not None else
+                        N_("a point: PROJ cannot transform ({values}) from {source} to {target} (outside "
+                           "the CRS's area, or a grid it needs is missing)"))
+            raise ResectError(template.format(id=ids[k] if ids is not None else None,
+                                              values=", ".join(f"{v:.10g}" for v in inp[k]),
+                                              source=label(src), target=label(dst)),
+                              point=ids[k] if ids is not None else None, field="X", code="crs_transform")
 
 
 

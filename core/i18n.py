@@ -140,7 +140,8 @@ def _templates():
                 if name in names:  # the same value twice: the same text twice
                     pattern.append(f"(?P=f{names.index(name)})")
                     continue
-                pattern.append(f"(?P<f{len(names)}>.+?)")
+                # a value may be empty (an optional clause such as " (and 2 other points)")
+                pattern.append(f"(?P<f{len(names)}>.*?)")
                 names.append(name)
         out.append((re.compile("".join(pattern), re.S), names, _FIELD.sub(
             lambda m: "{" + (m.group(1) or "") + "}", msgstr), msgid))

@@ -26,6 +26,7 @@ from __future__ import annotations
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 # |coordinate| in any unit: 1e9 m is a million kilometres; 1e9 mm of photo coordinates a km
 MAX_MAGNITUDE = 1e9
@@ -44,6 +45,10 @@ MAX_ISOLATION = 1e4
 
 def _g(value) -> str:
     return f"{float(value):.6g}"
+
+
+# what check_values's callers call their values (catalogue entries: the messages' nested values)
+_WHAT = (N_("coordinate"), N_("photo coordinate"), N_("pixel coordinate"))
 
 
 def check_values(ids, arr, names, what: str = "") -> None:
@@ -70,18 +75,20 @@ def check_values(ids, arr, names, what: str = "") -> None:
     if bad.size:
         i, j = bad[0]
         others = len(np.unique(bad[:, 0])) - 1
-        more = f" (and {others} other point{'s' if others > 1 else ''})" if others else ""
-        raise ResectError(f"point {ids[i]}: {names[j]} = {arr[i, j]:.6g} is too large to be a "
-                          f"{what or 'coordinate'} (|{names[j]}| > {MAX_MAGNITUDE:.0e}){more}: a typo, "
-                          "or a value in another unit?", point=ids[i], field=names[j], code="implausible")
+        more = (N_(" (and {n} other point)") if others == 1 else N_(" (and {n} other points)")).format(
+            n=others) if others else ""
+        raise ResectError(N_("point {id}: {name} = {value:.6g} is too large to be a {what} (|{name}| > "
+                             "{limit:.0e}){more}: a typo, or a value in another unit?").format(
+            id=ids[i], name=names[j], value=arr[i, j], what=what or _WHAT[0], limit=MAX_MAGNITUDE, more=more),
+            point=ids[i], field=names[j], code="implausible")
 
 
 def check_camera_value(name: str, value: float, bound: float, unit: str) -> None:
     """Refuse a camera length or size above ``bound`` (the cause: a typo or another unit)."""
     if abs(value) > bound:
-        raise ResectError(f"camera: {name} = {value:.6g} {unit} is not plausible (more than "
-                          f"{bound:.0e} {unit}): a typo, or a value in another unit?", field=name,
-                          code="implausible")
+        raise ResectError(N_("camera: {name} = {value:.6g} {unit} is not plausible (more than {bound:.0e} "
+                             "{unit}): a typo, or a value in another unit?").format(
+            name=name, value=value, unit=unit, bound=bound), field=name, code="implausible")
 
 
 def check(points, camera) -> None:
@@ -137,10 +144,11 @@ def check_image(ids, image, unit: str, camera) -> None:
         outside = ((image[:, 0] < -W) | (image[:, 0] > 2 * W) | (image[:, 1] < -H) | (image[:, 1] > 2 * H))
         if outside.any():
             k = int(np.argmax(np.maximum(np.abs(image[:, 0] - W / 2) / W, np.abs(image[:, 1] - H / 2) / H)))
-            raise ResectError(f"point {ids[k]}: col, row = ({_g(image[k, 0])}, {_g(image[k, 1])}) px lie far "
-                              f"outside the camera's image ({W} × {H} px){_others(outside, k)}: measured on "
-                              "an image of another size, or the camera's width and height wrong?",
-                              point=ids[k], field="col", code="implausible")
+            raise ResectError(N_("point {id}: col, row = ({col}, {row}) px lie far outside the camera's "
+                                 "image ({width} × {height} px){others}: measured on an image of another "
+                                 "size, or the camera's width and height wrong?").format(
+                id=ids[k], col=_g(image[k, 0]), row=_g(image[k, 1]), width=W, height=H,
+                others=_others(outside, k)), point=ids[k], field="col", code="implausible")
         xy = camera.pixel_to_photo(image)
     else:
         xy = np.asarray(image, dtype=float)
@@ -149,46 +157,54 @@ def check_image(ids, image, unit: str, camera) -> None:
             outside = ratio > FRAME_MARGIN
             if outside.any():
                 k = int(np.argmax(ratio))
-                raise ResectError(f"point {ids[k]}: photo coordinates (x, y) = ({_g(xy[k, 0])}, "
-                                  f"{_g(xy[k, 1])}) mm are larger than the image frame (±{_g(frame[0])} × "
-                                  f"±{_g(frame[1])} mm){_others(outside, k)}: pixels given as mm?",
-                                  point=ids[k], field="x", code="implausible")
+                raise ResectError(N_("point {id}: photo coordinates (x, y) = ({x}, {y}) mm are larger than "
+                                     "the image frame (±{half_width} × ±{half_height} mm){others}: pixels "
+                                     "given as mm?").format(
+                    id=ids[k], x=_g(xy[k, 0]), y=_g(xy[k, 1]), half_width=_g(frame[0]),
+                    half_height=_g(frame[1]), others=_others(outside, k)),
+                    point=ids[k], field="x", code="implausible")
     if frame is not None and (abs(x0) > frame[0] or abs(y0) > frame[1]):
-        raise ResectError(f"camera: principal_point ({_g(x0)}, {_g(y0)}) mm lies outside the image frame "
-                          f"(±{_g(frame[0])} × ±{_g(frame[1])} mm around its centre): measured from the "
-                          "top-left corner? (then say \"principal_point_origin\": \"top-left-y-down\")",
-                          field="principal_point", code="implausible")
+        raise ResectError(N_("camera: principal_point ({x0}, {y0}) mm lies outside the image frame "
+                             "(±{half_width} × ±{half_height} mm around its centre): measured from the "
+                             "top-left corner? (then say \"principal_point_origin\": "
+                             "\"top-left-y-down\")").format(
+            x0=_g(x0), y0=_g(y0), half_width=_g(frame[0]), half_height=_g(frame[1])),
+            field="principal_point", code="implausible")
     r = np.hypot(xy[:, 0] - x0, xy[:, 1] - y0)
     slope = r / f
     if np.any(slope > MAX_RAY_SLOPE):
         k = int(np.argmax(slope))
         angle = np.degrees(np.arctan(slope[k]))
-        where = f"point {ids[k]}: " + ("col, row" if unit == "px" else "photo coordinates")
         if unit == "px" or frame is not None:
-            cause = ("the point is inside the image frame, so the focal length is too short for it: "
-                     "f in another unit (cm, m)?")
+            cause = N_("the point is inside the image frame, so the focal length is too short for it: "
+                       "f in another unit (cm, m)?")
         else:
-            cause = "pixels given as mm, or the focal length in another unit?"
-        others = _others(slope > MAX_RAY_SLOPE, k)
-        raise ResectError(f"{where} lie {slope[k]:.3g}× the focal length ({_g(f)} mm) from the principal "
-                          f"point, a ray {angle:.1f}° off the optical axis{others}: {cause}", point=ids[k],
-                          field="focal_length" if frame is not None else "x", code="implausible")
+            cause = N_("pixels given as mm, or the focal length in another unit?")
+        template = (N_("point {id}: col, row lie {slope:.3g}× the focal length ({f} mm) from the principal "
+                       "point, a ray {angle:.1f}° off the optical axis{others}: {cause}") if unit == "px" else
+                    N_("point {id}: photo coordinates lie {slope:.3g}× the focal length ({f} mm) from the "
+                       "principal point, a ray {angle:.1f}° off the optical axis{others}: {cause}"))
+        raise ResectError(template.format(id=ids[k], slope=slope[k], f=_g(f), angle=angle,
+                                          others=_others(slope > MAX_RAY_SLOPE, k), cause=cause),
+                          point=ids[k], field="focal_length" if frame is not None else "x",
+                          code="implausible")
     if len(r) > 1 and np.max(slope) < MIN_RAY_SLOPE:
-        raise ResectError(f"control points: every point lies within {_g(np.max(r))} mm of the principal "
-                          f"point, under {MIN_RAY_SLOPE:g}× the focal length ({_g(f)} mm; a field of view "
-                          f"under {2 * np.degrees(MIN_RAY_SLOPE):.3f}°): photo coordinates in m, or the "
-                          "focal length in µm?", field="x", code="implausible")
+        raise ResectError(N_("control points: every point lies within {r} mm of the principal point, "
+                             "under {slope:g}× the focal length ({f} mm; a field of view under {fov:.3f}°): "
+                             "photo coordinates in m, or the focal length in µm?").format(
+            r=_g(np.max(r)), slope=MIN_RAY_SLOPE, f=_g(f), fov=2 * np.degrees(MIN_RAY_SLOPE)),
+            field="x", code="implausible")
     if not camera.distortion.is_zero:
         with np.errstate(invalid="ignore"):  # inf − inf where the correction overflowed
             shift = np.hypot(*(camera.correct(xy) - xy).T)
         bad = ~np.isfinite(shift) | (shift > np.maximum(r, 1e-9 * f))
         if bad.any():
             k = int(np.flatnonzero(bad)[0])
-            raise ResectError(f"camera: the distortion correction moves point {ids[k]} by "
-                              f"{_g(shift[k])} mm, more than its {_g(r[k])} mm from the principal point: "
-                              "coefficients for another unit (pixels, normalised coordinates) or model "
-                              "(OpenCV's goes the other way)?", point=ids[k], field="distortion",
-                              code="implausible")
+            raise ResectError(N_("camera: the distortion correction moves point {id} by {shift} mm, more "
+                                 "than its {r} mm from the principal point: coefficients for another unit "
+                                 "(pixels, normalised coordinates) or model (OpenCV's goes the other way)?"
+                                 ).format(id=ids[k], shift=_g(shift[k]), r=_g(r[k])),
+                              point=ids[k], field="distortion", code="implausible")
 
 
 def check_ground(ids, ground, frame: str = "") -> None:
@@ -219,16 +235,21 @@ def check_ground(ids, ground, frame: str = "") -> None:
     if d[k] > MAX_ISOLATION * scale:
         j = int(np.argmax(np.abs(G[k] - centre)))
         name = "XYZ"[j] if not frame else None
-        what = (f"{name} = {G[k, j]:.6g} (the others' is about {centre[j]:.6g}) puts it" if not frame
-                else f"in {frame} it lies")
-        raise ResectError(f"point {ids[k]}: {what} {d[k] / scale:.3g}× farther from the other points' "
-                          "centre than they lie from it: a typo, or a value in another unit?",
+        template = (N_("point {id}: {name} = {value:.6g} (the others' is about {centre:.6g}) puts it "
+                       "{ratio:.3g}× farther from the other points' centre than they lie from it: a typo, "
+                       "or a value in another unit?") if not frame else
+                    N_("point {id}: in {frame} it lies {ratio:.3g}× farther from the other points' centre "
+                       "than they lie from it: a typo, or a value in another unit?"))
+        raise ResectError(template.format(id=ids[k], name=name, value=G[k, j], centre=centre[j], frame=frame,
+                                          ratio=d[k] / scale),
                           point=ids[k], field=name or "X", code="implausible")
 
 
 def _others(mask, k) -> str:
     n = int(np.count_nonzero(mask)) - (1 if mask[k] else 0)
-    return f" (as are {n} other point{'s' if n > 1 else ''})" if n else ""
+    if not n:
+        return ""
+    return (N_(" (as are {n} other point)") if n == 1 else N_(" (as are {n} other points)")).format(n=n)
 
 
 __all__ = ["FRAME_MARGIN", "MAX_FOCAL_LENGTH", "MAX_IMAGE_SIDE", "MAX_ISOLATION", "MAX_MAGNITUDE",

@@ -448,42 +448,59 @@ def tau_tests(adjustment, ids: Sequence[str], alpha: float = ALPHA0, power: floa
                     tau_critical_value(r, alpha), alpha, s0, "tau", r, delta0, point.reshape(n))
 
 
-def _sigma_phrase(s: Snooping) -> str:
-    if s.test == "w":
-        return f"Baarda's w-test against the a-priori σ0 = {s.sigma:.4g} mm"
-    return f"the τ-test per point with the a-posteriori σ̂0 = {s.sigma:.4g} mm (no image σ given), r = {s.dof}"
-
-
 def _mm(value: float, mm_per_pixel: Optional[float]) -> str:
     if not math.isfinite(value):
-        return "beyond reach"
+        return N_("beyond reach")
     return f"{value:.3g} mm" + (f" ({value / mm_per_pixel:.3g} px)" if mm_per_pixel else "")
+
+
+# The warning's sentence is one catalogue template per test, whose last field is one of the
+# endings below (each a whole template, so that .i18n.translate_message finds its values)
+_BLUNDER_TAU = N_(
+    "suspected gross error: its normalised residual over both coordinates is τ = {w:.2f}, the larger "
+    "on its {axis} coordinate (τ{axis} = {w_axis:.2f}) (the τ-test per point with the a-posteriori "
+    "σ̂0 = {sigma:.4g} mm (no image σ given), r = {dof}: critical value {critical:.2f} at α0 = {alpha:g} %; "
+    "redundancy number {redundancy:.2f}, minimal detectable error {mdb}); {ending}")
+_BLUNDER_W = N_(
+    "suspected gross error: the largest normalised residual is |w| = {w:.2f} on its {axis} coordinate "
+    "(Baarda's w-test against the a-priori σ0 = {sigma:.4g} mm: critical value {critical:.2f} at "
+    "α0 = {alpha:g} %; redundancy number {redundancy:.2f}, minimal detectable error {mdb}); {ending}")
+_CHECK = N_("check its id, its image measurement and its ground coordinates")
+# [affected is one point?][removable?] with affected points
+_ENDINGS_AFFECTED = {
+    (True, True): N_("point {points} is above the critical value too, only because one blunder spreads "
+                     "over the residuals (not flagged) — re-test after removing this point (--snoop "
+                     "iterate); check its id, its image measurement and its ground coordinates"),
+    (False, True): N_("points {points} are above the critical value too, only because one blunder spreads "
+                      "over the residuals (not flagged) — re-test after removing this point (--snoop "
+                      "iterate); check its id, its image measurement and its ground coordinates"),
+    (True, False): N_("point {points} is above the critical value too, only because one blunder spreads "
+                      "over the residuals (not flagged); without it fewer than {n} points would be left, "
+                      "so it is not removed: re-measure it or add points; check its id, its image "
+                      "measurement and its ground coordinates"),
+    (False, False): N_("points {points} are above the critical value too, only because one blunder "
+                       "spreads over the residuals (not flagged); without it fewer than {n} points would "
+                       "be left, so it is not removed: re-measure it or add points; check its id, its "
+                       "image measurement and its ground coordinates"),
+}
+_ENDING_KEPT = N_("without it fewer than {n} points would be left, so it is not removed: re-measure it or "
+                  "add points; check its id, its image measurement and its ground coordinates")
 
 
 def blunder_note_text(s: Snooping, removable: bool = True, mm_per_pixel: Optional[float] = None) -> str:
     """The warning's sentence; ``removable``: enough points are left to solve without it;
     ``mm_per_pixel``: the camera's pixel size, to give the errors in pixels beside mm."""
     i, j, w = s.largest
-    axis = "xy"[j]
-    if s.test == "tau":
-        found = (f"its normalised residual over both coordinates is τ = {w:.2f}, the larger on its "
-                 f"{axis} coordinate (τ{axis} = {s.w[i, j]:.2f})")
-    else:
-        found = f"the largest normalised residual is |w| = {abs(w):.2f} on its {axis} coordinate"
-    text = (f"suspected gross error: {found} ({_sigma_phrase(s)}: critical value {s.critical:.2f} at "
-            f"α0 = {100 * s.alpha:g} %; redundancy number {s.redundancy[i, j]:.2f}, minimal detectable "
-            f"error {_mm(s.mdb[i, j], mm_per_pixel)})")
     affected = s.affected
     if affected:
-        text += (f"; {'point' if len(affected) == 1 else 'points'} {', '.join(affected)} "
-                 f"{'is' if len(affected) == 1 else 'are'} above the critical value too, only because "
-                 "one blunder spreads over the residuals (not flagged)")
-        if removable:
-            text += " — re-test after removing this point (--snoop iterate)"
-    if not removable:
-        text += (f"; without it fewer than {MIN_POINTS_AFTER_REMOVAL} points would be left, so it is "
-                 "not removed: re-measure it or add points")
-    return text + "; check its id, its image measurement and its ground coordinates"
+        ending = _ENDINGS_AFFECTED[len(affected) == 1, removable]
+    else:
+        ending = _CHECK if removable else _ENDING_KEPT
+    ending = ending.format(points=", ".join(affected), n=MIN_POINTS_AFTER_REMOVAL)
+    return (_BLUNDER_TAU if s.test == "tau" else _BLUNDER_W).format(
+        w=w if s.test == "tau" else abs(w), axis="xy"[j], w_axis=s.w[i, j], sigma=s.sigma, dof=s.dof,
+        critical=s.critical, alpha=100 * s.alpha, redundancy=s.redundancy[i, j],
+        mdb=_mm(s.mdb[i, j], mm_per_pixel), ending=ending)
 
 
 # ----------------------------------------------------------------------- leave-one-out

@@ -1,0 +1,126 @@
+"""The core's errors and warnings in Chinese: each sentence found in the catalogue and its
+values (point ids, file names, numbers) carried over unchanged; the objects stay English."""
+
+import importlib.util
+import re
+import string
+from pathlib import Path
+
+import numpy as np
+import pytest
+from resect.core import ResectError, i18n
+from resect.core.cli import main
+from resect.core.crs import parse_crs
+from resect.core.snooping import Snooping, blunder_note_text
+
+ROOT = Path(__file__).resolve().parents[2]
+TEXTBOOK = ROOT / "resources" / "examples" / "textbook"
+PO = ROOT / "resources" / "i18n" / "core" / "resect_zh_CN.po"
+_FIELD = re.compile(r"\{([^{}:!]*)(![rsa])?(:[^{}]*)?\}")
+
+
+def _compiler():
+    spec = importlib.util.spec_from_file_location(
+        "compile_core_catalogue", ROOT / "resources" / "i18n" / "compile_core_catalogue.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.fixture()
+def chinese():
+    assert i18n.set_language("zh_CN") == "zh_CN"
+    yield
+    i18n.set_language(None)
+
+
+def test_every_template_round_trips_with_its_values(chinese):
+    """Each catalogue template formatted with distinct values comes back as its translation
+    formatted with the same value texts (no value lost, swapped or left in English)."""
+    checked = 0
+    for msgid, msgstr in _compiler().parse_po(PO).items():
+        parsed = [(f, spec, conv) for _, f, spec, conv in string.Formatter().parse(msgid) if f is not None]
+        if not parsed or any(not f or f.isdigit() for f, _, _ in parsed):
+            continue
+        values, text = {}, {}
+        for k, (name, spec, conv) in enumerate(parsed):
+            if name not in values:
+                values[name] = 1000.25 + k if spec else f"V{k}q"
+                shown = repr(values[name]) if conv == "r" else values[name]
+                text[name] = format(shown, spec or "")
+        english = msgid.format(**values)
+        expected = _FIELD.sub(lambda m, text=text: text[m.group(1)], msgstr)
+        assert i18n.translate_message(english) == expected, msgid
+        checked += 1
+    assert checked > 100
+
+
+def _solve_zh(tmp_path, capsys, monkeypatch, rows, *extra):
+    csv = tmp_path / "gcps.csv"
+    csv.write_text(rows, encoding="utf-8")
+    args = ["solve", str(csv), "--camera", str(TEXTBOOK / "camera.json"), *extra]
+    assert main(args) == 2
+    english = capsys.readouterr().err
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 2
+    chinese = capsys.readouterr().err
+    monkeypatch.delenv("RESECT_LANG")
+    return english, chinese
+
+
+def _textbook_rows(change):
+    lines = (TEXTBOOK / "gcps.csv").read_text(encoding="utf-8").splitlines()
+    return "\n".join(change(lines)) + "\n"
+
+
+def test_a_refused_implausible_point_in_chinese(tmp_path, capsys, monkeypatch):
+    def far(lines):  # the last point's X a million kilometres off
+        head = next(line for line in lines if line.startswith("id,")).split(",")
+        cells = lines[-1].split(",")
+        cells[head.index("X")] = "5e12"
+        return lines[:-1] + [",".join(cells)]
+
+    english, chinese = _solve_zh(tmp_path, capsys, monkeypatch, _textbook_rows(far))
+    pid = _textbook_rows(far).splitlines()[-1].split(",")[0]
+    assert english.startswith(f"resect: error: point {pid}: X = 5e+12 is too large to be a coordinate")
+    assert chinese.startswith(f"resect: error: 点 {pid}：X = 5e+12 作为坐标过大（|X| > 1e+09）")
+    assert "输入错误" in chinese and "too large" not in chinese
+
+
+def test_a_crs_error_in_chinese(tmp_path, capsys, monkeypatch):
+    english, chinese = _solve_zh(tmp_path, capsys, monkeypatch, _textbook_rows(lambda lines: lines),
+                                 "--crs", "EPSG:999999")
+    assert "crs: 'EPSG:999999' is not a valid CRS (" in english
+    assert "crs：'EPSG:999999' 不是有效的坐标参考系（" in chinese
+    with pytest.raises(ResectError, match="is not a valid CRS"):  # the exception stays English
+        parse_crs("EPSG:999999")
+
+
+def test_latitude_out_of_range_names_the_point_in_chinese(chinese):
+    from resect.core.crs import check_ranges
+
+    with pytest.raises(ResectError) as info:
+        check_ranges(parse_crs("EPSG:4326"), np.array([[10.0, 95.5, 0.0], [10.0, 45.0, 0.0]]), ["A7", "B"])
+    english = str(info.value)
+    assert english.startswith("point A7: latitude Y = 95.5 is beyond ±90 degrees")
+    zh = i18n.translate_message(english)
+    assert zh.startswith("点 A7：纬度 Y = 95.5 超出 ±90 degree") and "为地理坐标参考系" in zh
+
+
+@pytest.mark.parametrize("test,affected,removable", [("w", 0, True), ("tau", 1, True), ("w", 2, False),
+                                                      ("tau", 0, False)])
+def test_the_blunder_sentence_in_chinese(chinese, test, affected, removable):
+    w = np.array([[0.5, -6.123], [1.0, 2.0], [0.3, 0.2]])
+    w[1, 0] = 4.0 if affected >= 1 else 1.0
+    w[2, 1] = -3.9 if affected >= 2 else 0.2
+    point = np.max(np.abs(w), axis=1) if test == "tau" else None
+    s = Snooping(("P1", "P2", "Q 3"), w, np.full((3, 2), 0.31), np.full((3, 2), 1.234), 3.29, 0.001, 0.0123,
+                 test, 10, 4.13, point)
+    english = blunder_note_text(s, removable, 0.005)
+    zh = i18n.translate_message(english)
+    assert english.startswith("suspected gross error") and zh.startswith("疑似粗差")
+    assert "6.12" in zh and "3.29" in zh and "1.23 mm (247 px)" in zh and "y 坐标" in zh
+    assert ("P2" in zh) == (affected >= 1) and ("P2, Q 3" in zh) == (affected == 2)
+    assert ("少于 4 个" in zh) == (not removable)
+    left = zh.replace("iterate", "").replace("snoop", "").replace("Baarda", "")
+    assert not re.search(r"[a-z]{4}", left), zh
