@@ -44,6 +44,7 @@ from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
 from .map_tools import PickingTools
 from .markers import MarkerSync
+from .monoplot_tool import Monoplotter, MonoplotTool
 from .ortho_action import OrthoAction
 from .outcome_view import bar_residual_px, view_of, with_proposed
 from .outputs import ReportOutputs
@@ -99,6 +100,10 @@ class ResectDock(QDockWidget):
         self.picks = PicksByImage()
         self.pose_layers = PoseLayers()
         self.overlay = ImageOverlay(self.image_canvas)
+        self.monoplotter = Monoplotter(self.current_outcome, self.dem_layer, self._ground_crs,
+                                       self.image_path, self.push_message, self.monoplot_target, self)
+        self.monoplot_tool = MonoplotTool(self.image_canvas, self.monoplotter)
+        self.monoplot_tool.setAction(self.monoplot_action)  # another tool on the image unchecks it
         self.ortho = OrthoAction(self.current_outcome, self.image_path, self.push_message, self)
         self.aids = PickingAids(self)
         self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
@@ -166,6 +171,10 @@ class ResectDock(QDockWidget):
         self.overlay_combo.layerChanged.connect(self._overlay_chosen)
         self.dem_combo.layerChanged.connect(self._dem_chosen)
         self.ortho_action.triggered.connect(self.ortho.ask)
+        self.monoplot_action.toggled.connect(self._set_monoplot)
+        for mode, act in self.monoplot_modes.items():
+            act.triggered.connect(lambda _=False, mode=mode: self.set_monoplot_mode(mode))
+        self.monoplotter.status.connect(self.pick_status.setText)
         self.solver.offered.connect(self._offered)
         self.solver.failed.connect(self._failed)
         self.solver.waiting.connect(self._no_solution)
@@ -222,10 +231,34 @@ class ResectDock(QDockWidget):
         if self.pick_action.isChecked() != bool(on):
             self.pick_action.setChecked(bool(on))
 
+    def _set_monoplot(self, on):
+        """Monoplotting on the image canvas, picking off meanwhile; without a pose or DEM, the reason."""
+        if on:
+            reason = self.monoplotter.not_ready()
+            if reason is not None:
+                self.push_message(reason, MSG_WARNING)
+                self.monoplot_action.setChecked(False)
+                return
+            if self.pick_action.isChecked():
+                self.pick_action.setChecked(False)
+            self.image_canvas.setMapTool(self.monoplot_tool)
+            self.pick_status.setText(tr("Monoplot: click vertices on the image; right click or Enter "
+                                        "finishes, Backspace takes the last one back, Esc drops the shape."))
+        elif self.image_canvas.mapTool() is self.monoplot_tool:
+            self.image_canvas.setMapTool(self.tools.pan_tool)
+
+    def set_monoplot_mode(self, mode):
+        """Monoplot points, lines or polygons (the shape being drawn is dropped), and start."""
+        self.monoplot_tool.cancel(quiet=True)
+        self.monoplotter.set_mode(mode)
+        self.monoplot_modes[mode].setChecked(True)
+        self.monoplot_action.setChecked(True)
+
     def _visibility_changed(self, visible):
         """Closed, the window leaves QGIS as it was: its map tool, no marker, no rubber band, no
         magnifier; opened again, its markers are back, and picking if it was on."""
         if not visible:
+            self.monoplot_action.setChecked(False)  # no shape left drawn on the image
             self._picking_when_closed = self.pick_action.isChecked()
             if self._picking_when_closed:
                 self.pick_action.setChecked(False)
@@ -565,6 +598,8 @@ class ResectDock(QDockWidget):
         self._shortcuts = []
         self.router.shutdown()
         self.pick_action.blockSignals(True)
+        self.monoplot_tool.setAction(None)
+        self.image_canvas.unsetMapTool(self.monoplot_tool)
         self.tools.shutdown()
         self.cancel_pending()
         self.marker_sync.clear()
@@ -579,3 +614,4 @@ class ResectDock(QDockWidget):
         self._connections = []
         self.image_canvas.clear_image()
         self.tools.delete_later()
+        self.monoplot_tool.deleteLater()

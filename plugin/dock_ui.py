@@ -33,6 +33,7 @@ from .i18n import tr
 from .image_canvas import ImageCanvas
 from .image_overlay import VECTOR_LAYER_FILTER
 from .inputs_widget import InputsWidget
+from .monoplot_tool import add_mode_menu, target_row
 from .pair_model import COL, RoleDelegate
 from .resources import ICON
 from .result_widget import ResultWidget
@@ -122,6 +123,10 @@ def setup_ui(dock, undo_stack, model):
     dock.clear_action = action("/mActionDeleteTable.svg", tr("Clear all pairs"), "ResectClearPairs")
     dock.toolbar.addSeparator()
     dock.ortho_action = action("/mActionNewRasterLayer.svg", tr("Orthorectify…"), "ResectOrthoAction")
+    dock.monoplot_action = action("/mActionCapturePolygon.svg", tr("Monoplot: draw on the image, features on "
+                                                                   "the DEM"), "ResectMonoplotAction",
+                                  checkable=True)
+    dock.monoplot_modes = add_mode_menu(dock, dock.monoplot_action)
     dock.link_action = action("/mActionLink.svg", tr("Link the image point to the chosen control point"),
                               "ResectLinkAction", toolbar=False)
 
@@ -167,6 +172,7 @@ def setup_ui(dock, undo_stack, model):
                                  "mean height"))
     dem.addWidget(dock.dem_combo, 1)
     lv.addLayout(dem)
+    lv.addLayout(target_row(dock))
     dock.pick_status = QLabel(tr("Open the image and choose the control layer, then pick pairs."))
     dock.pick_status.setObjectName("ResectPickStatus")
     dock.pick_status.setWordWrap(True)
