@@ -213,14 +213,35 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
     what it says while decoding the heights a refusal.
     """
     try:
-        from osgeo import gdal
+        import osgeo.gdal  # noqa: F401
     except ImportError:
         raise ResectError("reading a DEM needs GDAL (python3-gdal), which is not installed here",
                           path=str(path)) from None
+    from .metadata.image import gdal_exceptions
+
+    name = str(path)
+    # GDAL's exceptions on for this read only: QGIS and its plugins run GDAL without them
+    with gdal_exceptions() as gdal:
+        z, gt, raster_crs, opening = _read_band(gdal, name, band)
+    if crs is None:
+        crs = raster_crs
+    notes = [("dem_gdal", f"{name}: GDAL: {text}") for text in dict.fromkeys(opening)]
+    if sigma is None:
+        sigma = 0.0
+        notes.append(("dem_sigma_unknown", f"{name}: no vertical accuracy stated for the DEM; "
+                      "the σ of the intersections come from the pose alone"))
+    dem = DEM(z, gt, crs, float(sigma), name)
+    if dem.crs is not None:
+        notes.append(("dem_crs", f"{name}: {label(dem.crs)}"))
+    object.__setattr__(dem, "notes", tuple(notes))
+    return dem
+
+
+def _read_band(gdal, name, band):
+    """(heights with NaN for no data, scale and offset applied; geotransform; the raster's CRS as
+    WKT or None; what GDAL said opening the file), GDAL's exceptions on."""
     from .metadata.image import gdal_messages
 
-    gdal.UseExceptions()
-    name = str(path)
     with gdal_messages() as opening:
         try:
             ds = gdal.Open(name, gdal.GA_ReadOnly)
@@ -249,20 +270,8 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
     scale, offset = b.GetScale(), b.GetOffset()
     if scale not in (None, 1.0) or offset not in (None, 0.0):
         z = z * np.float32(scale or 1.0) + np.float32(offset or 0.0)
-    if crs is None:
-        srs = ds.GetSpatialRef()
-        if srs is not None:
-            crs = srs.ExportToWkt(["FORMAT=WKT2_2019"])
-    notes = [("dem_gdal", f"{name}: GDAL: {text}") for text in dict.fromkeys(opening)]
-    if sigma is None:
-        sigma = 0.0
-        notes.append(("dem_sigma_unknown", f"{name}: no vertical accuracy stated for the DEM; "
-                      "the σ of the intersections come from the pose alone"))
-    dem = DEM(z, gt, crs, float(sigma), name)
-    if dem.crs is not None:
-        notes.append(("dem_crs", f"{name}: {label(dem.crs)}"))
-    object.__setattr__(dem, "notes", tuple(notes))
-    return dem
+    srs = ds.GetSpatialRef()
+    return z, gt, (srs.ExportToWkt(["FORMAT=WKT2_2019"]) if srs is not None else None), opening
 
 
 def _gdal_reason(exc) -> str:

@@ -37,6 +37,7 @@ writing GDAL's.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import tempfile
@@ -57,6 +58,7 @@ _LATTICE = 16  # map pixels between exact PROJ transformations of a block (DEM i
 # the transformations it approximates is 0.125 px)
 _GEOLOC_TOL = 0.1
 _MAX_PIXELS = 2_000_000_000
+_DECODE_KINDS = {"JPEG": "jpeg", "PNG": "png"}  # whose file structure verify_decodes checks to its end
 
 
 @dataclass(frozen=True)
@@ -105,16 +107,29 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
     ResectError
         GDAL missing; an unreadable image or one whose size is not the camera's; a pose with a
         geocentric CRS (no map grid); a bad resolution; nothing of the image on the DEM;
-        cancelled through ``progress``.
+        cancelled through ``progress``; an image that does not decode completely (cut short or
+        damaged: GDAL would carry on with grey or made-up rows), named.
+
+    GDAL's exceptions are on only for the call (the caller's setting is restored: QGIS runs
+    without them), and its own messages never reach stderr.
     """
     try:
-        from osgeo import gdal, osr
+        from osgeo import osr
     except ImportError:
         raise ResectError("orthorectify needs GDAL (python3-gdal), which is not installed here",
                           field="image") from None
+    from .metadata.image import gdal_exceptions
+
+    with gdal_exceptions() as gdal:
+        return _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, block, compress,
+                             threads, progress)
+
+
+def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, block, compress, threads,
+                  progress) -> Orthophoto:
+    from .metadata.image import gdal_messages, verify_decodes
     from .monoplot import terrain_for
 
-    gdal.UseExceptions()
     if out_path is None:
         raise ResectError("orthorectify: give the output path", field="output")
     if resolution is not None and not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
@@ -127,17 +142,21 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
     if not cam.has_pixel_geometry:
         raise ResectError("orthorectify: the camera needs pixel_size, width and height", field="pixel_size")
     name = os.fspath(image)
-    try:
-        src = gdal.Open(name, gdal.GA_ReadOnly)
-    except RuntimeError as exc:
-        raise ResectError(f"{name}: cannot open the image ({' '.join(str(exc).split())[:160]})",
-                          path=name) from None
+    with gdal_messages():  # what GDAL says opening an intact file is no reason to refuse it
+        try:
+            src = gdal.Open(name, gdal.GA_ReadOnly)
+        except RuntimeError as exc:
+            raise ResectError(f"{name}: cannot open the image ({' '.join(str(exc).split())[:160]})",
+                              path=name) from None
     if (src.RasterXSize, src.RasterYSize) != (cam.width, cam.height):
         raise ResectError(f"{name}: the image is {src.RasterXSize} × {src.RasterYSize} pixels, the camera "
                           f"{cam.width} × {cam.height}", path=name, field="width")
     if pose.ground_frame is not None and pose.ground_frame.kind == "geocentric":
         raise ResectError("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS",
                           field="crs")
+    # before anything is written: a JPEG, PNG or TIFF cut short opens, and its missing rows would
+    # be resampled into the orthophoto as grey ground
+    verify_decodes(name, _DECODE_KINDS.get(src.GetDriver().ShortName, "other"))
     grid = _plan(terrain, resolution)
     return _write(gdal, osr, src, terrain, grid, os.fspath(out_path), block, compress, threads, progress)
 
@@ -440,6 +459,8 @@ def _visible(grid: _Grid, px, dist):
 
 # ---------------------------------------------------------------------------- writing
 def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads, progress=None):
+    from .metadata.image import gdal_messages
+
     pose = terrain.pose
     nb = src.RasterCount
     b1 = src.GetRasterBand(1)
@@ -485,19 +506,27 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                 for by in range(0, grid.ny, block) for bx in range(0, grid.nx, block)]
         lock = threading.Lock()
         local = threading.local()  # a GDAL dataset is not to be shared between threads
-        image_name = src.GetDescription()
+        image_name = source = src.GetDescription()
         if _strips_without_random_access(gdal, src):
             # a JPEG (or a compressed strip TIFF) decodes from its start for every window read
             # out of order: a tiled copy beside the output, once, reads any window directly
             fd, tmp_src = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=folder)
             os.close(fd)
             temps.append(tmp_src)
-            gdal.Translate(tmp_src, src, options=gdal.TranslateOptions(
-                format="GTiff", creationOptions=["TILED=YES", "COMPRESS=ZSTD", "ZSTD_LEVEL=1",
-                                                 "BIGTIFF=IF_SAFER", "NUM_THREADS=ALL_CPUS"]))
+            with _reading(gdal_messages, source):
+                gdal.Translate(tmp_src, src, options=gdal.TranslateOptions(
+                    format="GTiff", creationOptions=["TILED=YES", "COMPRESS=ZSTD", "ZSTD_LEVEL=1",
+                                                     "BIGTIFF=IF_SAFER", "NUM_THREADS=ALL_CPUS"]))
             image_name = tmp_src
 
         def run(job):
+            # GDAL's handler stack is per thread: each worker collects its own messages (none
+            # reach stderr); those of reading the image refuse it (_reading), the warper's are
+            # dropped
+            with gdal_messages():
+                _run(job)
+
+        def _run(job):
             bx, by, w, h = job
             step, col, row, cls = _block_sources(terrain, grid, bx, by, w, h)
             if getattr(local, "src", None) is None:
@@ -505,7 +534,8 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                 # GDAL's geolocation backmap fills its holes in temporary files: in memory
                 gdal.SetThreadLocalConfigOption("CPL_TMPDIR", "/vsimem")
                 gdal.SetThreadLocalConfigOption("GDAL_GEOLOC_USE_TEMP_DATASETS", "NO")
-            data = _warp_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h)
+            data = _warp_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h,
+                               lambda: _reading(gdal_messages, source))
             with lock:
                 for k in range(nb):
                     out.GetRasterBand(k + 1).WriteArray(data[k], bx, by)
@@ -571,7 +601,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                       resolution_m=grid.res_m, counts=counts, crs=wkt, notes=terrain.notes)
 
 
-def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
+def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, reading=contextlib.nullcontext):
     """GDAL's bilinear resampling of the image through the block's geolocation lattice.
 
     Only the part of the block that holds seen pixels is warped (its rows and columns from the
@@ -604,7 +634,9 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
     y1 = min(H, int(math.ceil(pr.max() + 0.5)) + 1)
     win = gdal.GetDriverByName("MEM").Create("", x1 - x0, y1 - y0, nb, dtype)
-    win.WriteRaster(0, 0, x1 - x0, y1 - y0, src.ReadRaster(x0, y0, x1 - x0, y1 - y0))
+    with reading():
+        pixels = src.ReadRaster(x0, y0, x1 - x0, y1 - y0)
+    win.WriteRaster(0, 0, x1 - x0, y1 - y0, pixels)
     tag = f"/vsimem/resect-geoloc-{threading.get_ident()}-{id(col)}"
     paths = []
     try:
@@ -640,6 +672,20 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h):
         out[clash] = out[clash] + bump
     out[:, ~seen] = nodata
     return out
+
+
+@contextlib.contextmanager
+def _reading(gdal_messages, image):
+    """Reading the image's pixels: a failure or anything GDAL, libjpeg or libtiff says meanwhile
+    (GDAL carries on past "Premature end of JPEG file" with grey rows) refuses the image, named."""
+    with gdal_messages() as said:
+        try:
+            yield
+        except RuntimeError as exc:
+            said.append(" ".join(str(exc).split()))
+    if said:
+        raise ResectError(f"{image}: the image does not decode completely ({said[0][:200]}): truncated or "
+                          "damaged", path=image, code="damaged_image")
 
 
 def _strips_without_random_access(gdal, ds) -> bool:

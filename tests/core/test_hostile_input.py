@@ -469,3 +469,29 @@ def test_no_gdal_warning_line_reaches_stderr(tmp_path):
         p = cli(*args)
         assert "Warning 1" not in p.stderr and "Traceback" not in p.stderr, p.stderr
         assert all(line.startswith("resect:") for line in p.stderr.splitlines()), p.stderr
+
+
+def test_ortho_refuses_an_image_cut_short_in_one_line_and_leaves_nothing(tmp_path):
+    """``resect ortho`` on a JPEG cut short: exit 2, one line naming the image and the cause, no
+    GDAL or libjpeg line, no orthophoto (nor a temporary file) left."""
+    gdal = pytest.importorskip("osgeo.gdal", reason=NO_GDAL)
+    gdal.UseExceptions()
+    camera = tmp_path / "photo.camera.json"
+    camera.write_bytes((TEXTBOOK / "photo.camera.json").read_bytes())
+    report = tmp_path / "r.json"
+    solved = cli("solve", TEXTBOOK / "gcps.csv", "--camera", camera, "--format", "json", "-o", report)
+    assert solved.returncode == 0, solved.stderr
+    dem = gdal.GetDriverByName("GTiff").Create(str(tmp_path / "dem.tif"), 200, 150, 1, gdal.GDT_Float32)
+    dem.SetGeoTransform((30000.0, 100.0, 0.0, 35000.0, 0.0, -100.0))
+    dem.GetRasterBand(1).Fill(1000.0)
+    dem = None
+    gdal.Translate(str(tmp_path / "photo.jpg"), str(TEXTBOOK / "photo.png"), format="JPEG")
+    data = (tmp_path / "photo.jpg").read_bytes()
+    (tmp_path / "cut.jpg").write_bytes(data[: len(data) // 2])
+    args = ("ortho", "--dem", tmp_path / "dem.tif", "--resolution", 50, "-o", tmp_path / "ortho.tif")
+    before = snapshot(tmp_path)
+    line = one_line(cli(args[0], tmp_path / "cut.jpg", report, *args[1:]))
+    assert str(tmp_path / "cut.jpg") in line and "does not decode completely" in line, line
+    assert snapshot(tmp_path) == before
+    p = cli(args[0], tmp_path / "photo.jpg", report, *args[1:])  # the whole image is orthorectified
+    assert p.returncode == 0 and (tmp_path / "ortho.tif").exists(), p.stderr

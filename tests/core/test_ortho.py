@@ -319,3 +319,66 @@ def test_progress_and_cancel(world, tmp_path):
         orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 1.0, tmp_path / "c.tif",
                      progress=lambda f: f < 0.3)
     assert sorted(os.listdir(tmp_path)) == ["p.tif"]
+
+
+# ------------------------------------------------------------------ hostile images, GDAL's state
+def _cut_copy(world, tmp_path, name, driver, options=(), fraction=0.6):
+    """photo.tif converted to ``driver`` and cut short at ``fraction`` of its bytes."""
+    tmp, _ = world
+    path = tmp_path / name
+    gdal.Translate(str(path), str(tmp / "photo.tif"), format=driver, creationOptions=list(options))
+    data = path.read_bytes()
+    path.write_bytes(data[: int(len(data) * fraction)])
+    return path
+
+
+@pytest.mark.parametrize("name, driver, options", [("cut.jpg", "JPEG", ()), ("cut.png", "PNG", ()),
+                                                   ("cut.tif", "GTiff", ("TILED=YES", "COMPRESS=DEFLATE"))])
+def test_an_image_cut_short_is_refused_before_anything_is_written(world, tmp_path, name, driver, options):
+    tmp, rep = world
+    image = _cut_copy(world, tmp_path, name, driver, options)
+    with pytest.raises(ResectError, match="does not decode completely") as err:
+        orthorectify(image, rep, tmp / "dem.tif", 4.0, tmp_path / "o.tif")
+    assert str(image) in str(err.value) and "\n" not in str(err.value)
+    assert sorted(os.listdir(tmp_path)) == [name]
+
+
+@pytest.mark.parametrize("name, driver, options, threads", [
+    ("cut.tif", "GTiff", ("TILED=YES", "BLOCKXSIZE=64", "BLOCKYSIZE=64", "COMPRESS=DEFLATE"), 2),  # workers
+    ("cut.jpg", "JPEG", (), 1),  # the tiled copy of a JPEG, made before the workers read it
+])
+def test_an_image_that_fails_while_it_is_read_is_named(world, tmp_path, monkeypatch, name, driver, options,
+                                                       threads, capfd):
+    """Damage the up-front check misses (the file changed after it): the workers' and the copy's
+    reads refuse the image by name, GDAL's and libjpeg's lines stay off stderr, nothing is left."""
+    from resect.core.metadata import image as metadata_image
+
+    tmp, rep = world
+    image = _cut_copy(world, tmp_path, name, driver, options)
+    monkeypatch.setattr(metadata_image, "verify_decodes", lambda path, kind: "")
+    capfd.readouterr()
+    with pytest.raises(ResectError, match="does not decode completely") as err:
+        orthorectify(image, rep, tmp / "dem.tif", 2.0, tmp_path / "o.tif", threads=threads)
+    assert str(image) in str(err.value) and "o.tif" not in str(err.value)
+    assert sorted(os.listdir(tmp_path)) == [name]
+    printed = capfd.readouterr().err
+    assert "ERROR" not in printed and "Warning" not in printed, printed
+
+
+def test_gdal_exceptions_are_left_as_the_caller_had_them(world, tmp_path):
+    """QGIS runs GDAL without exceptions: reading a DEM and orthorectifying switch them on for
+    the call only."""
+    tmp, rep = world
+    gdal.DontUseExceptions()
+    try:
+        read_dem(tmp / "dem.tif")
+        assert not gdal.GetUseExceptions()
+        orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 4.0, tmp_path / "o.tif")
+        assert not gdal.GetUseExceptions()
+        with pytest.raises(ResectError, match="cannot open the DEM"):
+            read_dem(tmp_path / "missing.tif")
+        assert not gdal.GetUseExceptions()
+    finally:
+        gdal.UseExceptions()
+    read_dem(tmp / "dem.tif")
+    assert gdal.GetUseExceptions()
