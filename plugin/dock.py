@@ -36,12 +36,14 @@ from . import persistence, shortcuts
 from .camera_actions import CameraActions
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
 from .control_layer import ControlChoice
+from .dem_heights import DemHeights
 from .dock_ui import setup_ui
 from .exchange_actions import ExchangeActions
 from .i18n import tr
 from .image_canvas import ImageOpenError
 from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
+from .map_ground import MapGround, ProjectGround
 from .map_tools import PickingTools
 from .markers import MarkerSync
 from .monoplot_tool import Monoplotter, MonoplotTool
@@ -84,8 +86,10 @@ class ResectDock(QDockWidget):
         self.model.id_resolver = self.control.by_id
         self.project = persistence.ProjectSync(self)
         self.solver = LiveSolver(self._build_job, self)
+        self.dem_heights = DemHeights()
+        self.map_ground = MapGround(self.map_canvas, self._ground_crs_wkt, self.dem_layer, self.dem_heights)
         self.picking = PickController(self.model, self.undo_stack, self.control_source,
-                                      self.pick_action.isChecked, self)
+                                      self.pick_action.isChecked, self, ground_at=self.map_ground.at)
         self.marker_sync = MarkerSync(self.image_canvas, self.map_canvas, self.model, self.selected_keys,
                                       self.control.ground_to_canvas)
         self.tools = PickingTools(self.image_canvas, self.map_canvas, self.marker_sync, self.control.find,
@@ -155,7 +159,7 @@ class ResectDock(QDockWidget):
         self.image_tool.marker_moved.connect(picking.move_pair)
         self.image_tool.cancelled.connect(picking.cancel)
         self.control_tool.feature_picked.connect(picking.control_feature_picked)
-        self.control_tool.missed.connect(picking.control_missed)
+        self.control_tool.ground_clicked.connect(picking.map_point_clicked)
         self.control_tool.cancelled.connect(picking.cancel)
         self.link_action.triggered.connect(lambda: picking.link(self.id_combo.currentData()))
         self.link_button.clicked.connect(self.link_action.trigger)
@@ -433,7 +437,7 @@ class ResectDock(QDockWidget):
                 hint = tr("Next: the camera ({0}); {1}.").format(exc, hint)
             raise NotReadyError(hint)
         return build_job(self.inputs.camera(size), self.model.pairs(), self.inputs.options(),
-                         self.control.source, self.image_path())
+                         self._ground_source(), self.image_path())
 
     def solve_now(self):
         self.solver.solve_now()
@@ -458,7 +462,7 @@ class ResectDock(QDockWidget):
         self._show_view(view)
         self.result.set_report(outcome.report, outcome.text, outcome.seconds)
         self.result.set_offer(*((offer.ids, offer.disagreement_px) if offer is not None else ()))
-        self.pose_layers.update(outcome, self._ground_crs())
+        self.pose_layers.update(outcome, self._ground_crs(), self._terrain(outcome))
         self._draw_overlay(outcome)
         if offer is not None:
             self.result.set_status(tr("The fit is poor. The robust solve finds a consistent pose without "
@@ -515,6 +519,30 @@ class ResectDock(QDockWidget):
         """The CRS of the ground coordinates: the control layer's (the project's without one)."""
         return self.control.source.crs if self.control.source is not None else QgsProject.instance().crs()
 
+    def _ground_source(self):
+        """What the solve takes the ground CRS from: the control layer, else the project's CRS
+        (ground points clicked on the map need no control layer)."""
+        source = self.control.source
+        return source if source is not None else ProjectGround(QgsProject.instance().crs())
+
+    def _ground_crs_wkt(self):
+        """The ground CRS and its WKT as the solve takes it (None: coordinates as they are)."""
+        crs = self._ground_source().core_crs()
+        return self._ground_crs(), crs["wkt"] if crs else None
+
+    def _terrain(self, outcome):
+        """The chosen DEM seen from ``outcome``'s pose, or None (no DEM, or one that cannot be read:
+        the message bar said why when it was chosen)."""
+        layer = self.dem_layer()
+        if layer is None or outcome is None:
+            return None
+        try:
+            return self.dem_heights.terrain(layer, outcome.result)
+        except ResectError as exc:
+            QgsMessageLog.logMessage(tr("The DEM {0} is not used: {1}").format(layer.name(), exc), LOG_TAG,
+                                     MSG_WARNING)
+            return None
+
     def _overlay_chosen(self, layer):
         self.overlay.set_layer(layer)
         self._draw_overlay(self.current_outcome())
@@ -528,9 +556,15 @@ class ResectDock(QDockWidget):
         self.dem_combo.setLayer(layer)
 
     def _dem_chosen(self, layer):
-        """Another DEM (or none): what is drawn from it again, and the project told."""
-        self.dem_changed.emit(self.dem_layer())
-        self.project.save()
+        """Another DEM (or none): read once (the message bar says why one cannot be used), then the
+        footprint and the overlay drawn on it again, and the project told."""
+        layer = self.dem_layer()
+        try:
+            self.dem_heights.dem(layer)
+        except ResectError as exc:
+            self.push_message(tr("The DEM {0} cannot be used: {1}").format(layer.name(), exc), MSG_WARNING)
+        self.dem_changed.emit(layer)
+        self._changed()
 
     def current_outcome(self):
         """The last solve of the image shown, or None."""
@@ -541,7 +575,9 @@ class ResectDock(QDockWidget):
 
     def _draw_overlay(self, outcome):
         height = mean_control_height(outcome.job.points) if outcome is not None else None
-        self.overlay.update(outcome, self._ground_crs(), height)
+        terrain = self._terrain(outcome)
+        self.overlay.update(outcome, self._ground_crs(), height,
+                            terrain.height_at if terrain is not None else None)
 
     def _update_scale_bar(self, *args):
         exaggeration = self._exaggeration if self.model.rowCount() else 0

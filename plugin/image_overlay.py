@@ -1,7 +1,9 @@
 """A vector layer drawn in the image through the solved pose: the visual check of the pose.
 
 :class:`ImageOverlay` takes the chosen layer's vertices into the control's CRS (QGIS's
-transformation of X, Y; Z kept), gives those without a Z the control's mean height, and
+transformation of X, Y; Z kept), gives those without a Z the DEM's height under them when a
+DEM is chosen (the core's :meth:`resect.core.terrain.Terrain.height_at`; off the DEM or in its
+no data the control's mean height), else the control's mean height, and
 projects them all at once with the core's :func:`resect.core.projection.project` (distortion
 applied).  Two rubber bands on the image canvas show them: the layer's points, and its lines
 and polygon rings as lines broken where a vertex is behind the camera.  The core computes;
@@ -10,7 +12,7 @@ this module only gathers vertices and draws.
 
 from __future__ import annotations
 
-from typing import List, Optional, Tuple
+from typing import Callable, List, Optional, Tuple
 
 import numpy as np
 from qgis.core import (
@@ -95,9 +97,11 @@ class ImageOverlay:
         self.points_band = self.lines_band = None
         self.pixels, self.status = np.empty((0, 2)), np.empty(0, dtype=object)
 
-    def update(self, outcome, crs, height: Optional[float]) -> None:
-        """Draw the layer through ``outcome``'s pose; ground coordinates in ``crs``, ``height`` for
-        vertices without Z."""
+    def update(self, outcome, crs, height: Optional[float],
+               height_at: Optional[Callable[[np.ndarray, np.ndarray], np.ndarray]] = None) -> None:
+        """Draw the layer through ``outcome``'s pose; ground coordinates in ``crs``.  Vertices
+        without Z: ``height_at(X, Y)`` (the DEM's heights, NaN off it) where it gives one, else
+        ``height``."""
         self.clear()
         if self.layer is None or outcome is None:
             return
@@ -120,6 +124,13 @@ class ImageOverlay:
         ground = np.array(points + [v for p in paths for v in p], dtype=float).reshape(-1, 3)
         if not len(ground):
             return
+        missing = np.isnan(ground[:, 2])
+        if height_at is not None and missing.any():
+            try:
+                ground[missing, 2] = height_at(ground[missing, 0], ground[missing, 1])
+            except ResectError as exc:  # the DEM cannot be used: the mean height, and why in the log
+                text = tr("Heights of {0} from the DEM: {1}").format(self.layer.name(), exc)
+                QgsMessageLog.logMessage(text, LOG_TAG, MSG_WARNING)
         if height is not None:
             ground[np.isnan(ground[:, 2]), 2] = height
         try:

@@ -1,5 +1,8 @@
 """The two picking tools: a point on the image canvas, its control point on the QGIS map.
 
+A click on the map away from every control feature hands over the map point itself
+(``ground_clicked``): the ground point taken from the map canvas (:mod:`.map_ground`).
+
 :class:`PickingTools` switches them on and off together.
 
 Points handed over by the canvas are copied (``QgsPointXY(p)``) before they are kept: the
@@ -86,13 +89,14 @@ class ImagePointTool(QgsMapTool):
 
 
 class ControlPointTool(QgsMapTool):
-    """On the QGIS map: snap to the nearest control feature within ``TOLERANCE_PX`` and pick it.
+    """On the QGIS map: snap to the nearest control feature within ``TOLERANCE_PX`` and pick it;
+    nothing near: ``ground_clicked`` with the map point (canvas CRS).
 
     ``finder(map_point, tolerance_map_units)`` returns the nearest ControlFeature or None.
     """
 
     feature_picked = pyqtSignal(int)  # feature id
-    missed = pyqtSignal()
+    ground_clicked = pyqtSignal(object)  # QgsPointXY in the map canvas's CRS, no control point near
     cancelled = pyqtSignal()
     TOLERANCE_PX = 12
 
@@ -130,7 +134,7 @@ class ControlPointTool(QgsMapTool):
             return
         feature = self._snap(event)
         if feature is None:
-            self.missed.emit()
+            self.ground_clicked.emit(QgsPointXY(event.mapPoint()))
         else:
             self.feature_picked.emit(feature.fid)
 

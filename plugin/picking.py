@@ -3,7 +3,9 @@
 :class:`PickController` holds no widget and draws nothing.  The image tool hands it a click
 (col, row) and the map tool a control feature (fid), in either order: the first becomes the
 pending pick, the second completes the pair, which goes onto the undo stack as one command.
-A pending image point can also be linked to a control point chosen by its id.  What the
+A pending image point can also be linked to a control point chosen by its id, or to a ground
+point clicked anywhere on the map (its X, Y from the click, Z from the DEM:
+:mod:`.map_ground`), which makes a pair of its own coordinates named ``map1``, ``map2``….  What the
 window should show comes out as signals: the status line, a message for the message bar, the
 pending pick's marker, the pair to select.
 """
@@ -17,6 +19,7 @@ from qgis.PyQt.QtCore import QObject, pyqtSignal
 from .commands import AddPairCommand, DeletePairsCommand, ReplacePairCommand, ResetPairsCommand
 from .compat import MSG_INFO, MSG_WARNING
 from .i18n import tr
+from .map_ground import MapGroundError, next_map_id
 from .pairs import CONTROL, UNUSED, Pair
 
 
@@ -25,7 +28,8 @@ class PickController(QObject):
 
     ``control()`` returns the current :class:`~.control_layer.ControlSource` or None;
     ``is_active()`` tells whether picking is switched on (the status line then says what to do
-    next).
+    next).  ``ground_at(map_point)`` gives the (X, Y, Z) of a map click that hit no control
+    point, or raises :class:`~.map_ground.MapGroundError` (None: such clicks make no pair).
     """
 
     status = pyqtSignal(str)  # the line under the image
@@ -35,12 +39,13 @@ class PickController(QObject):
     pending_control = pyqtSignal(object)  # the ControlFeature waiting for its image point
     pending_cleared = pyqtSignal()
 
-    def __init__(self, model, undo_stack, control, is_active, parent=None):
+    def __init__(self, model, undo_stack, control, is_active, parent=None, ground_at=None):
         super().__init__(parent)
         self._model = model
         self._undo = undo_stack
         self._control = control
         self._is_active = is_active
+        self._ground_at = ground_at
         self.pending_point = None  # (col, row)
         self.pending_fid = None
 
@@ -55,7 +60,8 @@ class PickController(QObject):
         self.pending_point = (float(col), float(row))
         self.pending_image.emit(float(col), float(row))
         self.status.emit(tr("Image point at col {0:.2f}, row {1:.2f}: now click its control point "
-                            "on the map, or choose its id and press Link. Right-click cancels.")
+                            "on the map (or the ground point itself anywhere on the map: Z from the DEM), "
+                            "or choose its id and press Link. Right-click cancels.")
                          .format(col, row))
 
     def control_feature_picked(self, fid):
@@ -84,6 +90,31 @@ class PickController(QObject):
     def control_missed(self):
         self.status.emit(tr("No control point near the click (the tool snaps to the control layer's "
                             "points)."))
+
+    def map_point_clicked(self, point):
+        """A click on the map with no control point near: after an image point, that point of
+        the map is its ground point; else nothing to pair it with (the status line says so)."""
+        if self.pending_point is None or self._ground_at is None:
+            self.control_missed()
+            return None
+        try:
+            X, Y, Z = self._ground_at(point)
+        except MapGroundError as exc:  # the image point stays pending: choose a DEM, click again
+            self.message.emit(str(exc), MSG_WARNING)
+            return None
+        col, row = self.pending_point
+        self.cancel()
+        return self.add_pair_from_ground(X, Y, Z, col, row)
+
+    def add_pair_from_ground(self, X, Y, Z, col, row, role=CONTROL):
+        """A pair of an image point and ground coordinates of its own (no control feature)."""
+        pair = Pair(key=self._model.new_key(), pid=next_map_id(p.pid for p in self._model.pairs()),
+                    col=float(col), row=float(row), X=float(X), Y=float(Y), Z=float(Z), role=role, fid=None)
+        self._undo.push(AddPairCommand(self._model, pair))
+        self.select.emit(pair.key)
+        self.status.emit(tr("Pair {0} added from the map (Z {1:.3f} from the DEM). Click the next point on "
+                            "the image.").format(pair.pid, pair.Z))
+        return pair
 
     def link(self, fid):
         """The pending image point and the control feature ``fid`` chosen by its id."""
