@@ -95,8 +95,8 @@ class Camera:
     def __post_init__(self):
         f = self.focal_length
         if not (isinstance(f, (int, float)) and _finite(f) and f > 0):
-            raise ResectError(N_("camera: focal_length must be a positive number, got {value}").format(
-                value=_brief(f)), field="focal_length")
+            raise ResectError(N_("{source}: focal_length must be a positive number, got {value}").format(
+                source=N_("camera"), value=_brief(f)), field="focal_length")
         # finite but absurd values (1e308) are refused before the solver squares them
         check_camera_value("focal_length", f, MAX_FOCAL_LENGTH, "mm")
         pp = tuple(_float(v) for v in self.principal_point)
@@ -217,8 +217,9 @@ class Camera:
         Raises
         ------
         ResectError
-            ``data`` is not an object, a field is unknown, missing or not a finite number; the
-            message names ``source`` and the field.
+            ``data`` is not an object, a field is unknown, missing or not a finite number, or a
+            value the camera refuses (a negative focal length, a pixel size of 0); the message
+            names ``source`` and the field.
 
         Examples
         --------
@@ -271,8 +272,11 @@ class Camera:
                 raise ResectError(f"{source}: principal_point_origin 'top-left-y-down' needs "
                                   "pixel_size, width and height", field="principal_point_origin")
             pp = (pp[0] - width * ps[0] / 2.0, height * ps[1] / 2.0 - pp[1])
-        return cls(focal_length=f, principal_point=pp, pixel_size=ps, width=width, height=height,
-                   distortion=distortion, name=str(data.get("name", "")))
+        try:
+            return cls(focal_length=f, principal_point=pp, pixel_size=ps, width=width, height=height,
+                       distortion=distortion, name=str(data.get("name", "")))
+        except ResectError as exc:  # the camera's own checks say "camera:"; name where the value is
+            raise _named(exc, source) from None
 
     @classmethod
     def from_json(cls, path) -> Camera:
@@ -370,7 +374,18 @@ class Camera:
         if "focal_length" not in data:
             raise ResectError("camera: give --camera CAMERA.json or --focal-length", field="focal_length")
         data.setdefault("distortion", asdict(Distortion()))
-        return cls.from_dict(data, source=str(camera) if camera else "camera options")
+        # the file's own values were checked by from_json: what is refused now is an option's
+        overridden = any(v is not None for v in (focal_length, principal_point, pixel_size, image_size))
+        return cls.from_dict(data, source=str(camera) if camera and not overridden else N_("camera options"))
+
+
+def _named(exc: ResectError, source: str) -> ResectError:
+    """``exc`` with its leading "camera:" replaced by ``source`` (the file holding the value)."""
+    text = str(exc)
+    if source == "camera" or not text.startswith("camera: "):
+        return exc
+    return ResectError(f"{source}: {text[len('camera: '):]}", point=exc.point, field=exc.field,
+                       path=exc.path if exc.path is not None else source, code=exc.code)
 
 
 def _number(value, source, name) -> float:

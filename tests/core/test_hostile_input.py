@@ -495,3 +495,28 @@ def test_ortho_refuses_an_image_cut_short_in_one_line_and_leaves_nothing(tmp_pat
     assert snapshot(tmp_path) == before
     p = cli(args[0], tmp_path / "photo.jpg", report, *args[1:])  # the whole image is orthorectified
     assert p.returncode == 0 and (tmp_path / "ortho.tif").exists(), p.stderr
+
+
+@pytest.mark.parametrize("camera, field", [
+    ({"focal_length": -35}, "focal_length must be a positive number"),
+    ({"focal_length": "thirty-five"}, "'focal_length' must be a finite number"),
+    ({"focal_length": 1e308}, "focal_length = 1e+308 mm is not plausible"),
+    ({"focal_length": 153.24, "principal_point": [0, 1e200]}, "principal_point = 1e+200 mm"),
+    ({"focal_length": 153.24, "pixel_size": [0.1, -0.1], "width": 10, "height": 10}, "pixel_size must be"),
+    ({"focal_length": 153.24, "pixel_size": 0.1, "width": 2300.5, "height": 2300},
+     "width must be a positive"),
+    ({"focal_length": 153.24, "distortion": {"k1": "big"}}, "'distortion.k1' must be a finite number"),
+])
+def test_a_refused_camera_value_names_the_camera_file_and_the_field(tmp_path, capsys, camera, field):
+    gcps, _ = textbook(tmp_path)
+    bad = tmp_path / "bad camera.json"
+    bad.write_text(json.dumps(camera), encoding="utf-8")
+    line = refused(capsys, ["solve", gcps, "--camera", bad], tmp_path)
+    assert line.startswith(f"resect: error: {bad}: ") and field in line, line
+
+
+def test_a_refused_option_is_not_blamed_on_the_camera_file(tmp_path, capsys):
+    """The file's values are fine: a bad --focal-length is the options', not the file's."""
+    gcps, cam = textbook(tmp_path)
+    line = refused(capsys, ["solve", gcps, "--camera", cam, "--focal-length", "-5"], tmp_path)
+    assert "camera options: focal_length must be a positive number" in line and str(cam) not in line
