@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 from typing import Dict, List, Optional
 
 from ..errors import ResectError
+from ..i18n import N_
 from . import exif, gdal_domain, vendor, xmp
 from .orientation import ExteriorOrientation
 
@@ -79,8 +80,9 @@ def compose(state: dict, eo: ExteriorOrientation, props, remove, height, xmp_in_
     if ed.changed:
         ed.notes.append(vendor.describe(ed.changed))
     if first:
-        ed.notes.append(f"the originals of {len(first)} changed tag(s) are kept in the XMP as "
-                        "resect:Original.<tag> (tags that were not there: resect:AddedTags)")
+        ed.notes.append(N_("the originals of {n} changed tag(s) are kept in the XMP as "
+                           "resect:Original.<tag> (tags that were not there: resect:AddedTags)").format(
+                            n=len(first)))
     return ed
 
 
@@ -100,6 +102,6 @@ def _check_originals_kept(ns, changed, source):
     lost = [c.key for c in changed if c.old is not None
             and vendor.ORIGINAL + c.key not in props and c.key not in added]
     if lost:
-        raise ResectError(f"{source}: writing EXIF GPS without the XMP part would replace {lost[0]} "
-                          "without keeping its original (Resect keeps originals in the XMP); add xmp "
-                          "to --only; nothing was changed", field="only")
+        raise ResectError(N_("{source}: writing EXIF GPS without the XMP part would replace {lost} without "
+                             "keeping its original (Resect keeps originals in the XMP); add xmp to --only; "
+                             "nothing was changed").format(source=source, lost=lost[0]), field="only")

@@ -31,6 +31,7 @@ from typing import Dict, Optional, Tuple
 
 import numpy as np
 
+from ..i18n import N_
 from . import geoid as geoid_mod
 from . import jpeg, tiff
 from .orientation import ExteriorOrientation
@@ -99,7 +100,8 @@ def gps_tags(eo: ExteriorOrientation, height=None) -> Tuple[Dict[str, Optional[s
         H, N, model = height
         tags[GPS + "GPSAltitudeRef"] = "0" if H >= 0 else "1"
         tags[GPS + "GPSAltitude"] = rational(H, 1000)
-        notes.append(f"EXIF GPSAltitude: orthometric height above the {model}, H = h - N with N = {N:.3f} m")
+        notes.append(N_("EXIF GPSAltitude: orthometric height above the {model}, H = h - N with N = "
+                        "{N:.3f} m").format(model=model, N=N))
     else:
         del tags[GPS + "GPSAltitudeRef"], tags[GPS + "GPSAltitude"]
         notes.append(geoid_mod.missing_note())
@@ -110,8 +112,9 @@ def gps_tags(eo: ExteriorOrientation, height=None) -> Tuple[Dict[str, Optional[s
             tags[GPS + "GPSImgDirectionRef"] = "T"
             tags[GPS + "GPSImgDirection"] = rational(az, 10000)
         else:
-            notes.append(f"EXIF GPSImgDirection not written: the view is within {VERTICAL_LIMIT_DEG:g}° "
-                         "of the vertical, where the azimuth of the optical axis is undefined")
+            notes.append(N_("EXIF GPSImgDirection not written: the view is within {limit:g}° "
+                            "of the vertical, where the azimuth of the optical axis is undefined").format(
+                             limit=VERTICAL_LIMIT_DEG))
     sig = eo.sigma_metres()
     if sig is not None:
         tags[GPS + "GPSHPositioningError"] = fine_rational(sig[0])

@@ -47,6 +47,7 @@ from collections import OrderedDict
 from typing import Dict, Optional
 
 from ..errors import ResectError
+from ..i18n import N_
 from ..rotation import angle_names
 from ..version import __version__
 from .orientation import ExteriorOrientation
@@ -168,14 +169,17 @@ def _floats(text, n, key, source):
     parts = text.split()
     if len(parts) != n:
         numbers = f"{n} number{'s' if n != 1 else ''}"
-        raise ResectError(f"{source}: key {key} must hold {numbers}, found {len(parts)}", field=key)
+        raise ResectError(N_("{source}: key {key} must hold {numbers}, found {found}").format(
+                              source=source, key=key, numbers=numbers, found=len(parts)), field=key)
     try:
         values = [float(p) for p in parts]
     except ValueError:
-        raise ResectError(f"{source}: key {key} holds a value that is not a number", field=key) from None
+        raise ResectError(N_("{source}: key {key} holds a value that is not a number").format(
+                              source=source, key=key), field=key) from None
     bad = [p for p, v in zip(parts, values) if not math.isfinite(v)]
     if bad:  # Resect never writes one: a hand edit or damage
-        raise ResectError(f"{source}: key {key} holds {bad[0]!r}, not a finite number", field=key)
+        raise ResectError(N_("{source}: key {key} holds {bad!r}, not a finite number").format(
+                              source=source, key=key, bad=bad[0]), field=key)
     return values
 
 
@@ -187,7 +191,8 @@ def _int(text, key, source):
     try:
         return int(text)
     except ValueError:
-        raise ResectError(f"{source}: key {key} must be a whole number, got {text!r}", field=key) from None
+        raise ResectError(N_("{source}: key {key} must be a whole number, got {text!r}").format(
+                              source=source, key=key, text=text), field=key) from None
 
 
 def _rows(values, n):
@@ -206,12 +211,14 @@ def decode(items: Dict[str, str], source: str = "metadata") -> Optional[dict]:
     for key in ("X", "Y", "Z", "ROTATION_MATRIX", "ANGLES", "ANGLES_CONVENTION", "ANGLES_UNIT",
                 "FOCAL_LENGTH"):
         if key not in items:
-            raise ResectError(f"{source}: the {DOMAIN} metadata lacks the key {key}", field=key)
+            raise ResectError(N_("{source}: the {domain} metadata lacks the key {key}").format(
+                                  source=source, domain=DOMAIN, key=key), field=key)
     conv = g("ANGLES_CONVENTION")
     try:
         names = angle_names(conv)
     except ResectError:
-        raise ResectError(f"{source}: unknown ANGLES_CONVENTION {conv!r}",
+        raise ResectError(N_("{source}: unknown ANGLES_CONVENTION {conv!r}").format(
+                              source=source, conv=conv),
                           field="ANGLES_CONVENTION") from None
     out = {"resect_version": g("RESECT_VERSION"), "timestamp": g("TIMESTAMP"), "method": g("METHOD")}
     if "N_POINTS" in items:

@@ -17,6 +17,7 @@ from xml.dom import minidom
 from xml.parsers.expat import ExpatError
 
 from ..errors import ResectError
+from ..i18n import N_
 from . import xmp
 from .exif import GPS, GPS_TAGS
 from .fields import DOMAIN
@@ -34,15 +35,18 @@ def pam_with_domain(existing: Optional[str], items: Optional[Dict[str, str]], so
     """The sidecar text with ``domain`` replaced by ``items`` (removed when None); None = no file left."""
     if existing is not None and existing.strip():
         if xmp.has_dtd(existing):
-            raise ResectError(f"{source}: the sidecar has a document type declaration (GDAL writes none; "
-                              "its entities are not expanded); nothing was changed", path=source)
+            raise ResectError(N_("{source}: the sidecar has a document type declaration (GDAL writes none; "
+                                 "its entities are not expanded); nothing was changed").format(
+                                  source=source), path=source)
         try:
             doc = minidom.parseString(existing.encode("utf-8"))
         except ExpatError as exc:
-            raise ResectError(f"{source}: not valid XML ({exc}); nothing was changed", path=source) from None
+            raise ResectError(N_("{source}: not valid XML ({exc}); nothing was changed").format(
+                                  source=source, exc=exc), path=source) from None
         root = doc.documentElement
         if root.tagName != "PAMDataset":
-            raise ResectError(f"{source}: not a GDAL PAM sidecar (root {root.tagName}); nothing was changed",
+            raise ResectError(N_("{source}: not a GDAL PAM sidecar (root {root}); nothing was "
+                                 "changed").format(source=source, root=root.tagName),
                               path=source)
     else:
         doc = minidom.Document()
@@ -133,17 +137,17 @@ def tiff_metadata(existing: Optional[str], items: Optional[Dict[str, str]], defa
     """
     if existing is not None and existing.strip("\x00 \r\n\t"):
         if xmp.has_dtd(existing):
-            raise ResectError(f"{source}: its GDAL_METADATA tag has a document type declaration; "
-                              "nothing was changed", path=source)
+            raise ResectError(N_("{source}: its GDAL_METADATA tag has a document type declaration; nothing "
+                                 "was changed").format(source=source), path=source)
         try:
             doc = minidom.parseString(existing.strip("\x00").encode("utf-8"))
         except ExpatError as exc:
-            raise ResectError(f"{source}: its GDAL_METADATA tag is not valid XML ({exc}); "
-                              "nothing was changed", path=source) from None
+            raise ResectError(N_("{source}: its GDAL_METADATA tag is not valid XML ({exc}); nothing was "
+                                 "changed").format(source=source, exc=exc), path=source) from None
         root = doc.documentElement
         if root.tagName != "GDALMetadata":
-            raise ResectError(f"{source}: its GDAL_METADATA tag is not GDAL's (root {root.tagName}); "
-                              "nothing was changed", path=source)
+            raise ResectError(N_("{source}: its GDAL_METADATA tag is not GDAL's (root {root}); nothing "
+                                 "was changed").format(source=source, root=root.tagName), path=source)
     else:
         doc = minidom.Document()
         root = doc.createElement("GDALMetadata")

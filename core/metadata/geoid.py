@@ -18,6 +18,8 @@ import math
 import os
 from typing import Optional, Tuple
 
+from ..i18n import N_
+
 GRID_NAMES = ("egm96_15.gtx", "us_nga_egm96_15.tif")
 MODEL = "EGM96"
 
@@ -84,5 +86,6 @@ def egm96(lat: float, lon: float, h: float) -> Optional[Tuple[float, float, str]
 
 
 def missing_note() -> str:
-    return (f"no {MODEL} geoid grid ({' or '.join(GRID_NAMES)}; Debian: apt install proj-data): the "
-            "sea-level altitudes (EXIF GPSAltitude, drone-dji:AbsoluteAltitude) were left as they were")
+    return (N_("no {model} geoid grid ({grids}; Debian: apt install proj-data): the sea-level altitudes "
+               "(EXIF GPSAltitude, drone-dji:AbsoluteAltitude) were left as they were").format(
+                model=MODEL, grids=" or ".join(GRID_NAMES)))

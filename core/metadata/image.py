@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import Optional, Tuple
 
 from ..errors import ResectError
+from ..i18n import N_
 
 # drivers whose metadata cannot live in a PAM sidecar beside one file
 _UNSUPPORTED = {"VRT": "a VRT keeps its metadata in its own XML; write to the source image instead",
@@ -32,7 +33,7 @@ def _module():
     try:
         from osgeo import gdal as _gdal
     except ImportError:
-        raise ResectError("image metadata needs GDAL's Python bindings (osgeo); install python3-gdal",
+        raise ResectError(N_("image metadata needs GDAL's Python bindings (osgeo); install python3-gdal"),
                           field="gdal") from None
     return _gdal
 
@@ -141,26 +142,28 @@ def inspect(path) -> ImageInfo:
     """Open ``path`` read-only; ResectError if it is missing, not an image or unsupported."""
     path = os.fspath(path)
     if not os.path.exists(path):
-        raise ResectError(f"{path}: no such file", path=path)
+        raise ResectError(N_("{path}: no such file").format(path=path), path=path)
     if os.path.isdir(path):
-        raise ResectError(f"{path}: is a folder, not an image", path=path)
+        raise ResectError(N_("{path}: is a folder, not an image").format(path=path), path=path)
     g = gdal()
     try:
         ds = g.OpenEx(path, g.OF_RASTER | g.OF_READONLY)
     except RuntimeError:
         ds = None
     if ds is None:
-        raise ResectError(f"{path}: not an image GDAL can read", path=path)
+        raise ResectError(N_("{path}: not an image GDAL can read").format(path=path), path=path)
     try:
         driver = ds.GetDriver().ShortName
         if driver in _UNSUPPORTED:
-            raise ResectError(f"{path}: unsupported format {driver} ({_UNSUPPORTED[driver]})", path=path)
+            raise ResectError(N_("{path}: unsupported format {driver} ({reason})").format(
+                                  path=path, driver=driver, reason=_UNSUPPORTED[driver]), path=path)
         if ds.RasterCount == 0:
-            raise ResectError(f"{path}: no raster bands (a container of subdatasets?); "
-                              "unsupported", path=path)
+            raise ResectError(N_("{path}: no raster bands (a container of subdatasets?); unsupported").format(
+                                  path=path), path=path)
         files = ds.GetFileList() or []
         if not files or os.path.abspath(files[0]) != os.path.abspath(path):
-            raise ResectError(f"{path}: unsupported format {driver} (not a single image file)", path=path)
+            raise ResectError(N_("{path}: unsupported format {driver} (not a single image file)").format(
+                                  path=path, driver=driver), path=path)
         kind = _KINDS.get(driver, "other")
         cog = kind == "tiff" and (ds.GetMetadataItem("LAYOUT", "IMAGE_STRUCTURE") or "").upper() == "COG"
         bigtiff = False
@@ -232,14 +235,15 @@ def verify_decodes(path, kind: str) -> str:
         if not messages:
             return digest
         problem = messages[0]
-    raise ResectError(f"{path}: the image does not decode completely ({problem}): truncated or damaged; "
-                      "nothing was changed", path=path, code="damaged_image")
+    raise ResectError(N_("{path}: the image does not decode completely ({problem}): truncated or damaged; "
+                         "nothing was changed").format(path=path, problem=problem),
+                      path=path, code="damaged_image")
 
 
 def png_problem(data: bytes) -> Optional[str]:
     """What is wrong with a PNG's chunk structure (a chunk past the end, a bad CRC, no IEND), or None."""
     if data[:8] != b"\x89PNG\r\n\x1a\n":
-        return "no PNG signature"
+        return N_("no PNG signature")
     i = 8
     while i + 12 <= len(data):
         (length,) = struct.unpack(">I", data[i:i + 4])
@@ -248,23 +252,25 @@ def png_problem(data: bytes) -> Optional[str]:
             break
         (crc,) = struct.unpack(">I", data[i + 8 + length:i + 12 + length])
         if zlib.crc32(data[i + 4:i + 8 + length]) != crc:
-            return f"the CRC of the {ctype.decode('latin-1')!r} chunk at byte {i} does not match"
+            return N_("the CRC of the {chunk!r} chunk at byte {i} does not match").format(
+                       chunk=ctype.decode("latin-1"), i=i)
         if ctype == b"IEND":
             return None
         i += 12 + length
-    return f"the file ends at byte {len(data)} inside its chunks, before the IEND chunk"
+    return N_("the file ends at byte {n} inside its chunks, before the IEND chunk").format(
+               n=len(data))
 
 
 def jpeg_codestream_hash(data: bytes) -> str:
     """SHA-256 of a JPEG without its APPn/COM segments: tables, frame header and the scan data."""
     if data[:2] != b"\xff\xd8":
-        raise ResectError("not a JPEG file (no SOI marker)", field="jpeg")
+        raise ResectError(N_("not a JPEG file (no SOI marker)"), field="jpeg")
     h = hashlib.sha256()
     i = 2
     n = len(data)
     while i < n:
         if data[i] != 0xFF:
-            raise ResectError("corrupt JPEG: marker expected", field="jpeg")
+            raise ResectError(N_("corrupt JPEG: marker expected"), field="jpeg")
         marker = data[i + 1]
         if marker == 0xFF:  # fill byte
             i += 1
@@ -280,7 +286,7 @@ def jpeg_codestream_hash(data: bytes) -> str:
         if not (0xE0 <= marker <= 0xEF or marker == 0xFE):
             h.update(segment)
         i += 2 + length
-    raise ResectError("corrupt JPEG: no scan data", field="jpeg")
+    raise ResectError(N_("corrupt JPEG: no scan data"), field="jpeg")
 
 
 _PNG_META = {b"tEXt", b"zTXt", b"iTXt", b"eXIf", b"tIME"}
@@ -289,7 +295,7 @@ _PNG_META = {b"tEXt", b"zTXt", b"iTXt", b"eXIf", b"tIME"}
 def png_codestream_hash(data: bytes) -> str:
     """SHA-256 of every PNG chunk except the text/EXIF/time ones (IHDR, PLTE, iCCP, IDAT, …)."""
     if data[:8] != b"\x89PNG\r\n\x1a\n":
-        raise ResectError("not a PNG file", field="png")
+        raise ResectError(N_("not a PNG file"), field="png")
     h = hashlib.sha256()
     i = 8
     while i + 8 <= len(data):

@@ -13,6 +13,7 @@ import struct
 from typing import List, Optional, Tuple
 
 from ..errors import ResectError
+from ..i18n import N_
 from . import tiff
 
 EXIF_ID = b"Exif\x00\x00"
@@ -23,11 +24,13 @@ MAX_PAYLOAD = 65535 - 2  # the segment length field counts itself
 def segments(data: bytes, source: str = "JPEG") -> List[Tuple[int, int, int]]:
     """[(marker, start, end)] of the segments before the scan (start at the 0xFF of the marker)."""
     if data[:2] != b"\xff\xd8":
-        raise ResectError(f"{source}: not a JPEG file (no SOI marker); nothing was changed", field="jpeg")
+        raise ResectError(N_("{source}: not a JPEG file (no SOI marker); nothing was changed").format(
+                              source=source), field="jpeg")
     out, i, n = [], 2, len(data)
     while i + 4 <= n:
         if data[i] != 0xFF:
-            raise ResectError(f"{source}: corrupt JPEG (no marker at byte {i}); nothing was changed",
+            raise ResectError(N_("{source}: corrupt JPEG (no marker at byte {i}); nothing was "
+                                 "changed").format(source=source, i=i),
                               field="jpeg")
         marker = data[i + 1]
         if marker == 0xFF:
@@ -40,11 +43,13 @@ def segments(data: bytes, source: str = "JPEG") -> List[Tuple[int, int, int]]:
             continue
         (length,) = struct.unpack(">H", data[i + 2:i + 4])
         if length < 2 or i + 2 + length > n:
-            raise ResectError(f"{source}: corrupt JPEG (a segment runs past the end); nothing was changed",
+            raise ResectError(N_("{source}: corrupt JPEG (a segment runs past the end); nothing "
+                                 "was changed").format(source=source),
                               field="jpeg")
         out.append((marker, i, i + 2 + length))
         i += 2 + length
-    raise ResectError(f"{source}: corrupt JPEG (no scan data); nothing was changed", field="jpeg")
+    raise ResectError(N_("{source}: corrupt JPEG (no scan data); nothing was changed").format(source=source),
+                      field="jpeg")
 
 
 def end_problem(data: bytes) -> Optional[str]:
@@ -65,7 +70,7 @@ def end_problem(data: bytes) -> Optional[str]:
         while j >= 0 and j + 1 < n and data[j + 1] == 0xFF:  # fill bytes before a marker
             j += 1
         if j < 0 or j + 1 >= n:
-            return f"the compressed data ends at byte {n} without an end-of-image marker"
+            return N_("the compressed data ends at byte {n} without an end-of-image marker").format(n=n)
         marker = data[j + 1]
         if marker == 0xD9:
             return None
@@ -73,10 +78,10 @@ def end_problem(data: bytes) -> Optional[str]:
             i = j + 2
             continue
         if j + 4 > n:
-            return f"the compressed data ends at byte {n} inside a marker"
+            return N_("the compressed data ends at byte {n} inside a marker").format(n=n)
         (length,) = struct.unpack(">H", data[j + 2:j + 4])
         if length < 2 or j + 2 + length > n:
-            return f"a segment at byte {j} runs past the end of the file ({n} bytes)"
+            return N_("a segment at byte {j} runs past the end of the file ({n} bytes)").format(j=j, n=n)
         i = j + 2 + length
 
 
@@ -105,8 +110,9 @@ def xmp_packet(data: bytes, source: str = "JPEG") -> Optional[bytes]:
 def _segment(ident: bytes, payload: bytes, what: str, source: str) -> bytes:
     body = ident + payload
     if len(body) > MAX_PAYLOAD - 2:
-        raise ResectError(f"{source}: the {what} would be {len(body)} bytes, more than one JPEG segment "
-                          "holds (64 KiB); nothing was changed", field="jpeg")
+        raise ResectError(N_("{source}: the {what} would be {size} bytes, more than one JPEG segment "
+                             "holds (64 KiB); nothing was changed").format(
+                              source=source, what=what, size=len(body)), field="jpeg")
     return b"\xff\xe1" + struct.pack(">H", len(body) + 2) + body
 
 

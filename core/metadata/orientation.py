@@ -17,6 +17,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..errors import ResectError
+from ..i18n import N_
 from ..rotation import (
     CONVENTIONS,
     UNITS,
@@ -208,11 +209,13 @@ def load_report(report, source: str = "report") -> dict:
         with open(path, encoding="utf-8-sig") as fh:
             data = json.load(fh)
     except OSError as exc:
-        raise ResectError(f"{path}: cannot read the report ({exc.strerror})", path=path) from None
+        raise ResectError(N_("{path}: cannot read the report ({reason})").format(
+                              path=path, reason=exc.strerror), path=path) from None
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise ResectError(f"{path}: not a report JSON ({exc})", path=path) from None
+        raise ResectError(N_("{path}: not a report JSON ({exc})").format(path=path, exc=exc),
+                          path=path) from None
     if not isinstance(data, dict):
-        raise ResectError(f"{path}: a report must be a JSON object", path=path)
+        raise ResectError(N_("{path}: a report must be a JSON object").format(path=path), path=path)
     return data
 
 
@@ -222,7 +225,7 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
     data = load_report(report, src)
     label = data.get("image")
     if label is not None and not isinstance(label, str):
-        raise ResectError(f"{src}: field 'image' must be a file name", field="image")
+        raise ResectError(N_("{src}: field 'image' must be a file name").format(src=src), field="image")
     if label is None and not isinstance(report, dict):
         import os
         base = os.path.basename(str(report))
@@ -232,14 +235,16 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
     _check_rotation(R, src, "rotation_matrix")
     angles = data.get("angles")
     if not isinstance(angles, dict):
-        raise ResectError(f"{src}: missing field 'angles' (an object with convention, unit and three angles)",
+        raise ResectError(N_("{src}: missing field 'angles' (an object with convention, unit and three "
+                             "angles)").format(src=src),
                           field="angles")
     conv, unit = angles.get("convention"), angles.get("unit")
     if conv not in CONVENTIONS:
-        raise ResectError(f"{src}: field 'angles.convention' must be one of {', '.join(CONVENTIONS)}, "
-                          f"got {conv!r}", field="angles.convention")
+        raise ResectError(N_("{src}: field 'angles.convention' must be one of {values}, got {conv!r}").format(
+                              src=src, values=', '.join(CONVENTIONS), conv=conv), field="angles.convention")
     if unit not in UNITS:
-        raise ResectError(f"{src}: field 'angles.unit' must be one of {', '.join(UNITS)}, got {unit!r}",
+        raise ResectError(N_("{src}: field 'angles.unit' must be one of {values}, got {unit!r}").format(
+                              src=src, values=', '.join(UNITS), unit=unit),
                           field="angles.unit")
     names = angle_names(conv)
     values = tuple(_number(angles.get(n), src, f"angles.{n}") for n in names)
@@ -247,28 +252,32 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
     if data.get("angles_std") is not None:
         std = data["angles_std"]
         if not isinstance(std, dict):
-            raise ResectError(f"{src}: field 'angles_std' must be an object like 'angles'",
+            raise ResectError(N_("{src}: field 'angles_std' must be an object like 'angles'").format(
+                                  src=src),
                               field="angles_std")
         # σ are null where there is no redundancy (report.py writes NaN as null): then none
         if all(std.get(n) is not None for n in names):
             angles_std = tuple(_number(std.get(n), src, f"angles_std.{n}") for n in names)
     camera = data.get("camera")
     if not isinstance(camera, dict):
-        raise ResectError(f"{src}: missing field 'camera' (the interior orientation used)", field="camera")
+        raise ResectError(N_("{src}: missing field 'camera' (the interior orientation used)").format(
+                              src=src), field="camera")
     cam = Camera.from_dict({k: v for k, v in camera.items() if k in _CAMERA_KEYS}, source=f"{src}: camera")
     method = data.get("method")
     if not isinstance(method, str) or not method:
-        raise ResectError(f"{src}: missing field 'method' (a string)", field="method")
+        raise ResectError(N_("{src}: missing field 'method' (a string)").format(src=src), field="method")
     n_points = _integer(data.get("n_points"), src, "n_points", required=True)
     n_used = _integer(data.get("n_used"), src, "n_used")
     converged = data.get("converged")
     if converged is not None and not isinstance(converged, bool):
-        raise ResectError(f"{src}: field 'converged' must be true or false", field="converged")
+        raise ResectError(N_("{src}: field 'converged' must be true or false").format(src=src),
+                          field="converged")
     sigma0 = None if data.get("sigma0") is None else _number(data["sigma0"], src, "sigma0")
     parameters = data.get("parameters")
     if parameters is not None:
         if not (isinstance(parameters, list) and all(isinstance(p, str) for p in parameters)):
-            raise ResectError(f"{src}: field 'parameters' must be a list of names", field="parameters")
+            raise ResectError(N_("{src}: field 'parameters' must be a list of names").format(src=src),
+                              field="parameters")
         parameters = tuple(parameters)
     covariance = _square(data, "covariance", src, parameters)
     correlation = _square(data, "correlation", src, parameters)
@@ -277,21 +286,25 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
     crs_wkt = crs_epsg = crs_name = None
     if crs is not None:
         if not isinstance(crs, dict) or not isinstance(crs.get("wkt"), str) or not crs["wkt"].strip():
-            raise ResectError(f"{src}: field 'crs' must be an object with a WKT2 string 'wkt'",
+            raise ResectError(N_("{src}: field 'crs' must be an object with a WKT2 string 'wkt'").format(
+                                  src=src),
                               field="crs.wkt")
         crs_wkt = crs["wkt"]
         crs_epsg = _integer(crs.get("epsg"), src, "crs.epsg")
         crs_name = crs.get("name")
         if crs_name is not None and not isinstance(crs_name, str):
-            raise ResectError(f"{src}: field 'crs.name' must be a string", field="crs.name")
+            raise ResectError(N_("{src}: field 'crs.name' must be a string").format(src=src),
+                              field="crs.name")
     frame = data.get("frame")
     if frame is None:
         frame = "cartesian" if crs is None else None
     if frame is not None and frame not in FRAMES:
-        raise ResectError(f"{src}: field 'frame' must be one of {', '.join(FRAMES)}, got {frame!r}",
+        raise ResectError(N_("{src}: field 'frame' must be one of {values}, got {frame!r}").format(
+                              src=src, values=', '.join(FRAMES), frame=frame),
                           field="frame")
     if frame in ("local", "grid") and crs is None:
-        raise ResectError(f"{src}: frame {frame!r} needs the field 'crs'", field="crs")
+        raise ResectError(N_("{src}: frame {frame!r} needs the field 'crs'").format(src=src, frame=frame),
+                          field="crs")
     wgs84 = _latlonh(data.get("position_wgs84"), src, "position_wgs84")
     origin = data.get("enu_origin")
     enu_origin = _latlonh(origin, src, "enu_origin")
@@ -304,11 +317,13 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
     att = data.get("attitude")
     if att is not None:
         if not isinstance(att, dict):
-            raise ResectError(f"{src}: field 'attitude' must be an object", field="attitude")
+            raise ResectError(N_("{src}: field 'attitude' must be an object").format(src=src),
+                              field="attitude")
         enu = att.get("enu")
         if enu is not None:
             if not isinstance(enu, dict):
-                raise ResectError(f"{src}: field 'attitude.enu' must be an object", field="attitude.enu")
+                raise ResectError(N_("{src}: field 'attitude.enu' must be an object").format(src=src),
+                                  field="attitude.enu")
             rotation_enu = _matrix(enu, "rotation_matrix", f"{src}: attitude.enu", required=True)
             _check_rotation(rotation_enu, src, "attitude.enu.rotation_matrix")
     version = data.get("resect_version")
@@ -326,18 +341,20 @@ def from_report(report, source: Optional[str] = None) -> ExteriorOrientation:
 def _number(v, src, name) -> float:
     if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
         if v is None:
-            raise ResectError(f"{src}: missing field {name!r}", field=name)
-        raise ResectError(f"{src}: field {name!r} must be a finite number, got {v!r}", field=name)
+            raise ResectError(N_("{src}: missing field {name!r}").format(src=src, name=name), field=name)
+        raise ResectError(N_("{src}: field {name!r} must be a finite number, got {v!r}").format(
+                              src=src, name=name, v=v), field=name)
     return float(v) if isinstance(v, int) else v
 
 
 def _integer(v, src, name, required=False):
     if v is None:
         if required:
-            raise ResectError(f"{src}: missing field {name!r}", field=name)
+            raise ResectError(N_("{src}: missing field {name!r}").format(src=src, name=name), field=name)
         return None
     if isinstance(v, bool) or not isinstance(v, int):
-        raise ResectError(f"{src}: field {name!r} must be a whole number, got {v!r}", field=name)
+        raise ResectError(N_("{src}: field {name!r} must be a whole number, got {v!r}").format(
+                              src=src, name=name, v=v), field=name)
     return v
 
 
@@ -359,10 +376,11 @@ def _vector(data, name, src, n, required=False):
     v = data.get(name) if required else _optional(data, name)
     if v is None:
         if required:
-            raise ResectError(f"{src}: missing field {name!r}", field=name)
+            raise ResectError(N_("{src}: missing field {name!r}").format(src=src, name=name), field=name)
         return None
     if not isinstance(v, (list, tuple)) or len(v) != n:
-        raise ResectError(f"{src}: field {name!r} must be a list of {n} numbers", field=name)
+        raise ResectError(N_("{src}: field {name!r} must be a list of {n} numbers").format(
+                              src=src, name=name, n=n), field=name)
     return tuple(_number(x, src, name) for x in v)
 
 
@@ -370,18 +388,20 @@ def _matrix(data, name, src, required=False):
     v = data.get(name)
     if v is None:
         if required:
-            raise ResectError(f"{src}: missing field {name!r}", field=name)
+            raise ResectError(N_("{src}: missing field {name!r}").format(src=src, name=name), field=name)
         return None
     if not (isinstance(v, (list, tuple)) and len(v) == 3
             and all(isinstance(r, (list, tuple)) and len(r) == 3 for r in v)):
-        raise ResectError(f"{src}: field {name!r} must be a 3×3 list of lists", field=name)
+        raise ResectError(N_("{src}: field {name!r} must be a 3×3 list of lists").format(src=src, name=name),
+                          field=name)
     return tuple(tuple(_number(x, src, name) for x in row) for row in v)
 
 
 def _check_rotation(R, src, name):
     M = np.array(R, dtype=float)
     if not np.allclose(M @ M.T, np.eye(3), atol=1e-6) or np.linalg.det(M) < 0:
-        raise ResectError(f"{src}: field {name!r} is not a rotation matrix (orthonormal, det +1)", field=name)
+        raise ResectError(N_("{src}: field {name!r} is not a rotation matrix (orthonormal, det +1)").format(
+                              src=src, name=name), field=name)
 
 
 def _square(data, name, src, parameters):
@@ -391,7 +411,8 @@ def _square(data, name, src, parameters):
     n = len(parameters) if parameters else 6
     if not (isinstance(v, (list, tuple)) and len(v) == n
             and all(isinstance(r, (list, tuple)) and len(r) == n for r in v)):
-        raise ResectError(f"{src}: field {name!r} must be a {n}×{n} list of lists", field=name)
+        raise ResectError(N_("{src}: field {name!r} must be a {n}×{n} list of lists").format(
+                              src=src, name=name, n=n), field=name)
     return tuple(tuple(_number(x, src, name) for x in row) for row in v)
 
 
@@ -399,10 +420,12 @@ def _latlonh(v, src, name):
     if v is None:
         return None
     if not isinstance(v, dict):
-        raise ResectError(f"{src}: field {name!r} must be an object with lat, lon, h", field=name)
+        raise ResectError(N_("{src}: field {name!r} must be an object with lat, lon, h").format(
+                              src=src, name=name), field=name)
     lat = _number(v.get("lat"), src, f"{name}.lat")
     lon = _number(v.get("lon"), src, f"{name}.lon")
     h = _number(v.get("h"), src, f"{name}.h")
     if not -90.0 <= lat <= 90.0:
-        raise ResectError(f"{src}: field '{name}.lat' must be in [-90, 90], got {lat!r}", field=f"{name}.lat")
+        raise ResectError(N_("{src}: field '{name}.lat' must be in [-90, 90], got {lat!r}").format(
+                              src=src, name=name, lat=lat), field=f"{name}.lat")
     return lat, lon, h

@@ -24,6 +24,7 @@ import os
 from typing import Optional
 
 from ..errors import ResectError
+from ..i18n import N_, _, translate_message
 from . import angles as ang
 from . import exif as exif_mod
 from . import fields, gdal_domain, xmp
@@ -132,7 +133,8 @@ def _exif_tags(image, info, problems, exiv2=True) -> dict:
             tags = exif_mod.gps_text(exif_mod.file_tags(image))
         except ResectError as exc:  # a damaged EXIF block: what GDAL makes of it
             why = str(exc).split(": ", 1)[-1].replace("; nothing was changed", "")
-            problems.append(f"EXIF (in {os.path.basename(image)}) ignored: {why}")
+            problems.append(N_("EXIF (in {image}) ignored: {why}").format(
+                                image=os.path.basename(image), why=why))
             tags = {}
         if tags:
             return tags
@@ -161,7 +163,8 @@ def read_metadata(image) -> dict:
         with gdal_exceptions():
             return _read_metadata(image)
     except OSError as exc:
-        raise ResectError(f"{image}: cannot read the metadata: {exc.strerror or exc}", path=image) from None
+        raise ResectError(N_("{image}: cannot read the metadata: {reason}").format(
+                              image=image, reason=exc.strerror or exc), path=image) from None
 
 
 def _read_metadata(image) -> dict:
@@ -172,7 +175,7 @@ def _read_metadata(image) -> dict:
         try:
             decoded = fields.decode(items, where)
         except ResectError as exc:  # an incomplete or hand-edited copy: say so, read the others
-            problems.append(f"{name} ignored: {exc}")
+            problems.append(N_("{name} ignored: {exc}").format(name=name, exc=exc))
             return
         if decoded is not None:
             copies[name] = decoded
@@ -181,7 +184,7 @@ def _read_metadata(image) -> dict:
         """The namespaces of a packet, or {} with the reason it was skipped in ``problems``."""
         why = xmp.problem(packet)
         if why is not None:
-            problems.append(f"{what} ignored: {why}")
+            problems.append(N_("{what} ignored: {why}").format(what=what, why=why))
             return {}
         return xmp.parse(packet) if packet else {}
 
@@ -193,7 +196,8 @@ def _read_metadata(image) -> dict:
         with open(aux, encoding="utf-8", errors="replace") as fh:
             items, why = gdal_domain.pam_read(fh.read())
         if why is not None:
-            problems.append(f"the GDAL sidecar {os.path.basename(aux)} ignored: {why}")
+            problems.append(N_("the GDAL sidecar {aux} ignored: {why}").format(
+                                aux=os.path.basename(aux), why=why))
         if items:
             add(f"GDAL {fields.DOMAIN} domain (in {os.path.basename(aux)})", items, aux)
     packet = gdal_domain.read_xmp_in_file(image)
@@ -259,32 +263,34 @@ def _same(a, b) -> bool:
 
 def to_text(result: dict, problems: bool = True) -> str:
     """A short human summary of :func:`read_metadata`'s result (``problems``: with a WARNING line
-    for each thing ignored; the command line prints those on stderr instead)."""
+    for each thing ignored; the command line prints those on stderr instead).  Its labels and
+    the problems' sentences are in the core's language (:mod:`..i18n`); the values are not."""
     lines = [f"{result['image']} ({result['format']})"]
     r = result["resect"]
     if r is None:
-        lines.append("  no Resect exterior orientation")
+        lines.append("  " + _("no Resect exterior orientation"))
     else:
-        lines.append(f"  Resect result from {result['resect_source']}"
-                     + ("" if result["consistent"] else "  (WARNING: the copies differ)"))
+        lines.append("  " + _("Resect result from {source}").format(source=result["resect_source"])
+                     + ("" if result["consistent"] else "  " + _("(WARNING: the copies differ)")))
         c = r.get("crs")
-        crs = (c.get("name") or f"EPSG:{c.get('epsg')}") if c else "no CRS"
+        crs = (c.get("name") or f"EPSG:{c.get('epsg')}") if c else _("no CRS")
         X, Y, Z = r["position"]
-        lines.append(f"    centre  X {X!r}  Y {Y!r}  Z {Z!r}  ({crs})")
+        lines.append(f"    {_('centre')}  X {X!r}  Y {Y!r}  Z {Z!r}  ({crs})")
         a = r["angles"]
         names = [k for k in a if k not in ("convention", "unit")]
-        lines.append("    angles  " + "  ".join(f"{n} {a[n]!r}" for n in names)
+        lines.append(f"    {_('angles')}  " + "  ".join(f"{n} {a[n]!r}" for n in names)
                      + f"  ({a['convention']}, {a['unit']})")
         if r.get("sigma0") is not None:
-            lines.append(f"    sigma0  {r['sigma0']!r} mm   method {r.get('method')}  "
-                         f"points {r.get('n_points')}")
-        lines.append(f"    written {r.get('timestamp')} by Resect {r.get('resect_version')}")
+            lines.append("    " + _("sigma0  {sigma0!r} mm   method {method}  points {points}").format(
+                sigma0=r["sigma0"], method=r.get("method"), points=r.get("n_points")))
+        lines.append("    " + _("written {timestamp} by Resect {version}").format(
+            timestamp=r.get("timestamp"), version=r.get("resect_version")))
         for extra in list(result["copies"])[1:]:
-            lines.append(f"    also in {extra}")
+            lines.append("    " + _("also in {source}").format(source=extra))
     for p in result.get("problems", []) if problems else ():
-        lines.append(f"  WARNING: {p}")
+        lines.append("  " + _("WARNING: {problem}").format(problem=translate_message(p)))
     for a in result["approximate"]:
-        line = f"  approximate: {a['source']}"
+        line = "  " + _("approximate: {source}").format(source=a["source"])
         p = a.get("position_wgs84")
         if p:
             line += f"  lat {p['lat']:.8f} lon {p['lon']:.8f}"

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 from typing import BinaryIO, Dict, Iterable, List, Optional, Tuple
 
 from ..errors import ResectError
+from ..i18n import N_
 
 # type → (bytes per value, struct code)
 TYPES = {1: (1, "B"), 2: (1, "B"), 3: (2, "H"), 4: (4, "I"), 5: (8, "II"), 6: (1, "b"), 7: (1, "B"),
@@ -97,7 +98,8 @@ class Tiff:
         self.count_size = 8 if self.big else 2
 
     def error(self, what) -> ResectError:
-        return ResectError(f"{self.source}: damaged TIFF structure ({what}); nothing was changed",
+        return ResectError(N_("{source}: damaged TIFF structure ({what}); nothing was changed").format(
+                               source=self.source, what=what),
                            field="tiff")
 
     def read(self, offset: int, n: int) -> bytes:

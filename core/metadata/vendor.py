@@ -32,6 +32,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Dict, List, Optional, Tuple
 
+from ..i18n import N_
 from . import fields
 from .orientation import ExteriorOrientation
 
@@ -92,10 +93,11 @@ def dji_plan(existing: Dict[str, str], make: str, eo: ExteriorOrientation, heigh
     if make.strip().lower() in DJI_MAKES and eo.pix4d() is not None:
         add = {k: values[k] for k in GIMBAL if k not in existing}
         if add:
-            notes.append(f"EXIF Make {make!r}: added drone-dji:{', drone-dji:'.join(add)} (OpenDroneMap adds "
-                         "90° to Camera:Pitch of such images unless the gimbal pitch is there)")
+            notes.append(N_("EXIF Make {make!r}: added drone-dji:{values} (OpenDroneMap adds 90° to "
+                            "Camera:Pitch of such images unless the gimbal pitch is there)").format(
+                             make=make, values=', drone-dji:'.join(add)))
     if "AbsoluteAltitude" in existing and height is None:
-        notes.append("drone-dji:AbsoluteAltitude left as it was (no geoid grid)")
+        notes.append(N_("drone-dji:AbsoluteAltitude left as it was (no geoid grid)"))
     return update, add, notes
 
 

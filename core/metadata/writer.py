@@ -39,6 +39,7 @@ import struct
 from typing import Iterable, Optional
 
 from ..errors import ResectError
+from ..i18n import N_
 from . import edits as edits_mod
 from . import exif as exif_mod
 from . import fields, gdal_domain, geoid, infile, tiff, xmp
@@ -91,7 +92,8 @@ def parse_only(only) -> tuple:
     parts = tuple(p.strip().lower() for p in only if p.strip())
     bad = [p for p in parts if p not in PARTS]
     if bad or not parts:
-        raise ResectError(f"--only: unknown part {bad[0] if bad else ''!r} (use gdal, xmp, exif)",
+        raise ResectError(N_("--only: unknown part {part!r} (use gdal, xmp, exif)").format(
+                              part=bad[0] if bad else ""),
                           field="only")
     return tuple(p for p in PARTS if p in parts)
 
@@ -101,11 +103,12 @@ def _check_writable(path):
     folder = os.path.dirname(os.path.abspath(path)) or "."
     st = os.stat(path)
     if not os.access(path, os.W_OK) or not st.st_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH):
-        raise ResectError(f"{path}: the file is read-only; nothing was changed", path=path)
+        raise ResectError(N_("{path}: the file is read-only; nothing was changed").format(path=path),
+                          path=path)
     fst = os.stat(folder)
     if not os.access(folder, os.W_OK) or not fst.st_mode & (stat.S_IWUSR | stat.S_IWGRP | stat.S_IWOTH):
-        raise ResectError(f"{path}: its folder is read-only (the new file is written beside it and "
-                          "renamed); nothing was changed", path=path)
+        raise ResectError(N_("{path}: its folder is read-only (the new file is written beside it and "
+                             "renamed); nothing was changed").format(path=path), path=path)
 
 
 def _check_size(eo: ExteriorOrientation, info, source):
@@ -113,9 +116,9 @@ def _check_size(eo: ExteriorOrientation, info, source):
     if w is None or h is None:
         return
     if (w, h) != (info.width, info.height):
-        raise ResectError(f"{source}: the report's camera is {w}×{h} px but {info.path} is "
-                          f"{info.width}×{info.height} px (a different or resized image?); "
-                          "nothing was changed",
+        raise ResectError(N_("{source}: the report's camera is {w}×{h} px but {path} is {width}×{height} "
+                             "px (a different or resized image?); nothing was changed").format(
+                              source=source, w=w, h=h, path=info.path, width=info.width, height=info.height),
                           field="camera.width")
 
 
@@ -126,7 +129,8 @@ def _read_text(path) -> Optional[str]:
     except FileNotFoundError:
         return None
     except (OSError, UnicodeDecodeError) as exc:
-        raise ResectError(f"{path}: cannot read ({exc}); nothing was changed", path=path) from None
+        raise ResectError(N_("{path}: cannot read ({exc}); nothing was changed").format(path=path, exc=exc),
+                          path=path) from None
 
 
 def _state(path):
@@ -160,8 +164,9 @@ def _exiv2_image(pyexiv2, path, source=None):
         return pyexiv2.Image(os.fspath(path))
     except Exception as exc:  # noqa: BLE001 - exiv2 raises RuntimeError with its own text
         what = " ".join(str(exc).split()) or type(exc).__name__
-        raise ResectError(f"{source or path}: exiv2 cannot read the image's metadata ({what}); "
-                          "nothing was changed", path=os.fspath(source or path)) from None
+        raise ResectError(N_("{source}: exiv2 cannot read the image's metadata ({what}); nothing "
+                             "was changed").format(source=source or path, what=what),
+                          path=os.fspath(source or path)) from None
 
 
 def _exif_stable(pyexiv2, path, source=None) -> dict:
@@ -258,16 +263,17 @@ class _Plan:
         self.exif_why = None
         if "exif" in parts and not self.exif:
             if not eo.has_crs:
-                self.exif_why = "no CRS in the report (frame cartesian): no geographic position"
+                self.exif_why = N_("no CRS in the report (frame cartesian): no geographic position")
             elif eo.wgs84 is None:
-                self.exif_why = "the report has no position_wgs84"
+                self.exif_why = N_("the report has no position_wgs84")
             elif k not in ("jpeg", "tiff"):
-                self.exif_why = f"EXIF GPS is written only into JPEG and TIFF ({info.driver} image)"
+                self.exif_why = N_("EXIF GPS is written only into JPEG and TIFF ({driver} image)").format(
+                                    driver=info.driver)
             elif info.cog:
-                self.exif_why = "a Cloud Optimized GeoTIFF (rewriting its tags would break the layout)"
+                self.exif_why = N_("a Cloud Optimized GeoTIFF (rewriting its tags would break the layout)")
             else:
-                self.exif_why = ("a BigTIFF (exiv2 and exifread, the EXIF readers of most programs, "
-                                 "OpenDroneMap and OpenSfM among them, do not read BigTIFF)")
+                self.exif_why = (N_("a BigTIFF (exiv2 and exifread, the EXIF readers of most programs, "
+                                    "OpenDroneMap and OpenSfM among them, do not read BigTIFF)"))
         self.modify_image = self.gdal_in_file or self.xmp_in_file or self.exif
 
 
@@ -290,7 +296,8 @@ def write_metadata(image, report, backup: bool = False, only: Optional[Iterable[
     except OSError as exc:
         what = exc.strerror or str(exc)
         where = f" ({exc.filename})" if getattr(exc, "filename", None) else ""
-        raise ResectError(f"{image}: cannot write the metadata: {what}{where}; nothing was changed",
+        raise ResectError(N_("{image}: cannot write the metadata: {what}{where}; nothing was changed").format(
+                              image=image, what=what, where=where),
                           path=image) from None
 
 
@@ -319,15 +326,16 @@ def _write_metadata(image, report, backup, only) -> dict:
                "frame": eo.frame, "pyexiv2": pyexiv2 is not None,
                "geoid": None if height is None else height[2]}
     if link is not None:
-        summary["notes"].append(f"{link} is a symbolic link: wrote {image} and its sidecars")
+        summary["notes"].append(N_("{link} is a symbolic link: wrote {image} and its sidecars").format(
+                                    link=link, image=image))
     if not eo.has_crs:
-        summary["notes"].append("no CRS (frame cartesian): only the GDAL domain and the Resect XMP namespace "
-                                "are written (no EXIF GPS, no Camera: namespace)")
+        summary["notes"].append(N_("no CRS (frame cartesian): only the GDAL domain and the Resect XMP "
+                                   "namespace are written (no EXIF GPS, no Camera: namespace)"))
     if eo.has_crs and eo.R_enu is None:
-        summary["notes"].append("the report has no attitude.enu: Camera: Yaw/Pitch/Roll not written")
+        summary["notes"].append(N_("the report has no attitude.enu: Camera: Yaw/Pitch/Roll not written"))
     if eo.pix4d_locked():
-        summary["notes"].append("pitch within 0.1° of ±90° (a horizontal view): Pix4D yaw and roll "
-                                "trade off; roll set to 0")
+        summary["notes"].append(N_("pitch within 0.1° of ±90° (a horizontal view): Pix4D yaw and roll "
+                                   "trade off; roll set to 0"))
 
     txn = Transaction()
     work = None
@@ -351,9 +359,9 @@ def _write_metadata(image, report, backup, only) -> dict:
                                         image)
                 kept = infile.edit_tiff(work, md, packet, ed.gps if plan.exif else None)
                 if kept:
-                    summary["notes"].append(f"another XMP packet is inside the data of a tag at byte "
-                                            f"{kept[0]} (left as it is; readers that take the first "
-                                            "packet may read it)")
+                    summary["notes"].append(N_("another XMP packet is inside the data of a tag at byte "
+                                               "{kept} (left as it is; readers that take the first packet "
+                                               "may read it)").format(kept=kept[0]))
             elif info.kind == "jpeg":
                 # the XMP segment always by the project's writer, after exiv2's EXIF write: exiv2
                 # re-serialises a packet (simple element-form properties become attributes, which
@@ -365,8 +373,8 @@ def _write_metadata(image, report, backup, only) -> dict:
                 _exiv2_edit(pyexiv2, work, None, packet, image)
             changed = _diff(reference, _fingerprint(work, info, pyexiv2, plan.exif))
             if changed:
-                raise ResectError(f"{image}: writing the metadata would change {changed}; "
-                                  "nothing was changed",
+                raise ResectError(N_("{image}: writing the metadata would change {changed}; nothing was "
+                                     "changed").format(image=image, changed=changed),
                                   path=image)
             _verify_work(work, info, plan, items, packet, file_props, pyexiv2, ed.gps)
             txn.stage_file(image, work)
@@ -390,32 +398,38 @@ def _write_metadata(image, report, backup, only) -> dict:
                                        "where": f"{os.path.basename(aux_path)} (PAM sidecar)"})
         elif plan.gdal_in_file and gdal_domain.pam_domain(aux_old) is not None:
             _stage_text(txn, aux_path, gdal_domain.pam_with_domain(aux_old, None, aux_path))
-            summary["notes"].append(f"removed an earlier {fields.DOMAIN} domain from {aux_path}")
+            summary["notes"].append(N_("removed an earlier {domain} domain from {path}").format(
+                                        domain=fields.DOMAIN, path=aux_path))
         xmp_old = _read_text(xmp_path)
         if plan.xmp_sidecar:
             side_props, clash = xmp.without_conflicts(xmp_old, props, source=xmp_path)
             summary["notes"].extend(clash)
             txn.stage_bytes(xmp_path, xmp.merge(xmp_old, side_props, remove, source=xmp_path).encode("utf-8"))
-            why = ("pyexiv2 is not installed" if info.kind == "png" and pyexiv2 is None else
-                   f"GDAL/exiv2 cannot write XMP into this {info.driver} image without rewriting it")
+            why = (N_("pyexiv2 is not installed") if info.kind == "png" and pyexiv2 is None else
+                   N_("GDAL/exiv2 cannot write XMP into this {driver} image without rewriting it").format(
+                       driver=info.driver))
             summary["written"].append({"part": "xmp", "path": xmp_path,
                                        "where": f"{os.path.basename(xmp_path)} (XMP sidecar: {why})",
                                        "namespaces": [p for p, _ in side_props.values()]})
         elif plan.xmp_in_file and xmp_old is not None and xmp.RESECT_NS in xmp.parse(xmp_old):
             _stage_text(txn, xmp_path, xmp.strip(xmp_old, remove, source=xmp_path))
-            summary["notes"].append(f"removed earlier Resect values from {xmp_path}")
+            summary["notes"].append(N_("removed earlier Resect values from {path}").format(
+                                        path=xmp_path))
         if plan.exif_why:
             summary["skipped"].append({"part": "exif", "why": plan.exif_why})
         if not txn.targets:
-            raise ResectError(f"{image}: nothing to write for --only {','.join(parts)}", field="only")
+            raise ResectError(N_("{image}: nothing to write for --only {values}").format(
+                                  image=image, values=','.join(parts)), field="only")
         for side in txn.targets:
             if side != image and os.path.exists(side) and (not os.access(side, os.W_OK)
                                                            or not os.stat(side).st_mode & 0o222):
-                raise ResectError(f"{side}: the sidecar is read-only; nothing was changed", path=side)
+                raise ResectError(N_("{side}: the sidecar is read-only; nothing was changed").format(
+                                      side=side), path=side)
         # 3. nobody changed the files meanwhile -------------------------------------------------
         for path, state in before.items():
             if _state(path) != state:
-                raise ResectError(f"{path}: the file changed on disk during the write; nothing was changed",
+                raise ResectError(N_("{path}: the file changed on disk during the write; nothing was "
+                                     "changed").format(path=path),
                                   path=path)
         # 4. backup, commit, read back -----------------------------------------------------------
         created_backup = _backup(image) if backup else None
@@ -476,8 +490,9 @@ def _exiv2_edit(pyexiv2, path, gps, packet, source=None):
     except ResectError:
         raise
     except Exception as exc:  # noqa: BLE001 - exiv2 raises RuntimeError with its own text
-        raise ResectError(f"{source or path}: exiv2 could not write the metadata ({exc}); "
-                          "nothing was changed", path=str(source or path)) from None
+        raise ResectError(N_("{source}: exiv2 could not write the metadata ({exc}); nothing was "
+                             "changed").format(source=source or path, exc=exc),
+                          path=str(source or path)) from None
     finally:
         img.close()
 
@@ -487,14 +502,15 @@ def _verify_work(work, info, plan, items, packet, file_props, pyexiv2, gps):
     if plan.gdal_in_file:
         got = gdal_domain.read_domain(work, pam=False)
         if got != dict(items):
-            raise ResectError(f"{info.path}: the GDAL domain did not read back identically; "
-                              "nothing was changed",
+            raise ResectError(N_("{path}: the GDAL domain did not read back identically; nothing was "
+                                 "changed").format(path=info.path),
                               path=info.path)
     if plan.xmp_in_file:
         written = gdal_domain.read_xmp_in_file(work)
         got = xmp.resect_items(xmp.parse(written))
         if got != dict(items):
-            raise ResectError(f"{info.path}: the XMP did not read back identically; nothing was changed",
+            raise ResectError(N_("{path}: the XMP did not read back identically; nothing was changed").format(
+                                  path=info.path),
                               path=info.path)
         # what Resect writes, as attributes of the first rdf:Description of the file's first packet:
         # OpenSfM/OpenDroneMap read literal prefixes there (element-form properties of others stay)
@@ -503,8 +519,9 @@ def _verify_work(work, info, plan, items, packet, file_props, pyexiv2, gps):
         missing = [f"{prefix}:{k}" for prefix, values in file_props.values() for k, v in values.items()
                    if literal.get(f"{prefix}:{k}") != v]
         if missing:
-            raise ResectError(f"{info.path}: {missing[0]} did not land as an attribute of the first "
-                              "rdf:Description of the file's first XMP packet; nothing was changed",
+            raise ResectError(N_("{path}: {missing} did not land as an attribute of the first "
+                                 "rdf:Description of the file's first XMP packet; nothing was "
+                                 "changed").format(path=info.path, missing=missing[0]),
                               path=info.path)
     if plan.exif:
         if pyexiv2 is not None and info.kind == "jpeg":
@@ -518,7 +535,8 @@ def _verify_work(work, info, plan, items, packet, file_props, pyexiv2, gps):
         bad = [k for k, v in gps.items() if (v is not None and have.get(k) != v)
                or (v is None and k in have)]
         if bad:
-            raise ResectError(f"{info.path}: EXIF {bad[0]} did not read back; nothing was changed",
+            raise ResectError(N_("{path}: EXIF {bad} did not read back; nothing was changed").format(
+                                  path=info.path, bad=bad[0]),
                               path=info.path)
 
 
@@ -530,12 +548,14 @@ def _verify_final(image, plan, items, eo):
             hint = ""
             pam = (gdal().GetConfigOption("GDAL_PAM_ENABLED") or "YES").upper()
             if plan.gdal_sidecar and pam in ("NO", "OFF", "FALSE"):
-                hint = " (GDAL_PAM_ENABLED=NO hides the sidecar)"
-            raise ResectError(f"{image}: GDAL does not read the {fields.DOMAIN} domain back{hint}; "
-                              "the originals were put back", path=image)
+                hint = N_(" (GDAL_PAM_ENABLED=NO hides the sidecar)")
+            raise ResectError(N_("{image}: GDAL does not read the {domain} domain back{hint}; the "
+                                 "originals were put back").format(
+                                  image=image, domain=fields.DOMAIN, hint=hint), path=image)
     if plan.xmp_sidecar:
         with open(image + ".xmp", encoding="utf-8") as fh:
             got = xmp.resect_items(xmp.parse(fh.read()))
         if got != dict(items):
-            raise ResectError(f"{image}.xmp: the XMP sidecar did not read back; the originals were put back",
+            raise ResectError(N_("{image}.xmp: the XMP sidecar did not read back; the originals were put "
+                                 "back").format(image=image),
                               path=image)

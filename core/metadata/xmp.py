@@ -40,6 +40,7 @@ from xml.parsers import expat
 from xml.parsers.expat import ExpatError
 
 from ..errors import ResectError
+from ..i18n import N_
 from . import fields
 from .orientation import ExteriorOrientation
 
@@ -132,8 +133,9 @@ def without_conflicts(packet, props, source: str = "xmp"):
     for ns, (prefix, values) in props.items():
         bound = _lookup_prefix(node, prefix)
         if bound is not None and bound != ns:
-            notes.append(f"{source}: its XMP binds the prefix {prefix}: to {bound}; the {prefix}: values "
-                         f"({', '.join(values)}) were not written")
+            notes.append(N_("{source}: its XMP binds the prefix {prefix}: to {bound}; the {prefix}: values "
+                            "({values}) were not written").format(
+                             source=source, prefix=prefix, bound=bound, values=', '.join(values)))
         else:
             kept[ns] = (prefix, values)
     return kept, notes
@@ -175,27 +177,27 @@ def problem(packet) -> Optional[str]:
     if not text.strip("\x00 \t\r\n"):
         return None
     if has_dtd(text):
-        return ("it has a document type declaration, which XMP does not allow (its entities were not "
-                "expanded and nothing it names was read)")
+        return (N_("it has a document type declaration, which XMP does not allow (its entities were not "
+                   "expanded and nothing it names was read)"))
     body = extract(text)
     if body is None:
-        return "not a complete XMP packet (no x:xmpmeta or rdf:RDF element)"
+        return N_("not a complete XMP packet (no x:xmpmeta or rdf:RDF element)")
     try:
         ET.fromstring(body.encode("utf-8"))
     except ET.ParseError as exc:
-        return f"not well-formed XML ({exc})"
+        return N_("not well-formed XML ({exc})").format(exc=exc)
     return None
 
 
 def _parse_dom(body: str, source: str):
     if has_dtd(body):
-        raise ResectError(f"{source}: the existing XMP has a document type declaration (XMP allows none); "
-                          "nothing was changed", field="xmp")
+        raise ResectError(N_("{source}: the existing XMP has a document type declaration (XMP allows "
+                             "none); nothing was changed").format(source=source), field="xmp")
     try:
         return minidom.parseString(body.encode("utf-8"))
     except ExpatError as exc:
-        raise ResectError(f"{source}: the existing XMP is not well-formed XML ({exc}); "
-                          "nothing was changed", field="xmp") from None
+        raise ResectError(N_("{source}: the existing XMP is not well-formed XML ({exc}); nothing was "
+                             "changed").format(source=source, exc=exc), field="xmp") from None
 
 
 def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: int = 0,
@@ -206,15 +208,16 @@ def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: in
     ``update`` {namespace: {name: value}}: properties that exist already, set where they are.
     """
     if packet is not None and has_dtd(packet):
-        raise ResectError(f"{source}: the existing XMP has a document type declaration (XMP allows none); "
-                          "nothing was changed", field="xmp")
+        raise ResectError(N_("{source}: the existing XMP has a document type declaration (XMP allows "
+                             "none); nothing was changed").format(source=source), field="xmp")
     body = extract(packet)
     if body is None:
         text = packet.decode("utf-8", "replace") if isinstance(packet, bytes) else (packet or "")
         if text.strip("\x00 \t\r\n"):
             # something is there but not a complete packet: never drop it silently
-            raise ResectError(f"{source}: the existing XMP is not well-formed XML (no complete x:xmpmeta "
-                              "or rdf:RDF element); nothing was changed", field="xmp")
+            raise ResectError(N_("{source}: the existing XMP is not well-formed XML (no complete x:xmpmeta "
+                                 "or rdf:RDF element); nothing was changed").format(source=source),
+                              field="xmp")
         body = _EMPTY
     doc = _parse_dom(body, source)
     root = doc.documentElement
@@ -225,7 +228,8 @@ def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: in
         doc, root = wrapper, wrapper.documentElement
     rdfs = doc.getElementsByTagNameNS(RDF_NS, "RDF")
     if not rdfs:
-        raise ResectError(f"{source}: the existing XMP has no rdf:RDF element; nothing was changed",
+        raise ResectError(N_("{source}: the existing XMP has no rdf:RDF element; nothing was changed").format(
+                              source=source),
                           field="xmp")
     rdf = rdfs[0]
     for element in list(_elements(root)):
@@ -247,8 +251,9 @@ def merge(packet: Optional[str], props, remove, source: str = "xmp", padding: in
     for ns, (prefix, values) in props.items():
         bound = _lookup_prefix(first, prefix)
         if bound is not None and bound != ns:
-            raise ResectError(f"{source}: the existing XMP binds the prefix {prefix!r} to {bound}; "
-                              "cannot add literal Camera:/resect: attributes", field="xmp")
+            raise ResectError(N_("{source}: the existing XMP binds the prefix {prefix!r} to {bound}; "
+                                 "cannot add literal Camera:/resect: attributes").format(
+                                  source=source, prefix=prefix, bound=bound), field="xmp")
         if bound is None:
             first.setAttributeNS(XMLNS_NS, f"xmlns:{prefix}", ns)
         for name, value in values.items():

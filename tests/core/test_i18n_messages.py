@@ -2,6 +2,7 @@
 values (point ids, file names, numbers) carried over unchanged; the objects stay English."""
 
 import importlib.util
+import json
 import re
 import string
 from pathlib import Path
@@ -124,3 +125,35 @@ def test_the_blunder_sentence_in_chinese(chinese, test, affected, removable):
     assert ("少于 4 个" in zh) == (not removable)
     left = zh.replace("iterate", "").replace("snoop", "").replace("Baarda", "")
     assert not re.search(r"[a-z]{4}", left), zh
+
+
+def test_metadata_errors_in_chinese_name_the_file(tmp_path, chinese):
+    from resect.core.metadata.image import inspect
+    from resect.core.metadata.orientation import from_report
+
+    report = tmp_path / "IMG 7 report.json"
+    report.write_text(json.dumps({"method": "collinearity", "camera": {}}), encoding="utf-8")
+    with pytest.raises(ResectError) as info:
+        from_report(str(report))
+    english = str(info.value)
+    assert english == f"{report}: missing field 'position'"
+    assert i18n.translate_message(english) == f"{report}：缺少字段 'position'"
+    missing = tmp_path / "no such" / "IMG_1.jpg"
+    with pytest.raises(ResectError) as info:  # before GDAL is needed (the headless venv has none)
+        inspect(str(missing))
+    assert str(info.value) == f"{missing}: no such file"
+    assert i18n.translate_message(str(info.value)) == f"{missing}：文件不存在"
+
+
+def test_the_read_metadata_summary_labels_in_chinese(chinese):
+    from resect.core.metadata.reader import to_text
+
+    result = {"image": "a.jpg", "format": "JPEG", "resect": None, "copies": {}, "approximate": [],
+              "problems": ["XMP sidecar a.jpg.xmp ignored: not a complete XMP packet (no x:xmpmeta or "
+                           "rdf:RDF element)"]}
+    text = to_text(result)
+    assert text.splitlines() == ["a.jpg (JPEG)", "  没有 Resect 外方位元素",
+                                 "  警告：已忽略 XMP sidecar a.jpg.xmp：不是完整的 XMP 包（没有 x:xmpmeta 或 "
+                                 "rdf:RDF 元素）"]
+    i18n.set_language(None)
+    assert to_text(result).splitlines()[1] == "  no Resect exterior orientation"
