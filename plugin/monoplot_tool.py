@@ -262,7 +262,8 @@ class Monoplotter(QObject):
             return None
         feature = QgsFeature(layer.fields())
         feature.setGeometry(coerced[0])
-        sigma = np.nanmax(ground.sigma, axis=0) if len(ground.sigma) else np.full(3, np.nan)
+        s = np.asarray(ground.sigma, dtype=float).reshape(-1, 3)
+        sigma = np.where(np.isfinite(s), s, -np.inf).max(axis=0)  # the largest vertex σ per axis
         values = {"image": self._image_path(), "sX": sigma[0], "sY": sigma[1], "sZ": sigma[2]}
         for name, value in values.items():
             index = layer.fields().lookupField(name)

@@ -317,3 +317,26 @@ def test_measured_on_the_ellipsoid_in_a_projected_crs(dock, example, qtbot, tmp_
     p0 = QgsPointXY(*ground[0, :2])
     assert dock.monoplotter.measure(LINE, ground[:2]).length == pytest.approx(
         da.measureLine(p0, QgsPointXY(*ground[1, :2])), rel=1e-9)
+    # into a layer in another CRS: X, Y transformed by QGIS, Z the DEM's
+    from qgis.core import QgsCoordinateTransform
+
+    geographic = QgsVectorLayer("LineStringZ?crs=EPSG:4326", "tracks", "memory")
+    QgsProject.instance().addMapLayer(geographic)
+    dock.set_monoplot_mode(LINE)
+    dock.monoplot_target.setLayer(geographic)
+    _draw(qtbot, dock, pixels[:2], finish="enter")
+    (feature,) = list(geographic.getFeatures())
+    got = _vertices(feature)
+    xf = QgsCoordinateTransform(utm.crs(), geographic.crs(), QgsProject.instance())
+    want = [xf.transform(QgsPointXY(*g[:2])) for g in ground[:2]]
+    np.testing.assert_allclose(got[:, :2], [(p.x(), p.y()) for p in want], atol=1e-5)  # 1e-5° ~ 1 m
+    assert np.abs(got[:, 2] - ground[:2, 2]).max() < 0.3
+
+
+def test_every_miss_of_the_core_has_its_reason():
+    from resect.core.monoplot import STATUSES
+    from resect.plugin.monoplot_tool import miss_reason
+
+    reasons = [miss_reason(s) for s in STATUSES if s != "ok"]
+    assert len(set(reasons)) == len(reasons) == len(STATUSES) - 1
+    assert "horizon" in miss_reason("above_horizon") and "no-data" in miss_reason("no_data")
