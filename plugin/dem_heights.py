@@ -32,8 +32,12 @@ def _ground_only_pose(crs_wkt: Optional[str], X: float, Y: float):
     nan = np.full((6, 6), np.nan)
     if not crs_wkt:
         return Pose(None, np.array([X, Y, 0.0]), np.eye(3), nan, "cartesian", None)
-    gf = GroundFrame.build(crs_wkt, np.array([[X, Y, 0.0]]), "local")
-    return Pose(None, gf.to_solve(np.array([[X, Y, 0.0]]))[0], np.eye(3), nan, "local", gf)
+    point = np.array([[X, Y, 0.0]])
+    try:  # a map grid in metres: the terrain is then affine in it (no lattice of PROJ calls)
+        return Pose(None, point[0], np.eye(3), nan, "grid", GroundFrame.build(crs_wkt, point, "grid"))
+    except ResectError:  # a geographic CRS, a grid in feet…: the local frame
+        gf = GroundFrame.build(crs_wkt, point, "local")
+        return Pose(None, gf.to_solve(point)[0], np.eye(3), nan, "local", gf)
 
 
 class DemHeights:

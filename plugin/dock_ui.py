@@ -156,8 +156,8 @@ def setup_ui(dock, undo_stack, model):
     dock.overlay_combo.setAllowEmptyLayer(True)
     dock.overlay_combo.setLayer(None)
     dock.overlay_combo.setToolTip(tr("A vector layer (the control layer too) drawn on the image through the "
-                                     "solved pose: heights from its Z, else from the DEM chosen below, else the "
-                                     "control's mean height"))
+                                     "solved pose: heights from its Z, else from the DEM chosen below, else "
+                                     "the control's mean height"))
     overlay.addWidget(dock.overlay_combo, 1)
     lv.addLayout(overlay)
     dem = QHBoxLayout()

@@ -308,3 +308,24 @@ def test_a_map_point_in_another_crs_and_without_a_dem(dock, example, qtbot):
     click_image_at(qtbot, dock, 300.0, 300.0)
     click_map_at(qtbot, dock, to_merc.transform(QgsPointXY(460000.0, 5027000.0)))
     assert dock.model.rowCount() == 1 and any("no height" in m for m in messages)
+
+
+@pytest.mark.parametrize("code", ["EPSG:32632", "EPSG:4326", "EPSG:3857", None])
+def test_heights_under_ground_coordinates_of_any_crs(example, qgis_new_project, code):
+    """DemHeights.height_at: the UTM DEM's height under a point given in the ground CRS (None:
+    the DEM's own coordinates), NaN off the DEM."""
+    from pyproj import CRS, Transformer
+    from resect.plugin.dem_heights import DemHeights
+
+    layer = write_utm_dem(example / "utm_dem.tif")
+    heights = DemHeights()
+    X, Y = 438123.4, 5027456.7
+    wkt = None
+    if code is not None:
+        wkt = CRS(code).to_wkt()
+        X, Y = Transformer.from_crs("EPSG:32632", code, always_xy=True).transform(X, Y)
+    want = float(utm_plane(438123.4, 5027456.7))
+    assert heights.height_at(layer, wkt, X, Y) == pytest.approx(want, abs=0.01)
+    east = 1.0 if code == "EPSG:4326" else 50000.0  # a degree, or 50 km: off the DEM
+    assert np.isnan(heights.height_at(layer, wkt, X + east, Y))
+    assert heights.height_at(None, wkt, X, Y) is None
