@@ -340,3 +340,26 @@ def test_every_miss_of_the_core_has_its_reason():
     reasons = [miss_reason(s) for s in STATUSES if s != "ok"]
     assert len(set(reasons)) == len(reasons) == len(STATUSES) - 1
     assert "horizon" in miss_reason("above_horizon") and "no-data" in miss_reason("no_data")
+
+
+def test_closing_the_window_or_unloading_leaves_no_drawing(plotting, qtbot, plugin, flush):
+    dock, _, _, _, pixels, _ = plotting
+    dock.set_monoplot_mode(LINE)
+    tool = dock.monoplot_tool
+    for k in range(2):
+        _click(qtbot, dock, *pixels[k])
+    bands = tool.bands()
+    assert all(b.scene() is dock.image_canvas.scene() for b in bands)
+    dock.close()
+    QCoreApplication.processEvents()
+    assert not dock.monoplot_action.isChecked() and dock.image_canvas.mapTool() is not tool
+    assert all(b.scene() is None for b in bands) and tool.pixels == []
+    plugin.show()
+    dock.set_monoplot_mode(LINE)
+    _click(qtbot, dock, *pixels[0])
+    _click(qtbot, dock, *pixels[1])
+    bands = tool.bands()
+    plugin.unload()
+    flush()
+    assert all(b.scene() is None for b in bands)
+    plugin.initGui()  # the fixture unloads again
