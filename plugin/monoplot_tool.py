@@ -91,7 +91,8 @@ def miss_reason(status: str) -> str:
 
 
 class Measure:
-    """The ground shape measured by QGIS on the ellipsoid (metres, square metres)."""
+    """The ground shape measured by QGIS on the ellipsoid (metres, square metres); ``ellipsoid``
+    empty: planimetric, in the ground CRS's units converted to metres."""
 
     def __init__(self, length=None, area=None, perimeter=None, ellipsoid=""):
         self.length, self.area, self.perimeter, self.ellipsoid = length, area, perimeter, ellipsoid
@@ -112,15 +113,13 @@ class Measure:
 
 def ground_geometry(mode: str, xyz) -> QgsGeometry:
     """The PointZ, LineStringZ or PolygonZ of ground points (n, 3) (a polygon's ring closed)."""
-    xyz = np.asarray(xyz, dtype=float)
+    xyz = np.asarray(xyz, dtype=float).reshape(-1, 3)
+    if mode == POINT:
+        return QgsGeometry(QgsPoint(*map(float, xyz[0])))
     if mode == POLYGON:
         xyz = np.vstack([xyz, xyz[:1]])
-    points = [QgsPoint(float(x), float(y), float(z)) for x, y, z in xyz]
-    if mode == POINT:
-        return QgsGeometry(points[0])
-    if mode == LINE:
-        return QgsGeometry(QgsLineString(points))
-    return QgsGeometry(QgsPolygon(QgsLineString(points)))
+    line = QgsLineString(*(c.tolist() for c in xyz.T))
+    return QgsGeometry(line if mode == LINE else QgsPolygon(line))
 
 
 class Monoplotter(QObject):
@@ -138,7 +137,7 @@ class Monoplotter(QObject):
                  push_message: Callable, target_combo: Optional[QgsMapLayerComboBox] = None, parent=None):
         super().__init__(parent)
         self._outcome, self._dem_layer, self._ground_crs = outcome, dem_layer, ground_crs
-        self._image_path, self._push = image_path, push_message
+        self._image_path, self.push = image_path, push_message
         self.target_combo = target_combo
         self.mode = POINT
         self._dem_key, self._dem, self._terrain = None, None, None
@@ -242,7 +241,7 @@ class Monoplotter(QObject):
         buffer as one undoable command; its id (negative until saved), or None (a message says why)."""
         layer = self.target_layer(create=True)
         if layer is None:
-            self._push(tr("Monoplot: cannot create the new layer"), MSG_CRITICAL)
+            self.push(tr("Monoplot: cannot create the new layer"), MSG_CRITICAL)
             return None
         geometry = ground_geometry(mode, ground.xyz)
         crs = self._ground_crs()
@@ -252,12 +251,12 @@ class Monoplotter(QObject):
             except QgsCsException as exc:
                 done = exc
             if done != Qgis.GeometryOperationResult.Success:
-                self._push(tr("Monoplot: cannot transform the shape into the CRS of {0} ({1})").format(
+                self.push(tr("Monoplot: cannot transform the shape into the CRS of {0} ({1})").format(
                     layer.name(), done), MSG_CRITICAL)
                 return None
         coerced = geometry.coerceToType(layer.wkbType())  # the layer's own Z, M and multi-ness
         if len(coerced) != 1:
-            self._push(tr("Monoplot: the shape does not fit the geometry type of {0}").format(layer.name()),
+            self.push(tr("Monoplot: the shape does not fit the geometry type of {0}").format(layer.name()),
                        MSG_CRITICAL)
             return None
         feature = QgsFeature(layer.fields())
@@ -270,12 +269,12 @@ class Monoplotter(QObject):
             if index >= 0 and not (isinstance(value, float) and not np.isfinite(value)):
                 feature.setAttribute(index, float(value) if name != "image" else value)
         if not layer.isEditable() and not layer.startEditing():
-            self._push(tr("Monoplot: the layer {0} cannot be edited").format(layer.name()), MSG_CRITICAL)
+            self.push(tr("Monoplot: the layer {0} cannot be edited").format(layer.name()), MSG_CRITICAL)
             return None
         layer.beginEditCommand(tr("Monoplot: add a {0}").format(mode_name(mode)))
         if not layer.addFeature(feature):
             layer.destroyEditCommand()
-            self._push(tr("Monoplot: the layer {0} refused the feature").format(layer.name()), MSG_CRITICAL)
+            self.push(tr("Monoplot: the layer {0} refused the feature").format(layer.name()), MSG_CRITICAL)
             return None
         layer.endEditCommand()
         layer.triggerRepaint()
@@ -345,16 +344,16 @@ class MonoplotTool(QgsMapTool):
         n = len(self.pixels) + 1
         reason = self.monoplotter.not_ready()
         if reason is not None:
-            self._push(reason, MSG_WARNING)
+            self.push(reason, MSG_WARNING)
             return False
         try:
             ground = self.monoplotter.ground(self.pixels + [(col, row)])
         except ResectError as exc:
-            self._push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
+            self.push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
             return False
         status = str(ground.status[-1])
         if status != "ok":
-            self._push(tr("Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}").format(
+            self.push(tr("Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}").format(
                 n, col, row, miss_reason(status)), MSG_WARNING)
             return False
         self.pixels.append((float(col), float(row)))
@@ -390,18 +389,18 @@ class MonoplotTool(QgsMapTool):
         if not self.pixels:
             return None
         if len(self.pixels) < MIN_VERTICES[mode]:
-            self._push(tr("Monoplot: a {0} needs at least {1} vertices ({2} so far)").format(
+            self.push(tr("Monoplot: a {0} needs at least {1} vertices ({2} so far)").format(
                 mode_name(mode), MIN_VERTICES[mode], len(self.pixels)), MSG_WARNING)
             return None
         try:
             ground = self.monoplotter.ground(self.pixels)
         except ResectError as exc:
-            self._push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
+            self.push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
             return None
         missed = np.flatnonzero(ground.status != "ok")
         if missed.size:  # the pose changed since the click
             k = int(missed[0])
-            self._push(tr("Monoplot: vertex {0} no longer meets the DEM: {1}").format(
+            self.push(tr("Monoplot: vertex {0} no longer meets the DEM: {1}").format(
                 k + 1, miss_reason(str(ground.status[k]))), MSG_WARNING)
             return None
         measure = self.monoplotter.measure(mode, ground.xyz)
@@ -420,8 +419,9 @@ class MonoplotTool(QgsMapTool):
         return fid
 
     # ------------------------------------------------------------------ drawn and said
-    def _push(self, text, level=MSG_INFO):
-        self.monoplotter._push(text, level)
+    def push(self, text, level=MSG_INFO):
+        """The message bar (the dock's)."""
+        self.monoplotter.push(text, level)
 
     def _show_status(self) -> None:
         mode, n = self.mode, len(self.pixels)
