@@ -17,7 +17,7 @@ from ..core.atomic import write_text_atomic
 from . import persistence
 from .compat import MSG_CRITICAL, MSG_SUCCESS, MSG_WARNING
 from .exif import read_exif_camera
-from .i18n import tr
+from .i18n import core_text, tr
 
 
 class CameraActions:
@@ -68,7 +68,7 @@ class CameraActions:
         try:
             camera = Camera.from_json(path)
         except ResectError as exc:
-            text = str(exc)
+            text = core_text(exc)
             if os.path.basename(path) not in text:  # a value the camera refuses: say which file holds it
                 text = f"{path}: {text}"
             self._notify(text, MSG_CRITICAL)
@@ -90,7 +90,7 @@ class CameraActions:
             try:
                 data = self._inputs.camera(self._image_size()).to_dict()
             except ResectError as exc:
-                self._notify(str(exc), MSG_CRITICAL)
+                self._notify(core_text(exc), MSG_CRITICAL)
                 return
             write_text_atomic(path, json.dumps(data, indent=2) + "\n")
             self._notify(tr("Camera written to {0}").format(path), MSG_SUCCESS)

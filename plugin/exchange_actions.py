@@ -15,7 +15,7 @@ from ..core import ResectError
 from . import exchange
 from .compat import MSG_CRITICAL, MSG_SUCCESS, MSG_WARNING
 from .control_layer import crs_wkt
-from .i18n import tr
+from .i18n import core_text, tr
 
 
 class ExchangeActions:
@@ -64,15 +64,15 @@ class ExchangeActions:
                 return control.from_crs(wkt, xy)
             except QgsCsException as exc:  # coordinates outside what the CRSs cover: one line, no dialog
                 crs = control.crs.authid() or crs_wkt(control.crs)
-                # English, as the core's own reading errors of the file are
-                raise ResectError(f"{path}: cannot transform its map coordinates into the control layer's "
-                                  f"CRS {crs} ({' '.join(str(exc).split())})", path=path) from None
+                raise ResectError(tr("{0}: cannot transform its map coordinates into the control layer's CRS "
+                                     "{1} ({2})").format(path, crs, " ".join(str(exc).split())),
+                                  path=path) from None
 
         try:
             pairs, unmatched = exchange.import_points(path, features, self._model.new_key,
                                                       to_control_crs if control is not None else None)
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            self._notify(core_text(exc), MSG_CRITICAL)
             return False
         name = os.path.basename(path)
         self._picking.replace_all(pairs, tr("Import {0}").format(name))
@@ -110,7 +110,7 @@ class ExchangeActions:
             by_id = {f.pid: f for f in control.features()} if control is not None else {}
             pairs = exchange.import_gcp_csv(path, self._camera, by_id, self._model.new_key)
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            self._notify(core_text(exc), MSG_CRITICAL)
             return False
         name = os.path.basename(path)
         self._picking.replace_all(pairs, tr("Import {0}").format(name))
@@ -126,7 +126,7 @@ class ExchangeActions:
         try:
             n = exchange.export_gcp_csv(path, self._model.pairs())
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            self._notify(core_text(exc), MSG_CRITICAL)
             return False
         self._notify(tr("{0} pairs written to {1}").format(n, path), MSG_SUCCESS)
         return True
@@ -147,7 +147,7 @@ class ExchangeActions:
         try:
             n = exchange.export_gcp_list(path, self._image_path(), self._model.pairs(), header)
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            self._notify(core_text(exc), MSG_CRITICAL)
             return False
         self._notify(tr("{0} pairs written to {1}").format(n, path), MSG_SUCCESS)
         return True

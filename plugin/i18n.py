@@ -20,6 +20,7 @@ from qgis.core import QgsSettings
 from qgis.PyQt.QtCore import QCoreApplication, QLocale, QTranslator
 
 from ..core.i18n import set_language as set_core_language
+from ..core.i18n import translate_message
 from .resources import I18N_DIR
 
 CONTEXT = "Resect"
@@ -28,6 +29,13 @@ CONTEXT = "Resect"
 def tr(text: str) -> str:
     """Translate ``text`` in the plugin's context (the installed translator, else unchanged)."""
     return QCoreApplication.translate(CONTEXT, text)
+
+
+def core_text(message) -> str:
+    """A core error's (or warning's, or note's) sentence in the language the core speaks, which
+    :func:`install_translator` set with the plugin's: the core builds them in English (the report
+    JSON keeps them so), its catalogue translates them with their values where they are shown."""
+    return translate_message(str(message))
 
 
 def qgis_locale() -> str:

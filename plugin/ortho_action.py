@@ -18,7 +18,7 @@ from qgis.PyQt.QtWidgets import QDialog, QDialogButtonBox, QDoubleSpinBox, QForm
 
 from ..core import ResectError
 from .compat import MSG_CRITICAL, MSG_SUCCESS, MSG_WARNING, RASTER_LAYER_FILTER
-from .i18n import tr
+from .i18n import core_text, tr
 
 
 class OrthoDialog(QDialog):
@@ -91,7 +91,7 @@ class OrthoAction:
             dem = read_dem(dem_layer.source().split("|")[0])  # heights and CRS as the file states them
             ortho = orthorectify(self._image_path(), outcome.result, dem, resolution, path)
         except ResectError as exc:
-            self._push(tr("{0}: {1}").format(path, exc), MSG_CRITICAL)
+            self._push(tr("{0}: {1}").format(path, core_text(exc)), MSG_CRITICAL)
             return None
         layer = QgsRasterLayer(ortho.path, os.path.splitext(os.path.basename(ortho.path))[0], "gdal")
         if not layer.isValid():

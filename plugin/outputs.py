@@ -21,7 +21,7 @@ from qgis.PyQt.QtWidgets import QFileDialog
 from ..core import ResectError
 from ..core.atomic import write_text_atomic
 from .compat import MSG_CRITICAL, MSG_SUCCESS, MSG_WARNING
-from .i18n import tr
+from .i18n import core_text, tr
 
 
 class ReportOutputs:
@@ -75,7 +75,7 @@ class ReportOutputs:
         try:
             written = write_metadata(path, report)
         except ResectError as exc:
-            self._notify(str(exc), MSG_CRITICAL)
+            self._notify(core_text(exc), MSG_CRITICAL)
             return None
         except OSError as exc:
             self._notify(tr("Cannot write the metadata of {0}: {1}").format(path, exc), MSG_CRITICAL)
@@ -132,13 +132,13 @@ def written_html(written, image_path, again=False, same=False) -> str:
                  for w in written.get("written", [])]
         rows.append("<ul style='margin:0'>" + "".join(items) + "</ul>" if items else
                     f"<p>{esc(tr('nothing written'))}</p>")
-        skipped = [f"<li><b>{esc(s.get('part', ''))}</b>: {esc(s.get('why', ''))}</li>"
+        skipped = [f"<li><b>{esc(s.get('part', ''))}</b>: {esc(core_text(s.get('why', '')))}</li>"
                    for s in written.get("skipped", [])]
         if skipped:
             rows.append(f"<p>{esc(tr('Skipped:'))}</p><ul style='margin:0'>" + "".join(skipped) + "</ul>")
         if written.get("backup"):
             rows.append(f"<p>{esc(tr('Original kept as {0}').format(written['backup']))}</p>")
-        notes = [f"<li>{esc(n)}</li>" for n in written.get("notes", [])]
+        notes = [f"<li>{esc(core_text(n))}</li>" for n in written.get("notes", [])]
         if notes:
             rows.append(f"<p>{esc(tr('Notes:'))}</p><ul style='margin:0'>" + "".join(notes) + "</ul>")
     else:
@@ -160,11 +160,11 @@ def describe_written(written, image_path):
         parts = [f"{w.get('part', '')}: {w.get('where') or w.get('path')}"
                  for w in written.get("written", [])]
         text = "; ".join(parts) or tr("nothing")
-        skipped = [f"{s.get('part')} ({s.get('why')})" for s in written.get("skipped", [])]
+        skipped = [f"{s.get('part')} ({core_text(s.get('why'))})" for s in written.get("skipped", [])]
         if skipped:
             text += " — " + tr("skipped: {0}").format("; ".join(skipped))
         if written.get("notes"):
-            text += " — " + "; ".join(str(n) for n in written["notes"])
+            text += " — " + "; ".join(core_text(n) for n in written["notes"])
         return text
     if isinstance(written, dict):
         return "; ".join(f"{k}: {v}" for k, v in written.items())

@@ -17,7 +17,7 @@ from qgis.PyQt.QtGui import QBrush, QColor, QFont
 from qgis.PyQt.QtWidgets import QComboBox, QStyledItemDelegate
 
 from .commands import ReplacePairCommand
-from .i18n import tr
+from .i18n import core_text, tr
 from .outcome_view import AFFECTED, OUTLIER, PROPOSED, REMOVED, SUSPECT
 from .pairs import CHECK, CONTROL, UNUSED
 
@@ -293,7 +293,7 @@ def _test_tip(test):
     if meaning:
         parts.append(meaning)
     if test.note:
-        parts.append(test.note)
+        parts.append(core_text(test.note))
     elif test.critical and test.w is not None:
         parts.append(tr("{0} = {1:.2f}, critical value {2:.2f}").format(test.symbol, test.w, test.critical))
     return "\n".join(parts)

@@ -37,7 +37,7 @@ from ..core import ResectError
 from ..core.footprint import footprint
 from ..core.pose import Pose
 from .compat import MSG_WARNING
-from .i18n import tr
+from .i18n import core_text, tr
 
 LOG_TAG = "Resect"
 CAMERA_STYLE = {"name": "star", "color": "220,30,30,255", "outline_color": "255,255,255,255", "size": "5"}
@@ -133,7 +133,7 @@ class PoseLayers:
             height = None if dem is not None else mean_control_height(outcome.job.points)
             fp = footprint(result, dem, height=height)
         except ResectError as exc:
-            QgsMessageLog.logMessage(tr("No footprint: {0}").format(exc), LOG_TAG, MSG_WARNING)
+            QgsMessageLog.logMessage(tr("No footprint: {0}").format(core_text(exc)), LOG_TAG, MSG_WARNING)
             self.last_footprint = None
             self._replace(layer, [])
             return

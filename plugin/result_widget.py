@@ -34,7 +34,7 @@ from qgis.PyQt.QtWidgets import (
 )
 
 from .compat import flag_int
-from .i18n import tr
+from .i18n import core_text, tr
 from .outcome_view import AFFECTED, OUTLIER, PROPOSED, REMOVED, SUSPECT, flagged_points, sorted_warnings
 
 _ANGLE_SYMBOL = {"phi": "φ", "omega": "ω", "kappa": "κ"}
@@ -317,7 +317,7 @@ class ResultWidget(QWidget):
         items = []
         for w in warnings:
             where = tr("point {0}: ").format(w["point"]) if w.get("point") else ""
-            items.append(f"<li><b>{_esc(w['code'])}</b> {_esc(where)}{_esc(w['message'])}</li>")
+            items.append(f"<li><b>{_esc(w['code'])}</b> {_esc(where)}{_esc(core_text(w['message']))}</li>")
         self.warnings.setText("<ul style='margin:0'>" + "".join(items) + "</ul>" if items else "")
         self.warnings.setVisible(bool(items) and self.warnings_section.is_expanded())
         self.report.setPlainText(text)

@@ -35,7 +35,7 @@ from qgis.PyQt.QtCore import QObject, QTimer, pyqtSignal
 from ..core import ResectError, solve, to_dict
 from ..core.report import format_text
 from .compat import MSG_WARNING
-from .i18n import tr
+from .i18n import core_text, tr
 from .outcome_view import culprits_of
 from .pairs import to_control_points
 
@@ -164,7 +164,7 @@ def run_checked(job: SolveJob) -> Answer:
         outcome = run_job(job)
     except ResectError as exc:
         offer = robust_offer(job, str(exc)) if _wants_offer(job, None, exc) else None
-        return Answer(error=str(exc), field=exc.field, offer=offer)
+        return Answer(error=core_text(exc), field=exc.field, offer=offer)
     if _wants_offer(job, outcome, None):
         outcome = replace(outcome, offer=robust_offer(job))
     return Answer(outcome=outcome)
@@ -219,7 +219,7 @@ class LiveSolver(QObject):
             return
         except ResectError as exc:
             self.last_outcome = self.last_offer = None
-            self.failed.emit(str(exc), exc.field)
+            self.failed.emit(core_text(exc), exc.field)
             return
         if job is None:
             return

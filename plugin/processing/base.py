@@ -16,6 +16,7 @@ from qgis.PyQt import QtCore
 from qgis.PyQt.QtCore import QCoreApplication
 
 from ...core import ResectError
+from ...core.i18n import translate_message
 from .compat import FAST_INSERT
 
 
@@ -142,14 +143,14 @@ class ResectAlgorithm(QgsProcessingAlgorithm):
             for name, options in self.MULTI_ENUMS.items():
                 check_multi_enum(parameters, name, options)
         except ResectError as err:
-            return False, str(err)
+            return False, translate_message(str(err))
         ok, message = super().checkParameterValues(parameters, context)
         if not ok:
             return ok, message
         try:
             self.check(parameters, context)
         except ResectError as err:
-            return False, str(err)
+            return False, translate_message(str(err))
         return True, ""
 
     def check(self, parameters, context):
@@ -159,5 +160,5 @@ class ResectAlgorithm(QgsProcessingAlgorithm):
         try:
             return self.execute(parameters, context, feedback)
         except ResectError as err:
-            # the core's one-line message, never a traceback
-            raise QgsProcessingException(str(err)) from None
+            # the core's one-line message (in QGIS's language), never a traceback
+            raise QgsProcessingException(translate_message(str(err))) from None

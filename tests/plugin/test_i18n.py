@@ -101,3 +101,39 @@ def test_the_core_catalogue_follows_the_plugin_locale():
     finally:
         remove_translator(translator)
     assert core_i18n.language() == ""
+
+
+def test_core_errors_and_notes_shown_in_the_plugin_s_language(qtbot):
+    """The core's sentences (built in English, kept so in the report) are shown translated, with
+    their values: a warning in the result panel, a metadata note, a Processing error."""
+    from pathlib import Path
+
+    from resect.core import Camera, ResectError, read_csv, solve, to_dict
+    from resect.plugin.i18n import core_text, install_translator, remove_translator
+    from resect.plugin.outputs import written_html
+    from resect.plugin.processing.base import translate_message
+    from resect.plugin.result_widget import ResultWidget
+
+    textbook = Path(__file__).resolve().parents[2] / "resources" / "examples" / "textbook"
+    outcome = solve(read_csv(textbook / "gcps.csv"), Camera.from_json(textbook / "camera.json"))
+    report = to_dict(outcome)
+    english = [w["message"] for w in report["warnings"]]
+    written = {"written": [], "skipped": [{"part": "exif", "why": "the report has no position_wgs84"}],
+               "notes": ["removed earlier Resect values from /data/IMG_7.tif.xmp"]}
+    widget = ResultWidget()
+    qtbot.addWidget(widget)
+    translator = install_translator("zh-Hans")
+    try:
+        widget.set_report(report, "", 0.0)
+        shown = widget.warnings.text()
+        assert "Xs 与 phi 高度相关" in shown and not any(m in shown for m in english)
+        page = written_html(written, "/data/IMG_7.tif")
+        assert "报告中没有 position_wgs84" in page and "已从 /data/IMG_7.tif.xmp 删除先前的 Resect 值" in page
+        error = ResectError("point P 12: X = 5e+12 is too large to be a coordinate (|X| > 1e+09): a typo, "
+                            "or a value in another unit?")
+        assert core_text(error) == translate_message(str(error)) == (
+            "点 P 12：X = 5e+12 作为坐标过大（|X| > 1e+09）：输入错误，还是用了其他单位的值？")
+    finally:
+        remove_translator(translator)
+    assert core_text(error) == str(error)  # English again
+    assert report["warnings"][0]["message"] == english[0]  # the report itself never changes
