@@ -12,7 +12,7 @@ APT_PACKAGES := python3-qgis qgis python3-gdal gdal-bin python3-pyproj proj-data
 	python3-pytestqt python3-pytest python3-venv python3-pip xvfb zip qttools5-dev-tools
 export QT_QPA_PLATFORM ?= offscreen
 
-.PHONY: setup apt venv core-venv demo test test-full test-core lint zip bench screenshot clean
+.PHONY: setup apt venv core-venv demo test test-full test-core lint zip bench screenshot figures clean
 
 setup: apt venv
 
@@ -63,7 +63,8 @@ test-core: core-venv
 zip:
 	rm -rf build/zip resect.zip && mkdir -p build/zip/resect
 	git ls-files metadata.txt LICENSE README.md __init__.py __main__.py core plugin resources \
-		| grep -v -e '^resources/screenshot.png$$' -e '^resources/.*\.py$$' | xargs -I{} cp --parents {} build/zip/resect/
+		| grep -v -e '^resources/screenshot.png$$' -e '^resources/pose_in_use.png$$' -e '^resources/.*\.py$$' \
+		| xargs -I{} cp --parents {} build/zip/resect/
 	cd build/zip && zip -qr ../../resect.zip resect
 	@echo "wrote resect.zip"
 
@@ -77,6 +78,11 @@ bench: setup
 # the plugin window with the textbook example loaded and solved, rendered offscreen
 screenshot: setup
 	$(PY) tests/plugin/screenshot.py --out build/screenshot.png
+
+# the README's figure of the pose in use (a line layer drawn in the photo through the pose; the
+# camera and footprint on the map), from the example, offscreen
+figures: setup
+	$(PY) tests/plugin/figure_pose_use.py --out resources/pose_in_use.png
 
 clean:
 	rm -rf build resect.zip .pytest_cache .ruff_cache

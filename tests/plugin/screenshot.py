@@ -70,29 +70,32 @@ def _settle(app, window, *canvases):
         app.processEvents()
 
 
-def main(argv=None):
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--out", default=str(ROOT / "build" / "screenshot.png"))
-    parser.add_argument("--locale", default="en_US", help="the QGIS interface locale (en_US, zh_CN)")
-    parser.add_argument("--size", type=int, nargs=2, default=(1880, 1000), metavar=("W", "H"))
-    args = parser.parse_args(argv)
+class Scene:
+    """The solved window: ``app``, ``window``, ``canvas`` (QGIS's map), ``plugin``, ``dock``,
+    ``layer`` (the control points) and ``outcome`` (the last solve)."""
 
+    def __init__(self, **kw):
+        self.__dict__.update(kw)
+
+
+def solved_window(size=(1880, 1000), locale="en_US") -> Scene:
+    """A QGIS main window with the plugin, the example photo, camera and control layer, the four
+    textbook points linked at their exact pixels, and the core's solve done."""
     import tempfile
 
     os.environ.setdefault("QGIS_CUSTOM_CONFIG_PATH", tempfile.mkdtemp(prefix="resect-screenshot-"))
     from qgis.core import QgsApplication, QgsProject, QgsRectangle, QgsSettings, QgsVectorLayer
     from qgis.gui import QgsMapCanvas
-    from qgis.PyQt.QtCore import QBuffer, QByteArray, QIODevice, Qt
+    from qgis.PyQt.QtCore import Qt
     from qgis.PyQt.QtWidgets import QMainWindow
 
     app = QgsApplication([], True)
     app.initQgis()
     settings = QgsSettings()
     settings.setValue("locale/overrideFlag", True)
-    settings.setValue("locale/userLocale", args.locale)
+    settings.setValue("locale/userLocale", locale)
 
     import resect
-    from resect.core.atomic import write_bytes_atomic
     from resect.core.camera import Camera
     from resect.core.control import read_csv
 
@@ -114,12 +117,13 @@ def main(argv=None):
     dock = plugin.dock
     window.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, dock)
     plugin.show()
-    window.resize(*args.size)
+    window.resize(*size)
     window.show()
-    window.resizeDocks([dock], [int(args.size[0] * 0.78)], Qt.Orientation.Horizontal)
+    window.resizeDocks([dock], [int(size[0] * 0.78)], Qt.Orientation.Horizontal)
     _settle(app, window, canvas)
 
-    dock.set_image(str(EXAMPLE / "photo.png"))
+    if not dock.set_image(str(EXAMPLE / "photo.png")):
+        raise SystemExit(f"cannot open {EXAMPLE / 'photo.png'}")
     dock.load_camera(str(EXAMPLE / "photo.camera.json"))
     dock.set_control_layer(layer, "pid", "")
     points = read_csv(EXAMPLE / "gcps.csv")
@@ -130,35 +134,59 @@ def main(argv=None):
     for pid, (col, row) in zip(points.ids, colrow):
         dock.add_pair_from_feature(features[pid].fid, col, row)
     dock.solve_now()
-    dock.select_pair(dock.model.pairs()[1].key)
-    dock.tabs.setCurrentWidget(dock.result)
-    extent = QgsRectangle(layer.extent())
-    extent.scale(1.25)
-    canvas.setExtent(extent)
-    dock.splitter.setSizes([int(args.size[0] * 0.36), int(args.size[0] * 0.42)])
-    dock.right_splitter.setSizes([int(args.size[1] * 0.3), int(args.size[1] * 0.6)])
-    dock.table.resizeColumnsToContents()
-    _settle(app, window, canvas, dock.image_canvas)
-    dock.image_canvas.zoom_full()
-    canvas.setExtent(extent)
-    _settle(app, window, canvas, dock.image_canvas)
-
     outcome = dock.solver.last_outcome
     if outcome is None:
         raise SystemExit(f"not solved: {dock.result.status.text()}")
-    pixmap = window.grab()
+    extent = QgsRectangle(layer.extent())
+    extent.scale(1.25)
+    canvas.setExtent(extent)
+    return Scene(app=app, window=window, canvas=canvas, plugin=plugin, dock=dock, layer=layer,
+                 outcome=outcome, extent=extent)
+
+
+def save_png(pixmap, out) -> None:
+    """``pixmap`` written to ``out`` as PNG, atomically."""
+    from qgis.PyQt.QtCore import QBuffer, QByteArray, QIODevice
+    from resect.core.atomic import write_bytes_atomic
+
     data = QByteArray()
     buffer = QBuffer(data)
     buffer.open(QIODevice.OpenModeFlag.WriteOnly)
     pixmap.save(buffer, "PNG")
     buffer.close()
-    out = Path(args.out)
+    out = Path(out)
     out.parent.mkdir(parents=True, exist_ok=True)
     write_bytes_atomic(out, bytes(data))
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=str(ROOT / "build" / "screenshot.png"))
+    parser.add_argument("--locale", default="en_US", help="the QGIS interface locale (en_US, zh_CN)")
+    parser.add_argument("--size", type=int, nargs=2, default=(1880, 1000), metavar=("W", "H"))
+    args = parser.parse_args(argv)
+
+    from qgis.core import QgsProject
+
+    scene = solved_window(args.size, args.locale)
+    app, window, canvas, dock = scene.app, scene.window, scene.canvas, scene.dock
+    dock.select_pair(dock.model.pairs()[1].key)
+    dock.tabs.setCurrentWidget(dock.result)
+    dock.splitter.setSizes([int(args.size[0] * 0.36), int(args.size[0] * 0.42)])
+    dock.right_splitter.setSizes([int(args.size[1] * 0.3), int(args.size[1] * 0.6)])
+    dock.table.resizeColumnsToContents()
+    _settle(app, window, canvas, dock.image_canvas)
+    dock.image_canvas.zoom_full()
+    canvas.setExtent(scene.extent)
+    _settle(app, window, canvas, dock.image_canvas)
+
+    outcome = scene.outcome
+    pixmap = window.grab()
+    save_png(pixmap, args.out)
     X, Y, Z = outcome.report["position"]
-    print(f"wrote {out} ({pixmap.width()} × {pixmap.height()}): Xs {X:.3f}, Ys {Y:.3f}, Zs {Z:.3f} m, "
+    print(f"wrote {args.out} ({pixmap.width()} × {pixmap.height()}): Xs {X:.3f}, Ys {Y:.3f}, Zs {Z:.3f} m, "
           f"σ0 {outcome.report['sigma0']:.5f} mm, residual vectors ×{dock.scale_bar.exaggeration}")
-    plugin.unload()
+    scene.plugin.unload()
     QgsProject.instance().clear()
     return 0
 
