@@ -74,6 +74,7 @@ bench: setup
 	$(PY) bench/bench_single.py
 	$(PY) bench/bench_solve.py
 	$(PY) bench/bench_pose_use.py
+	$(PY) bench/bench_cli.py
 
 # the plugin window with the textbook example loaded and solved, rendered offscreen
 screenshot: setup
