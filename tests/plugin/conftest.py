@@ -26,6 +26,23 @@ EXAMPLE = ROOT / "resources" / "examples" / "textbook"
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the tests' helper modules (textbook_picks)
 
 
+@pytest.fixture(autouse=True, scope="session")
+def _layers_added_slot_for_teardown(qgis_app):
+    """pytest-qgis connects ``legendLayersAdded`` to the application's static ``processEvents``
+    at start and disconnects it at the end of the session, failing the last test's teardown if
+    the connection is gone.  PyQt's proxy slot of that static method does not always survive the
+    session (which test order drops it could not be pinned down), so the connection is made
+    whole again, exactly once, just before pytest-qgis's own teardown (this fixture depends on
+    ``qgis_app``, so it is torn down first)."""
+    yield
+    signal = QgsProject.instance().legendLayersAdded
+    try:
+        signal.disconnect(qgis_app.processEvents)
+    except TypeError:  # already gone
+        pass
+    signal.connect(qgis_app.processEvents)
+
+
 class FullIface:
     """pytest-qgis's iface plus the QgisInterface calls the plugin makes, on real widgets."""
 
