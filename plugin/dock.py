@@ -329,9 +329,12 @@ class ResectDock(QDockWidget):
                                               tr("Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;"
                                                  "All files (*)"))
         if path:
+            chosen = self.inputs.image_layer.currentLayer()
             with self.inputs.quiet():
                 self.inputs.image_layer.setLayer(None)
-            self.set_image(path)
+            if self.set_image(path) is False:  # refused: the image shown stays, so does its layer choice
+                with self.inputs.quiet():
+                    self.inputs.image_layer.setLayer(chosen)
 
     def _image_layer_chosen(self, layer):
         if layer is not None:

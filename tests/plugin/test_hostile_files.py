@@ -223,3 +223,22 @@ def test_a_failed_image_keeps_the_undo_history(loaded, full_iface, tmp_path):
     assert loaded.set_image(str(write(tmp_path, "text.jpg", "no image"))) is False
     undo.undo()
     assert len(loaded.model.pairs()) == 4
+
+
+def test_a_refused_image_from_the_dialog_keeps_the_layer_choice(loaded, full_iface, tmp_path, monkeypatch):
+    """Open image… with a file that cannot be opened: the image layer chosen for the image shown
+    is still chosen (the image, its pairs and the choice agree)."""
+    from qgis.core import QgsProject, QgsRasterLayer
+    from qgis.PyQt.QtWidgets import QFileDialog
+
+    layer = QgsRasterLayer(loaded.image_path(), "photo")
+    assert layer.isValid()
+    QgsProject.instance().addMapLayer(layer)
+    loaded.inputs.image_layer.setLayer(layer)
+    assert loaded.inputs.image_layer.currentLayer() is layer
+    bad = write(tmp_path, "text.jpg", "no image")
+    monkeypatch.setattr(QFileDialog, "getOpenFileName", lambda *a, **k: (str(bad), ""))
+    loaded.ask_open_image()
+    assert len(full_iface.messages()) == 1
+    assert loaded.inputs.image_layer.currentLayer() is layer
+    assert len(loaded.model.pairs()) == 4
