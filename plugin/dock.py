@@ -108,7 +108,8 @@ class ResectDock(QDockWidget):
                                        self.image_path, self.push_message, self.monoplot_target, self)
         self.monoplot_tool = MonoplotTool(self.image_canvas, self.monoplotter)
         self.monoplot_tool.setAction(self.monoplot_action)  # another tool on the image unchecks it
-        self.ortho = OrthoAction(self.current_outcome, self.image_path, self.push_message, self)
+        self.ortho = OrthoAction(self.current_outcome, self.image_path, self.push_message, self,
+                                 self.dem_layer)
         self.aids = PickingAids(self)
         self.router = shortcuts.ShortcutRouter(self.shortcut_actions(), self)
         # the keys are the plugin's wherever the focus is on its canvases (the QGIS map: while picking)

@@ -207,3 +207,37 @@ def test_orthorectify_adds_the_orthophoto_and_names_the_file_on_failure(picked, 
     assert messages and messages[-1].startswith(bad + ": ")
     assert not os.path.exists(bad)
     assert dock.ortho_action.text().startswith("Orthorectify")
+
+
+def test_orthorectify_offers_the_window_s_dem_and_can_be_cancelled(picked, tmp_path, monkeypatch):
+    from qgis.core import QgsRasterLayer
+    from qgis.PyQt.QtWidgets import QDialog, QProgressDialog
+    from resect.plugin import ortho_action
+
+    dock, pts, cam, _ = picked
+    z = float(np.mean(pts.ground[:, 2]))
+    dem = QgsRasterLayer(_flat_dem(tmp_path / "dem.tif", dock.pose_layers.last_footprint, z,
+                                   dock.control.source.crs.toWkt()), "dem", "gdal")
+    other = QgsRasterLayer(_flat_dem(tmp_path / "other.tif", dock.pose_layers.last_footprint, z), "other",
+                           "gdal")
+    QgsProject.instance().addMapLayers([other, dem])
+    dock.set_dem_layer(dem)
+    offered = []
+
+    def exec_(dialog):  # the dialog as the analyst sees it: the window's DEM chosen
+        offered.append(dialog.dem.currentLayer())
+        dialog.resolution.setValue(5.0)  # several blocks
+        dialog.output.setFilePath(str(tmp_path / "cancelled.tif"))
+        return QDialog.DialogCode.Accepted
+
+    monkeypatch.setattr(ortho_action.OrthoDialog, "exec", exec_)
+    fractions = []
+    monkeypatch.setattr(QProgressDialog, "wasCanceled",
+                        lambda self: fractions.append(self.value()) or self.value() >= 30)
+    messages = []
+    dock.message_pushed.connect(lambda title, text, level: messages.append(text))
+    result = dock.ortho.ask()
+    assert offered == [dem], offered
+    assert result is None, (fractions, messages)
+    assert 30 <= fractions[-1] < 100 and fractions == sorted(fractions) and "cancelled" in messages[-1]
+    assert not os.path.exists(tmp_path / "cancelled.tif")
