@@ -59,232 +59,267 @@
             <translation>Delete pair(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="68" />
+            <location filename="../../plugin/dem_heights.py" line="71" />
+            <source>{0}: a DEM must be a raster file (GDAL), not a {1} layer</source>
+            <translation>{0}: a DEM must be a raster file (GDAL), not a {1} layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="73" />
             <source>Resect — space resection</source>
             <translation>Resect — space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="284" />
+            <location filename="../../plugin/dock.py" line="328" />
             <source>Open the image</source>
             <translation>Open the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="285" />
+            <location filename="../../plugin/dock.py" line="329" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="330" />
+            <location filename="../../plugin/dock.py" line="383" />
             <source>Solving the pairs of this image…</source>
             <translation>Solving the pairs of this image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="398" />
+            <location filename="../../plugin/dock.py" line="451" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="530" />
+            <location filename="../../plugin/dock.py" line="629" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="375" />
+            <location filename="../../plugin/dock.py" line="249" />
+            <source>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</source>
+            <translation>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="428" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="378" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>Next: choose the control point layer in the Inputs tab, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="334" />
+            <location filename="../../plugin/dock.py" line="387" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>No pairs on this image yet: pick them.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="382" />
+            <location filename="../../plugin/dock.py" line="435" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>{0} control point(s) paired, {1} needed to solve</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="484" />
             <source>No consistent pose with every point: {0}</source>
             <translation>No consistent pose with every point: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="442" />
+            <location filename="../../plugin/dock.py" line="495" />
             <source>Leave out point(s) {0}</source>
             <translation>Leave out point(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="307" />
-            <source>Cannot open the image {0}</source>
-            <translation>Cannot open the image {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="316" />
+            <location filename="../../plugin/dock.py" line="368" />
             <source>Camera: from the project</source>
             <translation>Camera: from the project</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="418" />
+            <location filename="../../plugin/dock.py" line="471" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="333" />
+            <location filename="../../plugin/dock.py" line="386" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>{0} pair(s) picked on this image before.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="387" />
+            <location filename="../../plugin/dock.py" line="440" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>Next: the camera ({0}); {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="83" />
+            <location filename="../../plugin/dock.py" line="545" />
+            <source>The DEM {0} is not used: {1}</source>
+            <translation>The DEM {0} is not used: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="568" />
+            <source>The DEM {0} cannot be used: {1}</source>
+            <translation>The DEM {0} cannot be used: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="359" />
+            <source>Cannot open the image {0}: {1}</source>
+            <translation>Cannot open the image {0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="85" />
             <source>Open image…</source>
             <translation>Open image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="84" />
+            <location filename="../../plugin/dock_ui.py" line="86" />
             <source>Pick pairs (image, then map)</source>
             <translation>Pick pairs (image, then map)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="86" />
+            <location filename="../../plugin/dock_ui.py" line="88" />
             <source>Zoom to the whole image</source>
             <translation>Zoom to the whole image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="87" />
+            <location filename="../../plugin/dock_ui.py" line="89" />
             <source>Zoom the image to its previous view</source>
             <translation>Zoom the image to its previous view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="89" />
+            <location filename="../../plugin/dock_ui.py" line="91" />
             <source>Zoom the image to its next view</source>
             <translation>Zoom the image to its next view</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="93" />
+            <location filename="../../plugin/dock_ui.py" line="95" />
             <source>Magnifier of the image under the cursor</source>
             <translation>Magnifier of the image under the cursor</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="98" />
+            <location filename="../../plugin/dock_ui.py" line="100" />
             <source>Undo pair edit</source>
             <translation>Undo pair edit</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="99" />
+            <location filename="../../plugin/dock_ui.py" line="101" />
             <source>Redo pair edit</source>
             <translation>Redo pair edit</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="110" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Delete the selected pairs</source>
             <translation>Delete the selected pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="112" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Import a Georeferencer .points file…</source>
             <translation>Import a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="114" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Export a Georeferencer .points file…</source>
             <translation>Export a Georeferencer .points file…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="116" />
+            <location filename="../../plugin/dock_ui.py" line="118" />
             <source>Import a GCP CSV…</source>
             <translation>Import a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="118" />
+            <location filename="../../plugin/dock_ui.py" line="120" />
             <source>Export a GCP CSV…</source>
             <translation>Export a GCP CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="119" />
+            <location filename="../../plugin/dock_ui.py" line="121" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>Export an OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="121" />
+            <location filename="../../plugin/dock_ui.py" line="123" />
             <source>Clear all pairs</source>
             <translation>Clear all pairs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="123" />
+            <location filename="../../plugin/dock_ui.py" line="125" />
             <source>Orthorectify…</source>
             <translation>Orthorectify…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="124" />
+            <location filename="../../plugin/dock_ui.py" line="126" />
+            <source>Monoplot: draw on the image, features on the DEM</source>
+            <translation>Monoplot: draw on the image, features on the DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="130" />
             <source>Link the image point to the chosen control point</source>
             <translation>Link the image point to the chosen control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="141" />
+            <location filename="../../plugin/dock_ui.py" line="147" />
             <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
             <translation>The image pixel under the cursor (0 = the top-left corner of the first pixel)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="152" />
-            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</source>
-            <translation>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</translation>
+            <location filename="../../plugin/dock_ui.py" line="158" />
+            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else from the DEM chosen below, else the control's mean height</source>
+            <translation>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else from the DEM chosen below, else the control's mean height</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="156" />
+            <location filename="../../plugin/dock_ui.py" line="170" />
+            <source>A raster of ground heights (band 1, in the control's height system): the heights of points without Z drawn on the image, the footprint on the terrain, and Z of ground points clicked on the map; none: the control's mean height</source>
+            <translation>A raster of ground heights (band 1, in the control's height system): the heights of points without Z drawn on the image, the footprint on the terrain, and Z of ground points clicked on the map; none: the control's mean height</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="177" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>Open the image and choose the control layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="170" />
+            <location filename="../../plugin/dock_ui.py" line="191" />
             <source>Link the image point just clicked to this control point</source>
             <translation>Link the image point just clicked to this control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="172" />
+            <location filename="../../plugin/dock_ui.py" line="193" />
             <source>Link</source>
             <translation>Link</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="199" />
+            <location filename="../../plugin/dock_ui.py" line="220" />
             <source>Inputs</source>
             <translation>Inputs</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="200" />
+            <location filename="../../plugin/dock_ui.py" line="221" />
             <source>Result</source>
             <translation>Result</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="201" />
+            <location filename="../../plugin/dock_ui.py" line="222" />
             <source>Report</source>
             <translation>Report</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="146" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
             <source>Draw in the image</source>
             <translation>Draw in the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="167" />
+            <location filename="../../plugin/dock_ui.py" line="164" />
+            <source>Heights from the DEM</source>
+            <translation>Heights from the DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="188" />
             <source>Control point</source>
             <translation>Control point</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="107" />
+            <location filename="../../plugin/dock_ui.py" line="109" />
             <source>Undo: {0}</source>
             <translation>Undo: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="109" />
+            <location filename="../../plugin/dock_ui.py" line="111" />
             <source>Redo: {0}</source>
             <translation>Redo: {0}</translation>
         </message>
@@ -359,7 +394,17 @@
             <translation>({0} without a matching control point: not used until you give them an id or a Z)</translation>
         </message>
         <message>
-            <location filename="../../plugin/image_overlay.py" line="117" />
+            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <source>{0}: cannot transform its map coordinates into the control layer's CRS {1} ({2})</source>
+            <translation>{0}: cannot transform its map coordinates into the control layer's CRS {1} ({2})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="132" />
+            <source>Heights of {0} from the DEM: {1}</source>
+            <translation>Heights of {0} from the DEM: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="139" />
             <source>Cannot draw {0} in the image: {1}</source>
             <translation>Cannot draw {0} in the image: {1}</translation>
         </message>
@@ -684,59 +729,279 @@
             <translation>×{0}  col {1:.2f}, row {2:.2f}</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="29" />
+            <location filename="../../plugin/map_ground.py" line="82" />
+            <source>A ground point from the map needs its height: choose a DEM under “Heights from the DEM” (or click a control point)</source>
+            <translation>A ground point from the map needs its height: choose a DEM under “Heights from the DEM” (or click a control point)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="89" />
+            <source>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</source>
+            <translation>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="87" />
+            <source>No height from the DEM {0}: {1}</source>
+            <translation>No height from the DEM {0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="77" />
+            <source>The map point cannot be transformed to {0}: {1}</source>
+            <translation>The map point cannot be transformed to {0}: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="90" />
+            <source>it is not a valid image point</source>
+            <translation>it is not a valid image point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot points</source>
+            <translation>Monoplot points</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot lines</source>
+            <translation>Monoplot lines</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot polygons</source>
+            <translation>Monoplot polygons</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="502" />
+            <source>New layer</source>
+            <translation>New layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="504" />
+            <source>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</source>
+            <translation>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="105" />
+            <source>planimetric: no ellipsoid</source>
+            <translation>planimetric: no ellipsoid</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="149" />
+            <source>Monoplot: solve the pose first</source>
+            <translation>Monoplot: solve the pose first</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="151" />
+            <source>Monoplot: choose the DEM layer</source>
+            <translation>Monoplot: choose the DEM layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>point</source>
+            <translation>point</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>line</source>
+            <translation>line</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>polygon</source>
+            <translation>polygon</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="498" />
+            <source>Monoplot into</source>
+            <translation>Monoplot into</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="86" />
+            <source>its ray passes above the horizon and never meets the DEM</source>
+            <translation>its ray passes above the horizon and never meets the DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="87" />
+            <source>its ray leaves the DEM's extent before it meets the terrain</source>
+            <translation>its ray leaves the DEM's extent before it meets the terrain</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="88" />
+            <source>its ray runs into a no-data area of the DEM</source>
+            <translation>its ray runs into a no-data area of the DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="89" />
+            <source>the camera is below the DEM's surface</source>
+            <translation>the camera is below the DEM's surface</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="167" />
+            <source>choose the DEM layer</source>
+            <translation>choose the DEM layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="183" />
+            <source>solve the pose first</source>
+            <translation>solve the pose first</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="244" />
+            <source>Monoplot: cannot create the new layer</source>
+            <translation>Monoplot: cannot create the new layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="430" />
+            <source>Monoplot: click the first vertex</source>
+            <translation>Monoplot: click the first vertex</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="104" />
+            <source>on the ellipsoid {0}</source>
+            <translation>on the ellipsoid {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="107" />
+            <source>area {0}, perimeter {1} ({2})</source>
+            <translation>area {0}, perimeter {1} ({2})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="110" />
+            <source>length {0} ({1})</source>
+            <translation>length {0} ({1})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="274" />
+            <source>Monoplot: add a {0}</source>
+            <translation>Monoplot: add a {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="416" />
+            <source>Monoplot: {0} added to {1}{2}</source>
+            <translation>Monoplot: {0} added to {1}{2}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="433" />
+            <source>Monoplot {0}: {1} vertices</source>
+            <translation>Monoplot {0}: {1} vertices</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="434" />
+            <source>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</source>
+            <translation>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="259" />
+            <source>Monoplot: the shape does not fit the geometry type of {0}</source>
+            <translation>Monoplot: the shape does not fit the geometry type of {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="272" />
+            <source>Monoplot: the layer {0} cannot be edited</source>
+            <translation>Monoplot: the layer {0} cannot be edited</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="277" />
+            <source>Monoplot: the layer {0} refused the feature</source>
+            <translation>Monoplot: the layer {0} refused the feature</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="356" />
+            <source>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</source>
+            <translation>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="383" />
+            <source>Monoplot: the {0} was dropped</source>
+            <translation>Monoplot: the {0} was dropped</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="392" />
+            <source>Monoplot: a {0} needs at least {1} vertices ({2} so far)</source>
+            <translation>Monoplot: a {0} needs at least {1} vertices ({2} so far)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="403" />
+            <source>Monoplot: vertex {0} no longer meets the DEM: {1}</source>
+            <translation>Monoplot: vertex {0} no longer meets the DEM: {1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="254" />
+            <source>Monoplot: cannot transform the shape into the CRS of {0} ({1})</source>
+            <translation>Monoplot: cannot transform the shape into the CRS of {0} ({1})</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="352" />
+            <source>Monoplot: {0}</source>
+            <translation>Monoplot: {0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="31" />
             <source>Orthorectify the image</source>
             <translation>Orthorectify the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="34" />
+            <location filename="../../plugin/ortho_action.py" line="38" />
             <source>DEM</source>
             <translation>DEM</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="41" />
+            <location filename="../../plugin/ortho_action.py" line="45" />
             <source>Ground pixel</source>
             <translation>Ground pixel</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="45" />
+            <location filename="../../plugin/ortho_action.py" line="49" />
             <source>GeoTIFF (*.tif *.tiff)</source>
             <translation>GeoTIFF (*.tif *.tiff)</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="47" />
+            <location filename="../../plugin/ortho_action.py" line="51" />
             <source>Output</source>
             <translation>Output</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="65" />
+            <location filename="../../plugin/ortho_action.py" line="95" />
+            <source>Cancel</source>
+            <translation>Cancel</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="69" />
             <source>Orthorectify: solve the pose first</source>
             <translation>Orthorectify: solve the pose first</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="85" />
+            <location filename="../../plugin/ortho_action.py" line="90" />
             <source>Orthorectify: choose the output file</source>
             <translation>Orthorectify: choose the output file</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="104" />
+            <location filename="../../plugin/ortho_action.py" line="95" />
+            <source>Orthorectifying {0}…</source>
+            <translation>Orthorectifying {0}…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="126" />
             <source>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</source>
             <translation>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="88" />
+            <location filename="../../plugin/ortho_action.py" line="93" />
             <source>{0}: choose the DEM layer</source>
             <translation>{0}: choose the DEM layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="98" />
+            <location filename="../../plugin/ortho_action.py" line="120" />
             <source>{0}: written, but QGIS cannot open it</source>
             <translation>{0}: written, but QGIS cannot open it</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="101" />
+            <location filename="../../plugin/ortho_action.py" line="123" />
             <source>{0}: written, but it cannot be added to the project</source>
             <translation>{0}: written, but it cannot be added to the project</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="112" />
+            <source>{0}: orthorectification cancelled, nothing written</source>
+            <translation>{0}: orthorectification cancelled, nothing written</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -1029,52 +1294,57 @@
             <translation>{0} must be a number, not {1!r}</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="85" />
+            <location filename="../../plugin/picking.py" line="91" />
             <source>No control point near the click (the tool snaps to the control layer's points).</source>
             <translation>No control point near the click (the tool snaps to the control layer's points).</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="93" />
+            <location filename="../../plugin/picking.py" line="124" />
             <source>Click the point on the image first</source>
             <translation>Click the point on the image first</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="101" />
+            <location filename="../../plugin/picking.py" line="132" />
             <source>Click a point on the image, then its control point on the map.</source>
             <translation>Click a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="115" />
+            <location filename="../../plugin/picking.py" line="146" />
             <source>Choose the control point layer first</source>
             <translation>Choose the control point layer first</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="57" />
-            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
-            <translation>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</translation>
+            <location filename="../../plugin/picking.py" line="62" />
+            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map (or the ground point itself anywhere on the map: Z from the DEM), or choose its id and press Link. Right-click cancels.</source>
+            <translation>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map (or the ground point itself anywhere on the map: Z from the DEM), or choose its id and press Link. Right-click cancels.</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="82" />
+            <location filename="../../plugin/picking.py" line="88" />
             <source>Control point {0}: now click it on the image.</source>
             <translation>Control point {0}: now click it on the image.</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="130" />
+            <location filename="../../plugin/picking.py" line="115" />
+            <source>Pair {0} added from the map (Z {1:.3f} from the DEM). Click the next point on the image.</source>
+            <translation>Pair {0} added from the map (Z {1:.3f} from the DEM). Click the next point on the image.</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="161" />
             <source>Pair {0} added. Click the next point on the image.</source>
             <translation>Pair {0} added. Click the next point on the image.</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="124" />
+            <location filename="../../plugin/picking.py" line="155" />
             <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
             <translation>Control point {0} has no Z: choose the Z field, or type Z in the table</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="138" />
+            <location filename="../../plugin/picking.py" line="169" />
             <source>Move pair {0}</source>
             <translation>Move pair {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="65" />
+            <location filename="../../plugin/picking.py" line="71" />
             <source>Point {0} is already paired: drag its marker to move it</source>
             <translation>Point {0} is already paired: drag its marker to move it</translation>
         </message>
@@ -1124,12 +1394,12 @@
             <translation>No footprint: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="28" />
+            <location filename="../../plugin/processing/base.py" line="29" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="129" />
+            <location filename="../../plugin/processing/base.py" line="130" />
             <source>Space resection</source>
             <translation>Space resection</translation>
         </message>
@@ -1169,7 +1439,7 @@
             <translation>Output file</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/export_algorithm.py" line="91" />
+            <location filename="../../plugin/processing/export_algorithm.py" line="92" />
             <source>{} orientations exported as {} to {}</source>
             <translation>{} orientations exported as {} to {}</translation>
         </message>

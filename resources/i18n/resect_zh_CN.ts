@@ -59,232 +59,267 @@
             <translation>删除点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="68" />
+            <location filename="../../plugin/dem_heights.py" line="71" />
+            <source>{0}: a DEM must be a raster file (GDAL), not a {1} layer</source>
+            <translation>{0}：DEM 必须是栅格文件（GDAL），而不是 {1} 图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="73" />
             <source>Resect — space resection</source>
             <translation>Resect — 空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="284" />
+            <location filename="../../plugin/dock.py" line="328" />
             <source>Open the image</source>
             <translation>打开影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="285" />
+            <location filename="../../plugin/dock.py" line="329" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>影像 (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="330" />
+            <location filename="../../plugin/dock.py" line="383" />
             <source>Solving the pairs of this image…</source>
             <translation>正在解算此影像的点对…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="398" />
+            <location filename="../../plugin/dock.py" line="451" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="530" />
+            <location filename="../../plugin/dock.py" line="629" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="375" />
+            <location filename="../../plugin/dock.py" line="249" />
+            <source>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</source>
+            <translation>单像测图：在影像上点击节点；右键或回车结束，退格键撤销最后一个节点，Esc 放弃图形。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="428" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>下一步：打开影像（工具栏或“输入”选项卡），选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="378" />
+            <location filename="../../plugin/dock.py" line="431" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>下一步：在“输入”选项卡中选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="334" />
+            <location filename="../../plugin/dock.py" line="387" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>此影像尚无点对：请采集。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="382" />
+            <location filename="../../plugin/dock.py" line="435" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="484" />
             <source>No consistent pose with every point: {0}</source>
             <translation>使用全部点无法得到一致的位姿：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="442" />
+            <location filename="../../plugin/dock.py" line="495" />
             <source>Leave out point(s) {0}</source>
             <translation>剔除点 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="307" />
-            <source>Cannot open the image {0}</source>
-            <translation>无法打开影像 {0}</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/dock.py" line="316" />
+            <location filename="../../plugin/dock.py" line="368" />
             <source>Camera: from the project</source>
             <translation>相机：来自工程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="418" />
+            <location filename="../../plugin/dock.py" line="471" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>拟合较差。稳健解算在去掉点 {0} 后得到一致的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="333" />
+            <location filename="../../plugin/dock.py" line="386" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>此影像之前已采集 {0} 个点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="387" />
+            <location filename="../../plugin/dock.py" line="440" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>下一步：相机（{0}）；{1}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="83" />
+            <location filename="../../plugin/dock.py" line="545" />
+            <source>The DEM {0} is not used: {1}</source>
+            <translation>未使用 DEM {0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="568" />
+            <source>The DEM {0} cannot be used: {1}</source>
+            <translation>无法使用 DEM {0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock.py" line="359" />
+            <source>Cannot open the image {0}: {1}</source>
+            <translation>无法打开影像 {0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="85" />
             <source>Open image…</source>
             <translation>打开影像…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="84" />
+            <location filename="../../plugin/dock_ui.py" line="86" />
             <source>Pick pairs (image, then map)</source>
             <translation>采集点对（先影像，后地图）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="86" />
+            <location filename="../../plugin/dock_ui.py" line="88" />
             <source>Zoom to the whole image</source>
             <translation>缩放至整幅影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="87" />
+            <location filename="../../plugin/dock_ui.py" line="89" />
             <source>Zoom the image to its previous view</source>
             <translation>影像缩放至上一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="89" />
+            <location filename="../../plugin/dock_ui.py" line="91" />
             <source>Zoom the image to its next view</source>
             <translation>影像缩放至下一视图</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="93" />
+            <location filename="../../plugin/dock_ui.py" line="95" />
             <source>Magnifier of the image under the cursor</source>
             <translation>光标处影像的放大镜</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="98" />
+            <location filename="../../plugin/dock_ui.py" line="100" />
             <source>Undo pair edit</source>
             <translation>撤销点对编辑</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="99" />
+            <location filename="../../plugin/dock_ui.py" line="101" />
             <source>Redo pair edit</source>
             <translation>重做点对编辑</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="110" />
+            <location filename="../../plugin/dock_ui.py" line="112" />
             <source>Delete the selected pairs</source>
             <translation>删除所选点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="112" />
+            <location filename="../../plugin/dock_ui.py" line="114" />
             <source>Import a Georeferencer .points file…</source>
             <translation>导入地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="114" />
+            <location filename="../../plugin/dock_ui.py" line="116" />
             <source>Export a Georeferencer .points file…</source>
             <translation>导出地理配准器 .points 文件…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="116" />
+            <location filename="../../plugin/dock_ui.py" line="118" />
             <source>Import a GCP CSV…</source>
             <translation>导入控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="118" />
+            <location filename="../../plugin/dock_ui.py" line="120" />
             <source>Export a GCP CSV…</source>
             <translation>导出控制点 CSV…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="119" />
+            <location filename="../../plugin/dock_ui.py" line="121" />
             <source>Export an OpenDroneMap gcp_list.txt…</source>
             <translation>导出 OpenDroneMap gcp_list.txt…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="121" />
+            <location filename="../../plugin/dock_ui.py" line="123" />
             <source>Clear all pairs</source>
             <translation>清除所有点对</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="123" />
+            <location filename="../../plugin/dock_ui.py" line="125" />
             <source>Orthorectify…</source>
             <translation>正射纠正…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="124" />
+            <location filename="../../plugin/dock_ui.py" line="126" />
+            <source>Monoplot: draw on the image, features on the DEM</source>
+            <translation>单像测图：在影像上绘制，要素落在 DEM 上</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="130" />
             <source>Link the image point to the chosen control point</source>
             <translation>将影像点关联到所选控制点</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="141" />
+            <location filename="../../plugin/dock_ui.py" line="147" />
             <source>The image pixel under the cursor (0 = the top-left corner of the first pixel)</source>
             <translation>光标下的影像像素（0 = 第一个像素的左上角）</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="152" />
-            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else the control's mean height</source>
-            <translation>通过解算的位姿在影像上绘制的矢量图层（也可以是控制点图层）：高程取其 Z 值，否则取控制点的平均高程</translation>
+            <location filename="../../plugin/dock_ui.py" line="158" />
+            <source>A vector layer (the control layer too) drawn on the image through the solved pose: heights from its Z, else from the DEM chosen below, else the control's mean height</source>
+            <translation>通过解算的姿态在影像上绘制的矢量图层（也可以是控制点图层）：高程取自其 Z，否则取自下方选择的 DEM，否则取控制点的平均高程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="156" />
+            <location filename="../../plugin/dock_ui.py" line="170" />
+            <source>A raster of ground heights (band 1, in the control's height system): the heights of points without Z drawn on the image, the footprint on the terrain, and Z of ground points clicked on the map; none: the control's mean height</source>
+            <translation>地面高程栅格（波段 1，与控制点同一高程系统）：用于影像上绘制的无 Z 点的高程、地形上的覆盖范围，以及在地图上点击的地面点的 Z；未选择时使用控制点的平均高程</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="177" />
             <source>Open the image and choose the control layer, then pick pairs.</source>
             <translation>打开影像并选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="170" />
+            <location filename="../../plugin/dock_ui.py" line="191" />
             <source>Link the image point just clicked to this control point</source>
             <translation>将刚点击的像点与此控制点关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="172" />
+            <location filename="../../plugin/dock_ui.py" line="193" />
             <source>Link</source>
             <translation>关联</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="199" />
+            <location filename="../../plugin/dock_ui.py" line="220" />
             <source>Inputs</source>
             <translation>输入</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="200" />
+            <location filename="../../plugin/dock_ui.py" line="221" />
             <source>Result</source>
             <translation>结果</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="201" />
+            <location filename="../../plugin/dock_ui.py" line="222" />
             <source>Report</source>
             <translation>报告</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="146" />
+            <location filename="../../plugin/dock_ui.py" line="152" />
             <source>Draw in the image</source>
             <translation>在影像中绘制</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="167" />
+            <location filename="../../plugin/dock_ui.py" line="164" />
+            <source>Heights from the DEM</source>
+            <translation>高程取自 DEM</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/dock_ui.py" line="188" />
             <source>Control point</source>
             <translation>控制点</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="107" />
+            <location filename="../../plugin/dock_ui.py" line="109" />
             <source>Undo: {0}</source>
             <translation>撤销：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock_ui.py" line="109" />
+            <location filename="../../plugin/dock_ui.py" line="111" />
             <source>Redo: {0}</source>
             <translation>重做：{0}</translation>
         </message>
@@ -359,7 +394,17 @@
             <translation>（{0} 个没有匹配的控制点：在给出编号或 Z 值之前不参与解算）</translation>
         </message>
         <message>
-            <location filename="../../plugin/image_overlay.py" line="117" />
+            <location filename="../../plugin/exchange_actions.py" line="67" />
+            <source>{0}: cannot transform its map coordinates into the control layer's CRS {1} ({2})</source>
+            <translation>{0}：无法将其地图坐标转换到控制点图层的坐标参考系 {1}（{2}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="132" />
+            <source>Heights of {0} from the DEM: {1}</source>
+            <translation>从 DEM 取 {0} 的高程：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_overlay.py" line="139" />
             <source>Cannot draw {0} in the image: {1}</source>
             <translation>无法在影像中绘制 {0}：{1}</translation>
         </message>
@@ -684,59 +729,279 @@
             <translation>×{0}  列 {1:.2f}，行 {2:.2f}</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="29" />
+            <location filename="../../plugin/map_ground.py" line="82" />
+            <source>A ground point from the map needs its height: choose a DEM under “Heights from the DEM” (or click a control point)</source>
+            <translation>从地图取地面点需要其高程：请在“高程取自 DEM”中选择 DEM（或点击控制点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="89" />
+            <source>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</source>
+            <translation>DEM {0} 在 X {1:.3f}、Y {2:.3f} 处没有高程（在其范围之外，或该处无数据）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="87" />
+            <source>No height from the DEM {0}: {1}</source>
+            <translation>无法从 DEM {0} 取得高程：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/map_ground.py" line="77" />
+            <source>The map point cannot be transformed to {0}: {1}</source>
+            <translation>无法将地图点转换到 {0}：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="90" />
+            <source>it is not a valid image point</source>
+            <translation>它不是有效的像点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot points</source>
+            <translation>单像测图：点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot lines</source>
+            <translation>单像测图：线</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <source>Monoplot polygons</source>
+            <translation>单像测图：面</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="502" />
+            <source>New layer</source>
+            <translation>新建图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="504" />
+            <source>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</source>
+            <translation>单像测图要素写入的图层（与所绘几何类型相同），或控制点坐标系下新建的内存图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="105" />
+            <source>planimetric: no ellipsoid</source>
+            <translation>平面量算：无椭球</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="149" />
+            <source>Monoplot: solve the pose first</source>
+            <translation>单像测图：请先解算姿态</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="151" />
+            <source>Monoplot: choose the DEM layer</source>
+            <translation>单像测图：请选择 DEM 图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>point</source>
+            <translation>点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>line</source>
+            <translation>线</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <source>polygon</source>
+            <translation>面</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="498" />
+            <source>Monoplot into</source>
+            <translation>单像测图写入</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="86" />
+            <source>its ray passes above the horizon and never meets the DEM</source>
+            <translation>其光线从地平线以上穿过，不与 DEM 相交</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="87" />
+            <source>its ray leaves the DEM's extent before it meets the terrain</source>
+            <translation>其光线在与地形相交之前离开了 DEM 范围</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="88" />
+            <source>its ray runs into a no-data area of the DEM</source>
+            <translation>其光线进入了 DEM 的无数据区</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="89" />
+            <source>the camera is below the DEM's surface</source>
+            <translation>相机位于 DEM 表面之下</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="167" />
+            <source>choose the DEM layer</source>
+            <translation>请选择 DEM 图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="183" />
+            <source>solve the pose first</source>
+            <translation>请先解算姿态</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="244" />
+            <source>Monoplot: cannot create the new layer</source>
+            <translation>单像测图：无法创建新图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="430" />
+            <source>Monoplot: click the first vertex</source>
+            <translation>单像测图：请点击第一个节点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="104" />
+            <source>on the ellipsoid {0}</source>
+            <translation>椭球 {0} 上</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="107" />
+            <source>area {0}, perimeter {1} ({2})</source>
+            <translation>面积 {0}，周长 {1}（{2}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="110" />
+            <source>length {0} ({1})</source>
+            <translation>长度 {0}（{1}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="274" />
+            <source>Monoplot: add a {0}</source>
+            <translation>单像测图：添加{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="416" />
+            <source>Monoplot: {0} added to {1}{2}</source>
+            <translation>单像测图：{0}已添加到 {1}{2}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="433" />
+            <source>Monoplot {0}: {1} vertices</source>
+            <translation>单像测图{0}：{1} 个节点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="434" />
+            <source>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</source>
+            <translation>最后节点 Z {0:.2f} m，σ 东/北/高 {1:.2f}/{2:.2f}/{3:.2f} m</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="259" />
+            <source>Monoplot: the shape does not fit the geometry type of {0}</source>
+            <translation>单像测图：该图形与 {0} 的几何类型不符</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="272" />
+            <source>Monoplot: the layer {0} cannot be edited</source>
+            <translation>单像测图：图层 {0} 不可编辑</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="277" />
+            <source>Monoplot: the layer {0} refused the feature</source>
+            <translation>单像测图：图层 {0} 拒绝了该要素</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="356" />
+            <source>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</source>
+            <translation>单像测图：像素 ({1:.1f}, {2:.1f}) 处的节点 {0} 被拒绝：{3}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="383" />
+            <source>Monoplot: the {0} was dropped</source>
+            <translation>单像测图：已放弃该{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="392" />
+            <source>Monoplot: a {0} needs at least {1} vertices ({2} so far)</source>
+            <translation>单像测图：{0}至少需要 {1} 个节点（目前 {2} 个）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="403" />
+            <source>Monoplot: vertex {0} no longer meets the DEM: {1}</source>
+            <translation>单像测图：节点 {0} 不再与 DEM 相交：{1}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="254" />
+            <source>Monoplot: cannot transform the shape into the CRS of {0} ({1})</source>
+            <translation>单像测图：无法将图形转换到 {0} 的坐标系（{1}）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/monoplot_tool.py" line="352" />
+            <source>Monoplot: {0}</source>
+            <translation>单像测图：{0}</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="31" />
             <source>Orthorectify the image</source>
             <translation>影像正射纠正</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="34" />
+            <location filename="../../plugin/ortho_action.py" line="38" />
             <source>DEM</source>
             <translation>数字高程模型（DEM）</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="41" />
+            <location filename="../../plugin/ortho_action.py" line="45" />
             <source>Ground pixel</source>
             <translation>地面像元</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="45" />
+            <location filename="../../plugin/ortho_action.py" line="49" />
             <source>GeoTIFF (*.tif *.tiff)</source>
             <translation>GeoTIFF 文件 (*.tif *.tiff)</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="47" />
+            <location filename="../../plugin/ortho_action.py" line="51" />
             <source>Output</source>
             <translation>输出</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="65" />
+            <location filename="../../plugin/ortho_action.py" line="95" />
+            <source>Cancel</source>
+            <translation>取消</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="69" />
             <source>Orthorectify: solve the pose first</source>
             <translation>正射纠正：请先解算位姿</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="85" />
+            <location filename="../../plugin/ortho_action.py" line="90" />
             <source>Orthorectify: choose the output file</source>
             <translation>正射纠正：请选择输出文件</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="104" />
+            <location filename="../../plugin/ortho_action.py" line="95" />
+            <source>Orthorectifying {0}…</source>
+            <translation>正在正射纠正 {0}…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="126" />
             <source>Orthophoto written: {0} ({1} × {2} pixels of {3:.3g} m)</source>
             <translation>正射影像已写出：{0}（{1} × {2} 像元，像元大小 {3:.3g} 米）</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="88" />
+            <location filename="../../plugin/ortho_action.py" line="93" />
             <source>{0}: choose the DEM layer</source>
             <translation>{0}：请选择 DEM 图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="98" />
+            <location filename="../../plugin/ortho_action.py" line="120" />
             <source>{0}: written, but QGIS cannot open it</source>
             <translation>{0}：已写出，但 QGIS 无法打开</translation>
         </message>
         <message>
-            <location filename="../../plugin/ortho_action.py" line="101" />
+            <location filename="../../plugin/ortho_action.py" line="123" />
             <source>{0}: written, but it cannot be added to the project</source>
             <translation>{0}：已写出，但无法添加到工程中</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/ortho_action.py" line="112" />
+            <source>{0}: orthorectification cancelled, nothing written</source>
+            <translation>{0}：正射纠正已取消，未写入任何文件</translation>
         </message>
         <message>
             <location filename="../../plugin/outputs.py" line="128" />
@@ -1029,52 +1294,57 @@
             <translation>{0} 必须是数值，而不是 {1!r}</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="85" />
+            <location filename="../../plugin/picking.py" line="91" />
             <source>No control point near the click (the tool snaps to the control layer's points).</source>
             <translation>点击处附近没有控制点（该工具捕捉控制点图层中的点）。</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="93" />
+            <location filename="../../plugin/picking.py" line="124" />
             <source>Click the point on the image first</source>
             <translation>请先在影像上点击像点</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="101" />
+            <location filename="../../plugin/picking.py" line="132" />
             <source>Click a point on the image, then its control point on the map.</source>
             <translation>在影像上点击一个像点，然后在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="115" />
+            <location filename="../../plugin/picking.py" line="146" />
             <source>Choose the control point layer first</source>
             <translation>请先选择控制点图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="57" />
-            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map, or choose its id and press Link. Right-click cancels.</source>
-            <translation>像点位于第 {0:.2f} 列、第 {1:.2f} 行：现在请在地图上点击对应的控制点，或选择其编号并按“关联”。右键取消。</translation>
+            <location filename="../../plugin/picking.py" line="62" />
+            <source>Image point at col {0:.2f}, row {1:.2f}: now click its control point on the map (or the ground point itself anywhere on the map: Z from the DEM), or choose its id and press Link. Right-click cancels.</source>
+            <translation>像点位于第 {0:.2f} 列、第 {1:.2f} 行：现在请在地图上点击对应的控制点（或在地图上任意位置直接点击该地面点：Z 取自 DEM），或选择其编号并按“关联”。右键取消。</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="82" />
+            <location filename="../../plugin/picking.py" line="88" />
             <source>Control point {0}: now click it on the image.</source>
             <translation>控制点 {0}：现在请在影像上点击它。</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="130" />
+            <location filename="../../plugin/picking.py" line="115" />
+            <source>Pair {0} added from the map (Z {1:.3f} from the DEM). Click the next point on the image.</source>
+            <translation>已从地图添加点对 {0}（Z {1:.3f} 取自 DEM）。请点击影像上的下一个点。</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/picking.py" line="161" />
             <source>Pair {0} added. Click the next point on the image.</source>
             <translation>已添加点对 {0}。请在影像上点击下一个点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="124" />
+            <location filename="../../plugin/picking.py" line="155" />
             <source>Control point {0} has no Z: choose the Z field, or type Z in the table</source>
             <translation>控制点 {0} 没有 Z 值：请选择 Z 字段，或在表中输入 Z</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="138" />
+            <location filename="../../plugin/picking.py" line="169" />
             <source>Move pair {0}</source>
             <translation>移动点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/picking.py" line="65" />
+            <location filename="../../plugin/picking.py" line="71" />
             <source>Point {0} is already paired: drag its marker to move it</source>
             <translation>点 {0} 已配对：拖动其标记即可移动</translation>
         </message>
@@ -1124,12 +1394,12 @@
             <translation>无覆盖范围：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="28" />
+            <location filename="../../plugin/processing/base.py" line="29" />
             <source>&lt;h3&gt;Conventions&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Pixel&lt;/b&gt; (col, row): origin at the &lt;i&gt;top-left corner&lt;/i&gt; of the top-left pixel (GDAL's convention; the first pixel's centre is 0.5, 0.5).&lt;/li&gt;&lt;li&gt;&lt;b&gt;Photo&lt;/b&gt; (x, y) in mm: &lt;i&gt;x right, y up&lt;/i&gt;, origin at the image centre (digital) or the fiducial centre (scanned film); x = (col − W/2)·px, y = (H/2 − row)·py. The principal point (x0, y0) is given in the same system.&lt;/li&gt;&lt;li&gt;The image vector of a point is (x − x0, y − y0, −f): the camera looks along its −z axis.&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;maps image vectors to ground directions&lt;/i&gt;: (X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f); camera coordinates of a ground point are Rᵀ·(P − C).&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt; (φ-ω-κ, the textbooks' and the pyramid paper's): R = Rφ·Rω·Rκ, φ about y (Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]), ω about x, κ about z; tan φ = −a3/c3, sin ω = −b3, tan κ = b1/b2.&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt; (ω-φ-κ, PATB / Pix4D / OpenDroneMap): R = Rx(ω)·Ry(φ)·Rz(κ), all counter-clockwise; ω = atan2(−R23, R33), φ = asin(R13), κ = atan2(−R12, R11).&lt;/li&gt;&lt;li&gt;Residuals v = observed − computed, photo mm. Ground X, Y, Z in the CRS's easting/longitude-first order.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;约定&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;像素坐标&lt;/b&gt; (col, row)：原点位于左上角像素的&lt;i&gt;左上角&lt;/i&gt;（GDAL 的约定；第一个像素的中心为 0.5, 0.5）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像片坐标&lt;/b&gt; (x, y)，单位 mm：&lt;i&gt;x 向右，y 向上&lt;/i&gt;，原点位于影像中心（数码影像）或框标中心（扫描胶片）；x = (col − W/2)·px，y = (H/2 − row)·py。像主点 (x0, y0) 也在该坐标系中给出。&lt;/li&gt;&lt;li&gt;点的像方向量为 (x − x0, y − y0, −f)：相机沿其 −z 轴方向摄影。&lt;/li&gt;&lt;li&gt;&lt;b&gt;R&lt;/b&gt; = [[a1, a2, a3], [b1, b2, b3], [c1, c2, c3]] &lt;i&gt;将像方向量变换为地面方向&lt;/i&gt;：(X − Xs, Y − Ys, Z − Zs) = λ·R·(x − x0, y − y0, −f)；地面点的相机坐标为 Rᵀ·(P − C)。&lt;/li&gt;&lt;li&gt;&lt;b&gt;pok&lt;/b&gt;（φ-ω-κ，教科书及金字塔法论文采用）：R = Rφ·Rω·Rκ，φ 绕 y 轴（Rφ = [[cos φ, 0, −sin φ], [0, 1, 0], [sin φ, 0, cos φ]]），ω 绕 x 轴，κ 绕 z 轴；tan φ = −a3/c3，sin ω = −b3，tan κ = b1/b2。&lt;/li&gt;&lt;li&gt;&lt;b&gt;opk&lt;/b&gt;（ω-φ-κ，PATB / Pix4D / OpenDroneMap 采用）：R = Rx(ω)·Ry(φ)·Rz(κ)，均为逆时针旋转；ω = atan2(−R23, R33)，φ = asin(R13)，κ = atan2(−R12, R11)。&lt;/li&gt;&lt;li&gt;残差 v = 观测值 − 计算值，像片坐标，单位 mm。地面坐标 X, Y, Z 按坐标参考系的东坐标/经度在前的顺序给出。&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/base.py" line="129" />
+            <location filename="../../plugin/processing/base.py" line="130" />
             <source>Space resection</source>
             <translation>空间后方交会</translation>
         </message>
@@ -1169,7 +1439,7 @@
             <translation>输出文件</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/export_algorithm.py" line="91" />
+            <location filename="../../plugin/processing/export_algorithm.py" line="92" />
             <source>{} orientations exported as {} to {}</source>
             <translation>{} 个外方位元素已按 {} 格式导出到 {}</translation>
         </message>
