@@ -13,6 +13,7 @@ import os
 import tempfile
 
 from .errors import ResectError
+from .i18n import N_
 
 
 def check_writable(path) -> None:
@@ -31,12 +32,15 @@ def check_writable(path) -> None:
     path = os.fspath(path)
     folder = os.path.dirname(os.path.abspath(path))
     if os.path.isdir(path):
-        raise ResectError(f"{path}: cannot write: it is a folder (give a file name)", path=path)
+        raise ResectError(N_("{path}: cannot write: it is a folder (give a file name)").format(path=path),
+                          path=path)
     if not os.path.exists(folder):
-        raise ResectError(f"{path}: cannot write: the folder {_shown(path, folder)} does not exist",
+        raise ResectError(N_("{path}: cannot write: the folder {shown} does not exist").format(
+                              path=path, shown=_shown(path, folder)),
                           path=path)
     if not os.path.isdir(folder):
-        raise ResectError(f"{path}: cannot write: {_shown(path, folder)} is not a folder", path=path)
+        raise ResectError(N_("{path}: cannot write: {shown} is not a folder").format(
+                              path=path, shown=_shown(path, folder)), path=path)
 
 
 def _shown(path, folder) -> str:
@@ -76,8 +80,8 @@ def refuse_overwrite(output, inputs) -> None:
     for path, role in inputs:
         if path is not None and same_file(output, path):
             what = f"{os.fspath(path)} ({role})" if role else os.fspath(path)
-            raise ResectError(f"{output}: the output would overwrite the input {what}; give another "
-                              "output file", path=output, field="output")
+            raise ResectError(N_("{output}: the output would overwrite the input {what}; give another "
+                                 "output file").format(output=output, what=what), path=output, field="output")
 
 
 def write_bytes_atomic(path, data: bytes) -> None:
@@ -95,7 +99,8 @@ def write_bytes_atomic(path, data: bytes) -> None:
     try:
         fd, tmp = tempfile.mkstemp(prefix=".resect-", suffix=".tmp", dir=folder)
     except OSError as exc:
-        raise ResectError(f"{path}: cannot write ({exc.strerror})", path=path) from None
+        raise ResectError(N_("{path}: cannot write ({strerror})").format(path=path, strerror=exc.strerror),
+                          path=path) from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data)
@@ -112,7 +117,8 @@ def write_bytes_atomic(path, data: bytes) -> None:
         except OSError:
             pass
         if isinstance(exc, OSError):
-            raise ResectError(f"{path}: cannot write ({exc.strerror or exc})", path=path) from None
+            raise ResectError(N_("{path}: cannot write ({value})").format(
+                                  path=path, value=exc.strerror or exc), path=path) from None
         raise
 
 
@@ -133,7 +139,8 @@ def open_atomic(path):
     try:
         fd, tmp = tempfile.mkstemp(prefix=".resect-", suffix=".tmp", dir=folder)
     except OSError as exc:
-        raise ResectError(f"{path}: cannot write ({exc.strerror})", path=path) from None
+        raise ResectError(N_("{path}: cannot write ({strerror})").format(path=path, strerror=exc.strerror),
+                          path=path) from None
     try:
         with os.fdopen(fd, "wb") as fh:
             yield fh
@@ -150,7 +157,8 @@ def open_atomic(path):
         except OSError:
             pass
         if isinstance(exc, OSError):
-            raise ResectError(f"{path}: cannot write ({exc.strerror or exc})", path=path) from None
+            raise ResectError(N_("{path}: cannot write ({value})").format(
+                                  path=path, value=exc.strerror or exc), path=path) from None
         raise
 
 

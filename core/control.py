@@ -99,10 +99,12 @@ class ControlPoints:
         image = np.array(self.image, dtype=float).reshape(-1, 2) if n else np.zeros((0, 2))
         ground = np.array(self.ground, dtype=float).reshape(-1, 3) if n else np.zeros((0, 3))
         if image.shape[0] != n or ground.shape[0] != n:
-            raise ResectError(f"control points: {n} ids but {image.shape[0]} image and "
-                              f"{ground.shape[0]} ground coordinates", field="ids")
+            raise ResectError(N_("control points: {n} ids but {shape} image and {shape2} ground "
+                                 "coordinates").format(n=n, shape=image.shape[0],
+                              shape2=ground.shape[0]), field="ids")
         if self.unit not in ("mm", "px"):
-            raise ResectError(f"control points: unknown image unit {self.unit!r} (use mm or px)",
+            raise ResectError(N_("control points: unknown image unit {unit!r} (use mm or px)").format(
+                                  unit=self.unit),
                               field="unit")
         seen = {}
         for k, pid in enumerate(ids):
@@ -118,7 +120,7 @@ class ControlPoints:
         check_values(ids, ground, ("X", "Y", "Z"))
         roles = tuple(self.roles) if self.roles is not None else (CONTROL,) * n
         if len(roles) != n or any(r not in ROLES for r in roles):
-            raise ResectError("control points: roles must be one of control/unused/check per point",
+            raise ResectError(N_("control points: roles must be one of control/unused/check per point"),
                               field="use")
         for name, arr, cols in (("image_sigma", self.image_sigma, 2),
                                 ("ground_sigma", self.ground_sigma, 3)):
@@ -130,8 +132,9 @@ class ControlPoints:
                 bad = np.argwhere(a < 0) if cols == 3 else np.argwhere(a <= 0)
                 if bad.size:
                     i, j = bad[0]
-                    raise ResectError(f"point {ids[i]}: {names[j]} must be "
-                                      f"{'non-negative' if cols == 3 else 'positive'}",
+                    raise ResectError(N_("point {ids}: {names} must be {value}").format(
+                                          ids=ids[i], names=names[j],
+                                      value='non-negative' if cols == 3 else 'positive'),
                                       point=ids[i], field=names[j])
                 a.setflags(write=False)
                 object.__setattr__(self, name, a)

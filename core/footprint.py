@@ -22,6 +22,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 DEFAULT_SAMPLES = 16
 
@@ -83,9 +84,9 @@ def footprint(pose, dem=None, *, height: Optional[float] = None, samples: int = 
     pose = Pose.of(pose)
     cam = pose.camera
     if not cam.has_pixel_geometry:
-        raise ResectError("footprint: the camera needs pixel_size, width and height", field="pixel_size")
+        raise ResectError(N_("footprint: the camera needs pixel_size, width and height"), field="pixel_size")
     if samples < 1:
-        raise ResectError("footprint: samples must be at least 1", field="samples")
+        raise ResectError(N_("footprint: samples must be at least 1"), field="samples")
     px = border_pixels(cam.width, cam.height, samples)
     rays = ray(pose, px)
     C = pose.position
@@ -108,7 +109,7 @@ def footprint(pose, dem=None, *, height: Optional[float] = None, samples: int = 
         surface = f"the level surface Z = {h:.3f}"
         notes = ()
     if keep.sum() < 3:
-        raise ResectError("footprint: fewer than three border rays meet the ground", field="dem")
+        raise ResectError(N_("footprint: fewer than three border rays meet the ground"), field="dem")
     return Footprint(polygon=xyz[keep], kinds=kinds[keep], pixels=px[keep], camera=pose.position_crs,
                      surface=surface, crs=pose.crs, label=pose.label, notes=tuple(notes))
 
@@ -142,12 +143,12 @@ def _plane_height(pose, height) -> float:
     if height is not None:
         h = float(height)
         if not np.isfinite(h):
-            raise ResectError("footprint: the height must be a finite number", field="height")
+            raise ResectError(N_("footprint: the height must be a finite number"), field="height")
         return h
     if pose.reference is not None:
         return float(pose.reference[2])
-    raise ResectError("footprint: without a DEM the footprint needs the ground's height (give --height Z, "
-                      "or the control with --gcps; this report does not hold the control's heights)",
+    raise ResectError(N_("footprint: without a DEM the footprint needs the ground's height (give --height "
+                         "Z, or the control with --gcps; this report does not hold the control's heights)"),
                       field="height")
 
 
@@ -158,7 +159,8 @@ def _on_level_surface(pose, d, h, max_distance):
     zc = float(pose.position_crs[2])
     above = zc - h
     if not above > 0:
-        raise ResectError(f"footprint: the camera (Z = {zc:.3f}) is not above the surface Z = {h:.3f}",
+        raise ResectError(N_("footprint: the camera (Z = {zc:.3f}) is not above the surface Z = "
+                             "{h:.3f}").format(zc=zc, h=h),
                           field="height")
     dmax = float(max_distance) if max_distance is not None else 50.0 * above
     if pose.ground_frame is None or pose.frame == "grid":

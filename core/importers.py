@@ -37,6 +37,7 @@ import numpy as np
 from .camera import Camera
 from .control import CHECK, CONTROL, UNUSED, ControlPoints
 from .errors import ResectError
+from .i18n import N_
 from .rotation import matrix_from_angles
 from .textfile import read_text
 
@@ -80,7 +81,8 @@ def _control_points(marks: ImageMarks, image: str, ground: GroundPoints, roles_b
             if im == image and pid in gidx]
     if not any(im == image for im in marks.images):
         known = ", ".join(marks.image_keys())
-        raise ResectError(f"{source}: no marks for image {image!r} (images: {known})", path=source)
+        raise ResectError(N_("{source}: no marks for image {image!r} (images: {known})").format(
+                              source=source, image=image, known=known), path=source)
     ids, keep = [], []
     roles = []
     for k in rows:
@@ -89,13 +91,15 @@ def _control_points(marks: ImageMarks, image: str, ground: GroundPoints, roles_b
         if role is None or role == "drop":
             continue
         if pid in ids:
-            raise ResectError(f"{source}: point {pid} is marked twice in image {image}",
+            raise ResectError(N_("{source}: point {pid} is marked twice in image {image}").format(
+                                  source=source, pid=pid, image=image),
                               point=pid, path=source)
         ids.append(pid)
         keep.append(k)
         roles.append(role)
     if not ids:
-        raise ResectError(f"{source}: image {image} has no marks on known ground points", path=source)
+        raise ResectError(N_("{source}: image {image} has no marks on known ground points").format(
+                              source=source, image=image), path=source)
     g = np.array([gidx[p] for p in ids], dtype=int)
     if image_sigma is not None:
         isig = np.broadcast_to(np.asarray(image_sigma, dtype=float), (len(ids), 2))
@@ -115,12 +119,13 @@ def _floats(tokens, source, lineno, names):
         values = [float(t) for t in tokens]
     except ValueError:
         bad = next(t for t in tokens if not _is_number(t))
-        raise ResectError(f"{source}, line {lineno}: {bad!r} is not a number (expected "
-                          f"{', '.join(names)})",
+        raise ResectError(N_("{source}, line {lineno}: {bad!r} is not a number (expected {values})").format(
+                              source=source, lineno=lineno, bad=bad, values=', '.join(names)),
                           path=source) from None
     for v, name in zip(values, names):
         if not math.isfinite(v):
-            raise ResectError(f"{source}, line {lineno}: {name} is not finite", path=source, field=name)
+            raise ResectError(N_("{source}, line {lineno}: {name} is not finite").format(
+                                  source=source, lineno=lineno, name=name), path=source, field=name)
     return values
 
 
@@ -181,7 +186,8 @@ class PhotoModelerProject:
             if key in (str(st.index), st.name, os.path.basename(st.name), st.stem):
                 return st
         names = ", ".join(st.stem for st in self.stations)
-        raise ResectError(f"{self.source}: no image {image!r} (images: {names})", path=self.source)
+        raise ResectError(N_("{source}: no image {image!r} (images: {names})").format(
+                              source=self.source, image=image, names=names), path=self.source)
 
     def control_points(self, image: Union[int, str], fixed: Optional[GroundPoints] = None,
                        others: str = CONTROL, ground_sigma: bool = True) -> ControlPoints:
@@ -193,7 +199,8 @@ class PhotoModelerProject:
         every target is control with PhotoModeler's adjusted coordinates and their σ.
         """
         if others not in OTHERS:
-            raise ResectError(f"others: unknown role {others!r} (use {', '.join(OTHERS)})",
+            raise ResectError(N_("others: unknown role {others!r} (use {values})").format(
+                                  others=others, values=', '.join(OTHERS)),
                               field="others")
         st = self.station(image)
         ground, roles = self.points, {}
@@ -229,25 +236,28 @@ def read_photomodeler(path) -> PhotoModelerProject:
     content = [(k + 1, ln.split()) for k, ln in enumerate(lines)]
     nonblank = [(n, t) for n, t in content if t]
     if len(nonblank) < 5:
-        raise ResectError(f"{source}: too short for a PhotoModeler export (header and camera lines)",
+        raise ResectError(N_("{source}: too short for a PhotoModeler export (header and camera "
+                             "lines)").format(source=source),
                           path=source)
     ln2, head = nonblank[1]
     if len(head) < 4:
-        raise ResectError(f"{source}, line {ln2}: expected 'tolerance images width height'",
+        raise ResectError(N_("{source}, line {ln2}: expected 'tolerance images width height'").format(
+                              source=source, ln2=ln2),
                           path=source)
     if not all(_is_number(t) for t in head[:4]):
-        raise ResectError(f"{source}, line {ln2}: expected 'tolerance images width height' (is this "
-                          "a PhotoModeler text export?)", path=source)
+        raise ResectError(N_("{source}, line {ln2}: expected 'tolerance images width height' (is this a "
+                             "PhotoModeler text export?)").format(source=source, ln2=ln2), path=source)
     width, height = _floats(head[2:4], source, ln2, ("width", "height"))
     ln4, cam = nonblank[3]
     if len(cam) < 10:
-        raise ResectError(f"{source}, line {ln4}: the camera line needs f, xp, yp, format width, "
-                          "format height, K1, K2, K3, P1, P2", path=source)
+        raise ResectError(N_("{source}, line {ln4}: the camera line needs f, xp, yp, format width, format "
+                             "height, K1, K2, K3, P1, P2").format(source=source, ln4=ln4), path=source)
     f, xp, yp, fw, fh, k1, k2, k3, p1, p2 = _floats(
         cam[:10], source, ln4, ("f", "xp", "yp", "format width", "format height",
                                 "K1", "K2", "K3", "P1", "P2"))
     if not (width > 0 and height > 0 and float(width).is_integer() and float(height).is_integer()):
-        raise ResectError(f"{source}, line {ln2}: image width and height must be whole pixels",
+        raise ResectError(N_("{source}, line {ln2}: image width and height must be whole pixels").format(
+                              source=source, ln2=ln2),
                           path=source)
     camera_json = {
         "focal_length": f, "principal_point": [xp, yp], "principal_point_origin": "top-left-y-down",
@@ -264,8 +274,9 @@ def read_photomodeler(path) -> PhotoModelerProject:
         lineno, t = body[i]
         if section == "images" and len(t) >= 2 and _is_number(t[0]) and not _is_number(t[1]):
             if i + 2 >= len(body) or len(body[i + 1][1]) != 7 or len(body[i + 2][1]) != 7:
-                raise ResectError(f"{source}, line {lineno}: image {t[1]} needs a station line and "
-                                  "a standard-deviation line of 7 numbers", path=source)
+                raise ResectError(N_("{source}, line {lineno}: image {t} needs a station line and a "
+                                     "standard-deviation line of 7 numbers").format(
+                                      source=source, lineno=lineno, t=t[1]), path=source)
             sl, s = body[i + 1]
             dl, d = body[i + 2]
             s = _floats(s, source, sl, ("image", "X", "Y", "Z", "a4", "a5", "a6"))
@@ -292,17 +303,21 @@ def read_photomodeler(path) -> PhotoModelerProject:
         elif section == "marks":
             break  # PhotoModeler's index tables follow the marks: not needed here
         else:
-            raise ResectError(f"{source}, line {lineno}: unexpected line of {len(t)} fields in the "
-                              f"{section} section", path=source)
+            raise ResectError(N_("{source}, line {lineno}: unexpected line of {n_t} fields in the "
+                                 "{section} section").format(
+                                  source=source, lineno=lineno, n_t=len(t), section=section), path=source)
         i += 1
     if not stations:
-        raise ResectError(f"{source}: no image blocks ('n name' then the station)", path=source)
+        raise ResectError(N_("{source}: no image blocks ('n name' then the station)").format(source=source),
+                          path=source)
     if not pts or not marks:
-        raise ResectError(f"{source}: no {'3-D points' if not pts else 'image marks'}", path=source)
+        template = N_("{source}: no 3-D points") if not pts else N_("{source}: no image marks")
+        raise ResectError(template.format(source=source), path=source)
     ids = [p for p, _ in pts]
     if len(set(ids)) != len(ids):
         dup = next(p for p in ids if ids.count(p) > 1)
-        raise ResectError(f"{source}: 3-D point {dup} is listed twice", point=dup, path=source)
+        raise ResectError(N_("{source}: 3-D point {dup} is listed twice").format(source=source, dup=dup),
+                          point=dup, path=source)
     arr = np.array([v for _, v in pts])
     points = GroundPoints(ids=tuple(ids), xyz=arr[:, :3], sigma=arr[:, 3:])
     marr = np.array([v for _, _, v in marks])
@@ -311,7 +326,8 @@ def read_photomodeler(path) -> PhotoModelerProject:
     known = {str(st.index) for st in stations}
     stray = [m for m in im.image_keys() if m not in known]
     if stray:
-        raise ResectError(f"{source}: marks refer to image {stray[0]}, which has no station block",
+        raise ResectError(N_("{source}: marks refer to image {stray}, which has no station block").format(
+                              source=source, stray=stray[0]),
                           path=source)
     return PhotoModelerProject(camera=camera, camera_json=camera_json, stations=tuple(stations),
                                points=points, marks=im, source=source)
@@ -332,12 +348,13 @@ def read_dbat_markpts(path, image_sigma: Optional[float] = None) -> ImageMarks:
             continue
         t = _split(body)
         if len(t) < 4:
-            raise ResectError(f"{source}, line {lineno}: expected 'id, image, x, y'", path=source)
+            raise ResectError(N_("{source}, line {lineno}: expected 'id, image, x, y'").format(
+                                  source=source, lineno=lineno), path=source)
         ids.append(_id(t[0]))
         images.append(_id(t[1]))
         xy.append(_floats(t[2:4], source, lineno, ("x", "y")))
     if not ids:
-        raise ResectError(f"{source}: no image measurements", path=source)
+        raise ResectError(N_("{source}: no image measurements").format(source=source), path=source)
     sigma = None if image_sigma is None else np.full((len(ids), 2), float(image_sigma))
     return ImageMarks(images=tuple(images), ids=tuple(ids), colrow=np.array(xy), sigma=sigma)
 
@@ -358,17 +375,19 @@ def read_dbat_control(path) -> GroundPoints:
             label = t[1]
             t = [t[0]] + t[2:]
         if len(t) not in (4, 7):
-            raise ResectError(f"{source}, line {lineno}: expected 'id[, label], X, Y, Z"
-                              "[, sX, sY, sZ]'", path=source)
+            raise ResectError(N_("{source}, line {lineno}: expected 'id[, label], X, Y, Z[, sX, "
+                                 "sY, sZ]'").format(source=source, lineno=lineno), path=source)
         this_sigma = len(t) == 7
         if has_sigma is None:
             has_sigma = this_sigma
         elif has_sigma != this_sigma:
-            raise ResectError(f"{source}, line {lineno}: some points have σX, σY, σZ and some not",
+            raise ResectError(N_("{source}, line {lineno}: some points have σX, σY, σZ and some not").format(
+                                  source=source, lineno=lineno),
                               path=source)
         pid = _id(t[0])
         if pid in ids:
-            raise ResectError(f"{source}, line {lineno}: point {pid} is listed twice", point=pid,
+            raise ResectError(N_("{source}, line {lineno}: point {pid} is listed twice").format(
+                                  source=source, lineno=lineno, pid=pid), point=pid,
                               path=source)
         v = _floats(t[1:], source, lineno, ("X", "Y", "Z", "sX", "sY", "sZ"))
         ids.append(pid)
@@ -377,7 +396,7 @@ def read_dbat_control(path) -> GroundPoints:
         if this_sigma:
             sig.append(v[3:])
     if not ids:
-        raise ResectError(f"{source}: no control points", path=source)
+        raise ResectError(N_("{source}: no control points").format(source=source), path=source)
     return GroundPoints(ids=tuple(ids), xyz=np.array(xyz), sigma=np.array(sig) if has_sigma else None,
                         labels=tuple(labels))
 
@@ -398,28 +417,33 @@ def read_dbat_project(path) -> DbatProject:
     try:
         root = ET.parse(path).getroot()
     except OSError as exc:
-        raise ResectError(f"{source}: cannot read DBAT project ({exc.strerror})", path=source) from None
+        raise ResectError(N_("{source}: cannot read DBAT project ({strerror})").format(
+                              source=source, strerror=exc.strerror), path=source) from None
     except ET.ParseError as exc:
-        raise ResectError(f"{source}: not valid XML ({exc})", path=source) from None
+        raise ResectError(N_("{source}: not valid XML ({exc})").format(source=source, exc=exc),
+                          path=source) from None
     cam = root.find(".//cameras/camera")
     if cam is None:
-        raise ResectError(f"{source}: no <cameras><camera> element", path=source)
+        raise ResectError(N_("{source}: no <cameras><camera> element").format(source=source), path=source)
 
     def numbers(tag, count, required=True):
         el = cam.find(tag)
         if el is None or not (el.text or "").strip():
             if required:
-                raise ResectError(f"{source}: camera has no <{tag}>", path=source, field=tag)
+                raise ResectError(N_("{source}: camera has no <{tag}>").format(source=source, tag=tag),
+                                  path=source, field=tag)
             return [0.0] * count
         t = _split(el.text)
         if len(t) != count or not all(_is_number(x) for x in t):
-            raise ResectError(f"{source}: <{tag}> must hold {count} number(s), got {el.text.strip()!r}",
+            raise ResectError(N_("{source}: <{tag}> must hold {count} number(s), got {strip!r}").format(
+                                  source=source, tag=tag, count=count, strip=el.text.strip()),
                               path=source, field=tag)
         return [float(x) for x in t]
 
     unit = (cam.findtext("unit") or "mm").strip()
     if unit != "mm":
-        raise ResectError(f"{source}: camera unit {unit!r} is not supported (mm only)", path=source,
+        raise ResectError(N_("{source}: camera unit {unit!r} is not supported (mm only)").format(
+                              source=source, unit=unit), path=source,
                           field="unit")
     sw, sh = numbers("sensor", 2)
     width, height = numbers("image", 2)
@@ -430,11 +454,13 @@ def read_dbat_project(path) -> DbatProject:
     p = numbers("P", 2, required=False)
     (skew,) = numbers("skew", 1, required=False)
     if skew != 0:
-        raise ResectError(f"{source}: camera skew {skew} is not supported", path=source, field="skew")
+        raise ResectError(N_("{source}: camera skew {skew} is not supported").format(
+                              source=source, skew=skew), path=source, field="skew")
     model = (cam.findtext("model") or "3").strip()
     if any(k + p) and model != "3":
-        raise ResectError(f"{source}: DBAT lens distortion model {model} is not supported (Resect "
-                          "reads model 3, the backward Brown form PhotoModeler uses)", path=source,
+        raise ResectError(N_("{source}: DBAT lens distortion model {model} is not supported (Resect reads "
+                             "model 3, the backward Brown form PhotoModeler uses)").format(
+                              source=source, model=model), path=source,
                           field="model")
     camera_json = {
         "focal_length": cc, "principal_point": [ppx, ppy], "principal_point_origin": "top-left-y-down",
@@ -483,7 +509,8 @@ def read_reference_eo(path) -> Dict[str, Station]:
                          angles_std=np.array([float(row[c]) for c in
                                               ("sd_omega_deg", "sd_phi_deg", "sd_kappa_deg")]))
         except (KeyError, TypeError, ValueError) as exc:
-            raise ResectError(f"{source}, line {k}: bad or missing column ({exc})", path=source) from None
+            raise ResectError(N_("{source}, line {k}: bad or missing column ({exc})").format(
+                                  source=source, k=k, exc=exc), path=source) from None
         out[str(st.index)] = st
     return out
 

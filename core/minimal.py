@@ -24,6 +24,7 @@ from typing import List, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 from .rotation import nearest_rotation
 
 # a triple whose ground points span less than this (|d12 × d13| / (|d12| |d13|)) is collinear
@@ -73,7 +74,7 @@ def p3p(image_vectors, ground) -> List[Tuple[np.ndarray, np.ndarray]]:
     v = np.asarray(image_vectors, dtype=float).reshape(3, 3)
     X = np.asarray(ground, dtype=float).reshape(3, 3)
     if _collinear(X[None])[0]:
-        raise ResectError("P3P: the three ground points are collinear; they do not fix a pose",
+        raise ResectError(N_("P3P: the three ground points are collinear; they do not fix a pose"),
                           code="collinear_control")
     R, C, ok = p3p_batch(v[None], X[None])
     out: List[Tuple[np.ndarray, np.ndarray]] = []
@@ -380,12 +381,13 @@ def dlt(photo_xy, ground, ids=None) -> DLTResult:
     X = np.asarray(ground, dtype=float).reshape(-1, 3)
     n = xy.shape[0]
     if n < 6:
-        raise ResectError(f"DLT: needs at least 6 control points, got {n}", code="too_few_points")
+        raise ResectError(N_("DLT: needs at least 6 control points, got {n}").format(n=n),
+                          code="too_few_points")
     centred = X - X.mean(0)
     sv = np.linalg.svd(centred, compute_uv=False)
     if sv[2] <= DLT_PLANAR_RATIO * sv[0]:
-        raise ResectError("DLT: the control points are coplanar (or collinear); the 11-parameter "
-                          "camera is not determined — use the pyramid/collinearity solution",
+        raise ResectError(N_("DLT: the control points are coplanar (or collinear); the 11-parameter camera "
+                             "is not determined — use the pyramid/collinearity solution"),
                           code="coplanar_control")
     Tx, xn = _normalise(xy)
     TX, Xn = _normalise(X)
@@ -397,8 +399,8 @@ def dlt(photo_xy, ground, ids=None) -> DLTResult:
     A[1::2, 8:12] = -xn[:, 1:] * Xh
     _, s, Vt = np.linalg.svd(A, full_matrices=False)  # Vt is 12 × 12 (2n ≥ 12); U is not needed
     if s[-2] <= 1e-10 * s[0]:
-        raise ResectError("DLT: the control points do not determine the 11 parameters "
-                          "(degenerate configuration)", code="degenerate_control")
+        raise ResectError(N_("DLT: the control points do not determine the 11 parameters (degenerate "
+                             "configuration)"), code="degenerate_control")
     P = np.linalg.solve(Tx, Vt[-1].reshape(3, 4) @ TX)
     Xh = np.hstack([X, np.ones((n, 1))])
     if np.sum(Xh @ P[2]) < 0:  # overall sign: w = −z_camera > 0 for points in front
@@ -408,8 +410,8 @@ def dlt(photo_xy, ground, ids=None) -> DLTResult:
     U = U / U[2, 2]
     R = T.T @ np.diag([1.0, 1.0, -1.0])
     if np.linalg.det(R) < 0:
-        raise ResectError("DLT: the projective solution is not a camera (mirror image); check the "
-                          "sign of the image coordinates", code="degenerate_control")
+        raise ResectError(N_("DLT: the projective solution is not a camera (mirror image); check the sign "
+                             "of the image coordinates"), code="degenerate_control")
     C = -np.linalg.solve(H, P[:, 3])
     proj = Xh @ P.T
     rms = float(np.sqrt(np.mean(np.sum((proj[:, :2] / proj[:, 2:] - xy) ** 2, -1))))

@@ -26,6 +26,7 @@ import numpy as np
 
 from . import raycast
 from .errors import ResectError
+from .i18n import N_
 
 STATUSES = ("ok", "above_horizon", "off_dem", "no_data", "below_dem", "invalid")
 
@@ -97,7 +98,7 @@ def intersect(pose, pixels=None, dem=None, *, photo=None, engine: str = "auto",
     from .projection import ray
 
     if dem is None:
-        raise ResectError("intersect: a DEM is needed", field="dem")
+        raise ResectError(N_("intersect: a DEM is needed"), field="dem")
     terrain = terrain_for(pose, dem, engine)
     rays = ray(terrain.pose, pixels, photo=photo)
     return intersect_rays(terrain, rays.origin, rays.directions, with_sigma=with_sigma)

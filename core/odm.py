@@ -30,6 +30,7 @@ import numpy as np
 from .camera import Camera
 from .control import CHECK, CONTROL, ControlPoints
 from .errors import ResectError
+from .i18n import N_
 from .textfile import read_text
 
 CHECK_PREFIX = "CHK-"
@@ -64,22 +65,24 @@ def parse_crs_header(header: str, source: str = "gcp_list.txt") -> str:
     if m:
         zone = int(m.group(1))
         if not 1 <= zone <= 60:
-            raise ResectError(f"{source}, line 1: UTM zone {zone} is not in 1–60", path=source, field="crs")
+            raise ResectError(N_("{source}, line 1: UTM zone {zone} is not in 1–60").format(
+                                  source=source, zone=zone), path=source, field="crs")
         crs = f"EPSG:{(32600 if m.group(2).upper() == 'N' else 32700) + zone}"
     elif _EPSG.match(text):
         crs = f"EPSG:{_EPSG.match(text).group(1)}"
     elif "+proj" in text:
         crs = text.strip("'\"")
     else:
-        raise ResectError(f"{source}, line 1: {text!r} is not a CRS ODM reads (a PROJ string, "
-                          "EPSG:n or 'WGS84 UTM 32N')", path=source, field="crs")
+        raise ResectError(N_("{source}, line 1: {text!r} is not a CRS ODM reads (a PROJ string, EPSG:n or "
+                             "'WGS84 UTM 32N')").format(source=source, text=text), path=source, field="crs")
     from pyproj import CRS
     from pyproj.exceptions import CRSError
 
     try:
         CRS.from_user_input(crs)
     except CRSError as exc:
-        raise ResectError(f"{source}, line 1: pyproj does not know the CRS {text!r} ({exc})",
+        raise ResectError(N_("{source}, line 1: pyproj does not know the CRS {text!r} ({exc})").format(
+                              source=source, text=text, exc=exc),
                           path=source, field="crs") from None
     return crs
 
@@ -105,7 +108,8 @@ def crs_header(crs) -> str:
     try:
         obj = CRS.from_user_input(crs)
     except CRSError as exc:
-        raise ResectError(f"crs: pyproj does not know {crs!r} ({exc})", field="crs") from None
+        raise ResectError(N_("crs: pyproj does not know {crs!r} ({exc})").format(crs=crs, exc=exc),
+                          field="crs") from None
     code = obj.to_epsg()
     if code:
         return f"EPSG:{code}"
@@ -117,7 +121,7 @@ def crs_header(crs) -> str:
         except CRSError:
             proj = None
     if not proj:
-        raise ResectError("crs: it has neither an EPSG code nor a PROJ string, which ODM needs",
+        raise ResectError(N_("crs: it has neither an EPSG code nor a PROJ string, which ODM needs"),
                           field="crs")
     return proj
 
@@ -132,7 +136,7 @@ def parse_gcp_list(text: str, source: str = "gcp_list.txt") -> GcpList:
     lines = text.replace("\ufeff", "").splitlines()
     first = next((k for k, ln in enumerate(lines) if ln.strip()), None)
     if first is None:
-        raise ResectError(f"{source}: the file is empty (no CRS line)", path=source)
+        raise ResectError(N_("{source}: the file is empty (no CRS line)").format(source=source), path=source)
     header = lines[first].strip()
     crs = parse_crs_header(header, source)
     names = {}  # ground coordinates → generated id, as ODM's coords_key
@@ -143,19 +147,23 @@ def parse_gcp_list(text: str, source: str = "gcp_list.txt") -> GcpList:
             continue
         t = s.split()
         if len(t) < 6:
-            raise ResectError(f"{source}, line {lineno}: {len(t)} fields, expected 'geo_x geo_y geo_z "
-                              "im_x im_y image_name [gcp_name]'", path=source)
+            raise ResectError(N_("{source}, line {lineno}: {n_t} fields, expected 'geo_x geo_y geo_z im_x "
+                                 "im_y image_name [gcp_name]'").format(
+                                  source=source, lineno=lineno, n_t=len(t)), path=source)
         values = []
         for name, tok in zip(("geo_x", "geo_y", "geo_z", "im_x", "im_y"), t[:5]):
             try:
                 v = float(tok)
             except ValueError:
-                raise ResectError(f"{source}, line {lineno}: {name} is not a number ({tok!r})",
+                raise ResectError(N_("{source}, line {lineno}: {name} is not a number ({tok!r})").format(
+                                      source=source, lineno=lineno, name=name, tok=tok),
                                   path=source, field=name) from None
             if not math.isfinite(v):
-                what = ("no height (a resection needs geo_z)" if name == "geo_z"
-                        else f"not finite ({tok!r})")
-                raise ResectError(f"{source}, line {lineno}: {name} is {what}", path=source, field=name)
+                what = (N_("no height (a resection needs geo_z)") if name == "geo_z"
+                        else N_("not finite ({value!r})").format(value=tok))
+                raise ResectError(N_("{source}, line {lineno}: {name} is {what}").format(
+                                      source=source, lineno=lineno, name=name, what=what),
+                                  path=source, field=name)
             values.append(v)
         image = t[5].replace("%20", " ")
         key = tuple(values[:3])  # ODM's coords_key: the same numbers are the same point
@@ -166,11 +174,12 @@ def parse_gcp_list(text: str, source: str = "gcp_list.txt") -> GcpList:
         role = CHECK if pid.upper().startswith(CHECK_PREFIX) else CONTROL
         rows = per_image.setdefault(image, [])
         if any(r[0] == pid for r in rows):
-            raise ResectError(f"{source}, line {lineno}: point {pid} appears twice in image {image}",
+            raise ResectError(N_("{source}, line {lineno}: point {pid} appears twice in image "
+                                 "{image}").format(source=source, lineno=lineno, pid=pid, image=image),
                               point=pid, path=source)
         rows.append((pid, values, role))
     if not per_image:
-        raise ResectError(f"{source}: no GCP lines after the CRS line", path=source)
+        raise ResectError(N_("{source}: no GCP lines after the CRS line").format(source=source), path=source)
     images = {}
     for image, rows in per_image.items():
         v = np.array([r[1] for r in rows])
@@ -194,14 +203,15 @@ def format_gcp_list(images: Mapping[str, ControlPoints], crs, camera: CameraArg 
     for image, points in images.items():
         name = str(image)
         if not name.strip() or any(c in name for c in "\t\r\n"):
-            raise ResectError(f"image name {name!r}: must be non-empty and on one line", field="image")
+            raise ResectError(N_("image name {name!r}: must be non-empty and on one line").format(name=name),
+                              field="image")
         if points.unit == "px":
             colrow = points.image
         else:
             cam = camera.get(name) if isinstance(camera, Mapping) else camera
             if cam is None:
-                raise ResectError(f"image {name}: photo coordinates (mm) need a camera to become "
-                                  "pixels", field="camera")
+                raise ResectError(N_("image {name}: photo coordinates (mm) need a camera to "
+                                     "become pixels").format(name=name), field="camera")
             colrow = cam.photo_to_pixel(points.image)
         im = colrow - PIXEL_SHIFT
         for k, pid in enumerate(points.ids):
@@ -209,7 +219,8 @@ def format_gcp_list(images: Mapping[str, ControlPoints], crs, camera: CameraArg 
             if role not in roles:
                 continue
             if any(c.isspace() for c in pid):
-                raise ResectError(f"point {pid!r}: ODM ids cannot contain spaces", point=pid, field="id")
+                raise ResectError(N_("point {pid!r}: ODM ids cannot contain spaces").format(pid=pid),
+                                  point=pid, field="id")
             if role == CHECK and not pid.upper().startswith(CHECK_PREFIX):
                 pid = CHECK_PREFIX + pid
             nums = " ".join(repr(float(v)) for v in (*points.ground[k], *im[k]))
@@ -248,7 +259,7 @@ def batch_inputs(gcp_list: GcpList, images: Sequence[str] = ()) -> BatchInputs:
     names = tuple(images) or gcp_list.image_names
     missing = [n for n in names if n not in gcp_list.images]
     if missing:
-        raise ResectError(f"gcp_list: no image {missing[0]!r}", field="image")
+        raise ResectError(N_("gcp_list: no image {missing!r}").format(missing=missing[0]), field="image")
     sets = [gcp_list.images[n] for n in names]
     n = max((len(p) for p in sets), default=0)
     xy = np.full((len(sets), n, 2), np.nan)

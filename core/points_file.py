@@ -26,6 +26,7 @@ import numpy as np
 
 from .atomic import write_text_atomic
 from .errors import ResectError
+from .i18n import N_
 from .textfile import read_text
 
 HEADER = "mapX,mapY,sourceX,sourceY,enable,dX,dY,residual"
@@ -61,30 +62,35 @@ def parse_points(text: str, source: str = ".points file") -> PointsFile:
         lines = lines[1:]
     lines = [(n, ln) for n, ln in lines if not ln.startswith("#")]
     if not lines:
-        raise ResectError(f"{source}: no header line (mapX,mapY,sourceX,sourceY,...)", path=source)
+        raise ResectError(N_("{source}: no header line (mapX,mapY,sourceX,sourceY,...)").format(
+                              source=source), path=source)
     header_no, header = lines[0]
     names = [h.strip() for h in _split(header)]
     low = [h.lower() for h in names]
     if low[:2] != ["mapx", "mapy"] or len(low) < 4 or low[2] not in _SOURCE_NAMES \
             or low[3] not in _SOURCE_NAMES:
-        raise ResectError(f"{source}, line {header_no}: not a Georeferencer header "
-                          f"(expected {HEADER} or mapX,mapY,pixelX,pixelY,...), got {header!r}",
+        raise ResectError(N_("{source}, line {header_no}: not a Georeferencer header (expected {HEADER} or "
+                             "mapX,mapY,pixelX,pixelY,...), got {header!r}").format(
+                              source=source, header_no=header_no, HEADER=HEADER, header=header),
                           path=source)
     map_xy, pixel, enabled, residuals = [], [], [], []
     for lineno, line in lines[1:]:
         cells = [c.strip() for c in _split(line)]
         if len(cells) < 4:
-            raise ResectError(f"{source}, line {lineno}: {len(cells)} fields, need at least "
-                              "mapX, mapY, sourceX, sourceY", path=source)
+            raise ResectError(N_("{source}, line {lineno}: {n_cells} fields, need at least mapX, mapY, "
+                                 "sourceX, sourceY").format(
+                                  source=source, lineno=lineno, n_cells=len(cells)), path=source)
 
         def num(k, name, _cells=cells, _ln=lineno):
             try:
                 value = float(_cells[k])
             except ValueError:
-                raise ResectError(f"{source}, line {_ln}: {name} is not a number ({_cells[k]!r})",
+                raise ResectError(N_("{source}, line {ln}: {name} is not a number ({cells!r})").format(
+                                      source=source, ln=_ln, name=name, cells=_cells[k]),
                                   path=source, field=name) from None
             if not math.isfinite(value):
-                raise ResectError(f"{source}, line {_ln}: {name} is not finite ({_cells[k]!r})",
+                raise ResectError(N_("{source}, line {ln}: {name} is not finite ({cells!r})").format(
+                                      source=source, ln=_ln, name=name, cells=_cells[k]),
                                   path=source, field=name)
             return value
 
@@ -93,7 +99,8 @@ def parse_points(text: str, source: str = ".points file") -> PointsFile:
         if len(cells) >= 5 and cells[4] != "":
             flag = cells[4].lower()
             if flag not in ("0", "1", "true", "false"):
-                raise ResectError(f"{source}, line {lineno}: enable must be 1 or 0, got {cells[4]!r}",
+                raise ResectError(N_("{source}, line {lineno}: enable must be 1 or 0, got {cells!r}").format(
+                                      source=source, lineno=lineno, cells=cells[4]),
                                   path=source, field="enable")
             enabled.append(flag in ("1", "true"))
         else:
@@ -125,7 +132,8 @@ def format_points(map_xy, pixel, enabled=None, residuals=None, crs_wkt: str = ""
     pixel = np.asarray(pixel, dtype=float).reshape(-1, 2)
     n = map_xy.shape[0]
     if pixel.shape[0] != n:
-        raise ResectError(f".points: {n} map points but {pixel.shape[0]} pixel points")
+        raise ResectError(N_(".points: {n} map points but {shape} pixel points").format(
+                              n=n, shape=pixel.shape[0]))
     enabled = np.ones(n, dtype=bool) if enabled is None else np.asarray(enabled, dtype=bool).reshape(n)
     res = np.zeros((n, 2)) if residuals is None else np.asarray(residuals, dtype=float).reshape(n, 2)
     res = np.where(np.isfinite(res), res, 0.0)

@@ -31,6 +31,7 @@ from .camera import Camera
 from .errors import ResectError
 from .geodesy import ecef_to_geodetic, enu_matrix, geodetic_to_ecef
 from .ground_frame import GroundFrame
+from .i18n import N_
 from .rotation import angle_jacobian, angle_names, from_unit
 
 WORKING_FRAMES = ("cartesian", "local", "grid")
@@ -151,7 +152,8 @@ class Pose:
 # ---------------------------------------------------------------------------- helpers
 def _build(camera, C_crs, R_crs, cov_crs, frame, crs_wkt, origin, R_enu, label) -> Pose:
     if frame not in WORKING_FRAMES:
-        raise ResectError(f"pose: unknown frame {frame!r} (use one of {', '.join(WORKING_FRAMES)})",
+        raise ResectError(N_("pose: unknown frame {frame!r} (use one of {values})").format(
+                              frame=frame, values=', '.join(WORKING_FRAMES)),
                           field="frame")
     if crs_wkt is None or frame == "cartesian":
         return Pose(camera, C_crs, R_crs, cov_crs, "cartesian", None, label)

@@ -17,6 +17,7 @@ from typing import Mapping, Optional
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 from .rotation import (
     angle_jacobian,
     angle_names,
@@ -91,11 +92,13 @@ class Prior:
         sigmas = np.full(6, np.nan)
         for key, spec in items.items():
             if key not in names:
-                raise ResectError(f"prior: unknown element {key!r} (use {', '.join(names)})", field=key)
+                raise ResectError(N_("prior: unknown element {key!r} (use {values})").format(
+                                      key=key, values=', '.join(names)), field=key)
             value, sigma = (spec, 0.0) if np.isscalar(spec) else tuple(spec)
             value, sigma = float(value), float(sigma)
             if not (math.isfinite(value) and math.isfinite(sigma) and sigma >= 0):
-                raise ResectError(f"prior: {key} needs a finite value and a σ ≥ 0, got {spec!r}", field=key)
+                raise ResectError(N_("prior: {key} needs a finite value and a σ ≥ 0, got {spec!r}").format(
+                                      key=key, spec=spec), field=key)
             k = names.index(key)
             if k >= 3:
                 value, sigma = float(from_unit(value, unit)), float(from_unit(sigma, unit))

@@ -25,6 +25,7 @@ import numpy as np
 
 from .camera import Camera
 from .errors import ResectError
+from .i18n import N_
 
 STATUSES = ("ok", "behind_camera", "outside_image")
 _NEWTON_STEPS = 30
@@ -163,11 +164,11 @@ def project(pose, ground, *, in_work: bool = False) -> Projection:
     pose = Pose.of(pose)
     cam = pose.camera
     if not cam.has_pixel_geometry:
-        raise ResectError("project: the camera needs pixel_size, width and height to give pixels",
+        raise ResectError(N_("project: the camera needs pixel_size, width and height to give pixels"),
                           field="pixel_size")
     P = np.atleast_2d(np.asarray(ground, dtype=float))
     if P.shape[-1] != 3:
-        raise ResectError("project: ground points need three coordinates X, Y, Z", field="X")
+        raise ResectError(N_("project: ground points need three coordinates X, Y, Z"), field="X")
     W = P if in_work else pose.to_work(P)
     return project_work(cam, pose.position, pose.rotation, W)
 
@@ -211,10 +212,10 @@ def ray(pose, pixels=None, *, photo=None) -> Rays:
     pose = Pose.of(pose)
     cam = pose.camera
     if (pixels is None) == (photo is None):
-        raise ResectError("ray: give either pixels or photo coordinates", field="pixels")
+        raise ResectError(N_("ray: give either pixels or photo coordinates"), field="pixels")
     if pixels is not None:
         if not cam.has_pixel_geometry:
-            raise ResectError("ray: pixel coordinates need the camera's pixel_size, width and height",
+            raise ResectError(N_("ray: pixel coordinates need the camera's pixel_size, width and height"),
                               field="pixel_size")
         xy = cam.pixel_to_photo(np.atleast_2d(np.asarray(pixels, dtype=float)))
     else:

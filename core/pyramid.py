@@ -31,6 +31,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 from .rotation import nearest_rotation
 
 # the centre iteration uses moment sums while the centre is within this many point extents of the
@@ -79,7 +80,7 @@ def mean_scale(image_vectors: np.ndarray, ground: np.ndarray) -> float:
     d_gnd = np.linalg.norm(ground[i] - ground[j], axis=-1)
     ok = d_img > 0
     if not ok.any():
-        raise ResectError("image points: all image points coincide", field="x")
+        raise ResectError(N_("image points: all image points coincide"), field="x")
     r = d_gnd[ok] / d_img[ok]
     return float(r.sum() / r.size)  # the mean
 
@@ -362,7 +363,8 @@ def pyramid(image_vectors, ground, initial_distances: Optional[np.ndarray] = Non
     P = np.asarray(ground, dtype=float)
     n = len(P)
     if n < 3:
-        raise ResectError(f"control points: {n} usable points, the pyramid method needs at least 3")
+        raise ResectError(N_("control points: {n} usable points, the pyramid method needs at least 3").format(
+                              n=n))
     f = float(-v[0, 2])
     m = mean_scale(v, P)
     if initial_distances is None:
@@ -371,7 +373,7 @@ def pyramid(image_vectors, ground, initial_distances: Optional[np.ndarray] = Non
         S0 = np.asarray(initial_distances, dtype=float)
     S, dS_hist, cos_rms, cos_ok = cosine_law_distances(v, P, S0, tol=tol, max_iter=max_iter)
     if not np.all(np.isfinite(S)):
-        raise ResectError("pyramid: the cosine-law iteration diverged", code="no_solution")
+        raise ResectError(N_("pyramid: the cosine-law iteration diverged"), code="no_solution")
 
     # the paper's start (eq. 5) and the trilateration candidates, iterated side by side
     paper = P.sum(axis=0) / n  # the mean
@@ -382,7 +384,7 @@ def pyramid(image_vectors, ground, initial_distances: Optional[np.ndarray] = Non
     rows, done, Cs = _centre_iterations(P, S, np.vstack([paper] + candidates), limit, max_iter)
     finite = np.all(np.isfinite(Cs), axis=1)
     if not finite.any():
-        raise ResectError("pyramid: no centre satisfies the distance equations", code="no_solution")
+        raise ResectError(N_("pyramid: no centre satisfies the distance equations"), code="no_solution")
     Rs, misalign = attitude_from_rays(v, P, np.where(finite[:, None], Cs, 0.0))
     depth = np.einsum("kni,ki->kn", P[None] - Cs[:, None], Rs[:, :, 2])  # q_z of every point
     behind = ~np.all(depth < 0, axis=1) | ~finite

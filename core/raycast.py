@@ -26,6 +26,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 HIT, MISS, BELOW, ENTERS_BELOW, NO_DATA = 0, 1, 2, 3, 4
 ENGINES = ("auto", "numpy", "numba")
@@ -59,7 +60,8 @@ def march(dem, knots, nseg=None, engine: str = "auto", threads=None):
         area lower than a post on the area's rim: what it meets there is unknown).
     """
     if engine not in ENGINES:
-        raise ResectError(f"intersect: unknown engine {engine!r} (use {', '.join(ENGINES)})", field="engine")
+        raise ResectError(N_("intersect: unknown engine {engine!r} (use {values})").format(
+                              engine=engine, values=', '.join(ENGINES)), field="engine")
     knots = np.ascontiguousarray(knots, dtype=np.float64)
     n, k1 = knots.shape[:2]
     nseg = np.full(n, k1 - 1, dtype=np.int64) if nseg is None else np.asarray(nseg, dtype=np.int64)
@@ -109,7 +111,7 @@ def _kernel(engine, n=None):
             import numba
         except ImportError:
             if engine == "numba":
-                raise ResectError("intersect: engine='numba' needs numba (pip install resect[fast])",
+                raise ResectError(N_("intersect: engine='numba' needs numba (pip install resect[fast])"),
                                   field="engine") from None
             _KERNEL = False
         else:

@@ -20,6 +20,7 @@ import numpy as np
 
 from .collinearity import adjust, project
 from .errors import ResectError
+from .i18n import N_
 from .minimal import p3p_batch
 
 DEFAULT_CONFIDENCE = 0.999
@@ -65,16 +66,17 @@ def parse_threshold(value, image_unit: str, mm_per_pixel: Optional[float]) -> Op
         except ValueError:
             number = float("nan")
         if not (m and math.isfinite(number)):
-            raise ResectError(f"ransac threshold: {value!r} is not a number with an optional unit "
-                              "px or mm (e.g. 2px, 0.01mm)", field="ransac_threshold")
+            raise ResectError(N_("ransac threshold: {value!r} is not a number with an optional unit px or "
+                                 "mm (e.g. 2px, 0.01mm)").format(value=value), field="ransac_threshold")
         unit = m.group(2) or image_unit
     else:
         number, unit = float(value), image_unit
     if not (math.isfinite(number) and number > 0):
-        raise ResectError(f"ransac threshold: must be positive, got {value!r}", field="ransac_threshold")
+        raise ResectError(N_("ransac threshold: must be positive, got {value!r}").format(value=value),
+                          field="ransac_threshold")
     if unit == "px":
         if not mm_per_pixel:
-            raise ResectError("ransac threshold in pixels needs the camera's pixel_size",
+            raise ResectError(N_("ransac threshold in pixels needs the camera's pixel_size"),
                               field="ransac_threshold")
         return number * mm_per_pixel
     return number
@@ -82,14 +84,17 @@ def parse_threshold(value, image_unit: str, mm_per_pixel: Optional[float]) -> Op
 
 def _check_options(threshold, confidence, max_iterations):
     if not (isinstance(threshold, (int, float)) and math.isfinite(threshold) and threshold > 0):
-        raise ResectError(f"ransac threshold: must be a positive number of mm, got {threshold!r}",
+        raise ResectError(N_("ransac threshold: must be a positive number of mm, got {threshold!r}").format(
+                              threshold=threshold),
                           field="ransac_threshold")
     if not (isinstance(confidence, (int, float)) and 0.0 < confidence < 1.0):
-        raise ResectError(f"ransac confidence: must be between 0 and 1 (exclusive), got {confidence!r}",
+        raise ResectError(N_("ransac confidence: must be between 0 and 1 (exclusive), got "
+                             "{confidence!r}").format(confidence=confidence),
                           field="ransac_confidence")
     if isinstance(max_iterations, bool) or not isinstance(max_iterations, (int, np.integer)) \
             or max_iterations < 1:
-        raise ResectError(f"ransac iterations: must be a positive whole number, got {max_iterations!r}",
+        raise ResectError(N_("ransac iterations: must be a positive whole number, got "
+                             "{max_iterations!r}").format(max_iterations=max_iterations),
                           field="ransac_iterations")
 
 
@@ -130,7 +135,8 @@ def ransac(vectors, observed, ground, f, threshold: float, confidence: float = D
     v = np.asarray(vectors, dtype=float)
     n = len(G)
     if n < MIN_INLIERS:
-        raise ResectError(f"robust mode: needs at least {MIN_INLIERS} control points, got {n}",
+        raise ResectError(N_("robust mode: needs at least {MIN_INLIERS} control points, got {n}").format(
+                              MIN_INLIERS=MIN_INLIERS, n=n),
                           field="use")
     rng = np.random.default_rng(seed)
     t2 = threshold**2
@@ -152,8 +158,8 @@ def ransac(vectors, observed, ground, f, threshold: float, confidence: float = D
             share = float(np.mean(e[k] < threshold))
             needed = needed_iterations(share, confidence)
     if best is None:
-        raise ResectError("robust mode: no triple of control points gives a pose with every point in "
-                          "front of the camera", code="no_consensus")
+        raise ResectError(N_("robust mode: no triple of control points gives a pose with every point in "
+                             "front of the camera"), code="no_consensus")
     R, C = best
     inliers = _errors(R[None], C[None], obs, G, f, weights)[0] < threshold
     for _ in range(LOCAL_STEPS):  # refine on the inliers, re-classify, until stable
@@ -172,8 +178,10 @@ def ransac(vectors, observed, ground, f, threshold: float, confidence: float = D
             break
         inliers = new
     if inliers.sum() < MIN_INLIERS:
-        raise ResectError(f"robust mode: the best pose is supported by only {int(inliers.sum())} "
-                          f"point(s) within {threshold:.4g} mm (at least {MIN_INLIERS} needed); "
-                          "raise --ransac-threshold or check the control", code="no_consensus")
+        raise ResectError(N_("robust mode: the best pose is supported by only {int} point(s) within "
+                             "{threshold:.4g} mm (at least {MIN_INLIERS} needed); raise --ransac-threshold "
+                             "or check the control").format(
+                              int=int(inliers.sum()), threshold=threshold,
+                          MIN_INLIERS=MIN_INLIERS), code="no_consensus")
     return RansacResult(inliers=inliers, rotation=R, position=C, iterations=drawn, threshold=threshold,
                         confidence=confidence, max_iterations=int(max_iterations), seed=seed)

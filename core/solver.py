@@ -139,11 +139,12 @@ def solve(points: ControlPoints, camera: Camera, method: str = "auto", *, max_it
                "seed": seed, "snoop": snoop, "image_sigma": image_sigma, "prior": prior}
     if crs is None:
         if frame not in (None, "cartesian"):
-            raise ResectError(f"frame {frame!r} needs the control's CRS (crs=..., --crs)", field="frame")
+            raise ResectError(N_("frame {frame!r} needs the control's CRS (crs=..., --crs)").format(
+                                  frame=frame), field="frame")
         return _solve_cartesian(points, camera, method, **options)
     if prior is not None:
-        raise ResectError("prior: a-priori elements are given in Cartesian control coordinates; "
-                          "with a CRS they are not supported yet", field="prior")
+        raise ResectError(N_("prior: a-priori elements are given in Cartesian control coordinates; with a "
+                             "CRS they are not supported yet"), field="prior")
     from .crs_solve import solve_in_frame  # pyproj only when a CRS is given
 
     return solve_in_frame(_solve_cartesian, points, camera, crs, frame or "local", method=method,
@@ -159,16 +160,18 @@ def _solve_cartesian(points: ControlPoints, camera: Camera, method: str = "auto"
     """:func:`solve` in the control's own Cartesian coordinates: outlier rejection (robust mode),
     the solution, data snooping (removing blunders with ``snoop="iterate"``) and the checks."""
     if method not in METHODS:
-        raise ResectError(f"method: unknown value {method!r} (use one of {', '.join(METHODS)})",
+        raise ResectError(N_("method: unknown value {method!r} (use one of {values})").format(
+                              method=method, values=', '.join(METHODS)),
                           field="method")
     if snoop not in SNOOP_MODES:
-        raise ResectError(f"snoop: unknown value {snoop!r} (use one of {', '.join(SNOOP_MODES)})",
+        raise ResectError(N_("snoop: unknown value {snoop!r} (use one of {values})").format(
+                              snoop=snoop, values=', '.join(SNOOP_MODES)),
                           field="snoop")
     if prior is not None and not isinstance(prior, Prior):
-        raise ResectError("prior: give a resect.core.priors.Prior (Prior.from_mapping({...}))",
+        raise ResectError(N_("prior: give a resect.core.priors.Prior (Prior.from_mapping({{...}}))").format(),
                           field="prior")
     if len(points) and points.unit == "px" and not camera.has_pixel_geometry:
-        raise ResectError("camera: pixel coordinates (col, row) need pixel_size, width and height",
+        raise ResectError(N_("camera: pixel coordinates (col, row) need pixel_size, width and height"),
                           field="pixel_size")
     # magnitudes before anything is computed: a wrong unit or a typo named as such, not as the
     # failure it leads to (control in a CRS arrives here in the metric solving frame)
@@ -231,8 +234,9 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
     used = points.used
     n_used = int(used.sum())
     if n_used < 3:
-        raise ResectError(f"control points: {n_used} usable point(s), at least 3 are needed "
-                          f"({len(points)} given, the others unused or check points)", field="use")
+        raise ResectError(N_("control points: {n_used} usable point(s), at least 3 are needed ({n_points} "
+                             "given, the others unused or check points)").format(
+                              n_used=n_used, n_points=len(points)), field="use")
     ids_used = [pid for pid, u in zip(points.ids, used) if u]
     obs = obs_all[used]
     ground_all = points.ground
@@ -260,12 +264,13 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
         adj, converged, iterations = None, seed.converged, len(seed.centre_history)
         alternatives = ()
         if not seed.converged:
-            raise ResectError("pyramid: the iteration did not converge", code="not_converged")
+            raise ResectError(N_("pyramid: the iteration did not converge"), code="not_converged")
     else:
         seed, adj, others = _adjust_checked(obs, vectors, G, f, seed, origin, max_iter, adjust_kw)
         if not adj.converged:
-            raise ResectError(f"collinearity adjustment: no convergence in {adj.iterations} iterations "
-                              "(check the control points and the camera)", code="not_converged")
+            raise ResectError(N_("collinearity adjustment: no convergence in {iterations} iterations "
+                                 "(check the control points and the camera)").format(
+                                  iterations=adj.iterations), code="not_converged")
         _, depth = collinearity.project(adj.rotation, adj.position, G, f)
         _require_in_front(depth, ids_used)
         R, C = adj.rotation, adj.position + origin
@@ -280,9 +285,10 @@ def _solve_once(points: ControlPoints, camera: Camera, method: str, max_iter: in
         alternatives = tuple((a.rotation, a.position + origin) for a in (others if n_used == 3 else rivals))
 
     if np.isfinite(sigma0) and sigma0 > NO_SOLUTION_RATIO * f:
-        raise ResectError(f"control points: no consistent pose (σ0 = {sigma0:.4g} mm, rays off by "
-                          f"{np.degrees(sigma0 / f):.1f}° on average); check ids, coordinates, units and "
-                          "the camera", code="no_solution")
+        raise ResectError(N_("control points: no consistent pose (σ0 = {sigma0:.4g} mm, rays off "
+                             "by {degrees:.1f}° on average); check ids, coordinates, units and "
+                             "the camera").format(sigma0=sigma0,
+                          degrees=np.degrees(sigma0 / f)), code="no_solution")
     if np.isfinite(sigma0) and sigma0 > POOR_FIT_RATIO * f:
         worst = ids_used[int(np.argmax(np.hypot(*(obs - collinearity.project(R, C - origin, G, f)[0]).T)))]
         notes.append(Note("poor_fit", N_("σ0 = {sigma0} mm is far above measuring precision (rays off by "
@@ -505,19 +511,21 @@ def check_geometry(obs, G, ids):
         extent = float(np.max(d))
         if extent == 0 or d[k] <= 1e-9 * extent:
             a, b = i[k], j[k]
-            raise ResectError(f"point {ids[b]}: its {name} coordinates coincide with point {ids[a]}'s",
+            raise ResectError(N_("point {ids}: its {name} coordinates coincide with point {ids2}'s").format(
+                                  ids=ids[b], name=name, ids2=ids[a]),
                               point=ids[b], field=field_name, code="degenerate")
         sv = np.linalg.svd(Xc, compute_uv=False)
         if sv[1] <= 1e-6 * sv[0]:
-            raise ResectError(f"control points: the {name} points lie on one line; a pose needs "
-                              "points spread in two directions", field=field_name, code="degenerate")
+            raise ResectError(N_("control points: the {name} points lie on one line; a pose needs points "
+                                 "spread in two directions").format(name=name),
+                              field=field_name, code="degenerate")
 
 
 def _require_in_front(depth, ids):
     behind = np.flatnonzero(depth >= 0)
     if behind.size:
-        raise ResectError(f"point {ids[behind[0]]}: behind the camera in the only solution found "
-                          "(check its image and ground coordinates)", point=ids[behind[0]],
+        raise ResectError(N_("point {ids}: behind the camera in the only solution found (check its image "
+                             "and ground coordinates)").format(ids=ids[behind[0]]), point=ids[behind[0]],
                           code="behind_camera")
 
 

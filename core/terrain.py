@@ -36,6 +36,7 @@ import numpy as np
 
 from .crs import label, to_3d
 from .errors import ResectError
+from .i18n import N_
 
 _LATTICE_TOL = 2e-4  # m: Ψ's interpolation error at the lattice cells' centres
 _MAX_LATTICE = 513  # lattice nodes a side at most
@@ -495,15 +496,19 @@ def _dem_to_control(dem, pose):
             warnings.simplefilter("ignore")
             group = TransformerGroup(src, target, always_xy=True, allow_ballpark=False)
     except ProjError as exc:
-        raise ResectError(f"{name}: PROJ cannot transform the DEM's {label(src)} to {label(target)} ({exc})",
+        raise ResectError(N_("{name}: PROJ cannot transform the DEM's {label} to {label2} ({exc})").format(
+                              name=name, label=label(src), label2=label(target), exc=exc),
                           field="dem", code="crs_transform") from None
     usable = [t for t in group.transformers if "ballpark" not in t.description.lower()]
     if not usable:
         grids = sorted({g.short_name for op in group.unavailable_operations for g in op.grids
                         if not g.available})
-        need = f" (it needs the grid {' or '.join(grids)}, which PROJ does not have)" if grids else ""
-        raise ResectError(f"{name}: PROJ knows no transformation of the DEM's heights ({label(src)}) to the "
-                          f"control's ({label(target)}){need}", field="dem", code="crs_transform")
+        need = N_(" (it needs the grid {grids}, which PROJ does not have)").format(
+            grids=" or ".join(grids)) if grids else ""
+        raise ResectError(N_("{name}: PROJ knows no transformation of the DEM's heights ({label}) to the "
+                             "control's ({label2}){need}").format(
+                              name=name, label=label(src), label2=label(target), need=need),
+                          field="dem", code="crs_transform")
     tr = usable[0]
     notes.append(("dem_heights_converted", f"{name}: heights converted to the control's height system "
                   f"({_heights_of(ctrl)}) by PROJ: {tr.description}"))
@@ -514,8 +519,9 @@ def _dem_to_control(dem, pose):
         out = np.stack(np.broadcast_arrays(np.asarray(X, dtype=float), np.asarray(Y, dtype=float),
                                            np.asarray(Z, dtype=float) * scale), -1)
         if not np.all(np.isfinite(out)):
-            raise ResectError(f"{name}: PROJ cannot transform part of the DEM to {label(target)} (outside "
-                              "the area of the transformation, or a grid it needs is missing)", field="dem",
+            raise ResectError(N_("{name}: PROJ cannot transform part of the DEM to {label} (outside the "
+                                 "area of the transformation, or a grid it needs is missing)").format(
+                                  name=name, label=label(target)), field="dem",
                               code="crs_transform")
         return out
     return full, notes

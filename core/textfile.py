@@ -7,6 +7,10 @@ it is not UTF-8 (a byte-order mark is accepted).
 from __future__ import annotations
 
 from .errors import ResectError
+from .i18n import N_
+
+# what the readers call their files (the messages' nested values, so in the catalogue)
+_WHAT = (N_("camera file"), N_("control file"), N_(".points file"))
 
 
 def read_text(path, what: str) -> str:
@@ -15,8 +19,9 @@ def read_text(path, what: str) -> str:
         with open(path, "rb") as fh:
             raw = fh.read()
     except OSError as exc:
-        raise ResectError(f"{path}: cannot read {what} ({exc.strerror})", path=str(path)) from None
+        raise ResectError(N_("{path}: cannot read {what} ({strerror})").format(
+                              path=path, what=what, strerror=exc.strerror), path=str(path)) from None
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError:
-        raise ResectError(f"{path}: not UTF-8 text", path=str(path)) from None
+        raise ResectError(N_("{path}: not UTF-8 text").format(path=path), path=str(path)) from None

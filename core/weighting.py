@@ -25,6 +25,7 @@ from typing import Optional
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 DEFAULT_SIGMA_PX = 1.0  # a manual click on a well-defined target
 DEFAULT_SIGMA_MM = 0.01  # 10 µm: film measured on a comparator or a 10 µm scan
@@ -69,7 +70,8 @@ def weighting(points, camera, image_sigma=None) -> Weighting:
     if image_sigma is not None:
         if isinstance(image_sigma, bool) or not isinstance(image_sigma, (int, float)) \
                 or not math.isfinite(image_sigma) or image_sigma <= 0:
-            raise ResectError(f"image sigma: must be a positive number of mm, got {image_sigma!r}",
+            raise ResectError(N_("image sigma: must be a positive number of mm, got {image_sigma!r}").format(
+                                  image_sigma=image_sigma),
                               field="image_sigma")
     s_img = points.photo_sigma(camera)  # (n, 2) mm or None
     n = len(points)

@@ -27,6 +27,7 @@ from ..atomic import refuse_overwrite, write_text_atomic
 from ..camera import Camera
 from ..control import CHECK, CONTROL, ControlPoints, read_csv, write_csv
 from ..errors import ResectError
+from ..i18n import N_
 from ..report import format_text, to_dict
 from ..solver import solve
 from .options import input_paths
@@ -111,7 +112,8 @@ def _mkdir(path):
     try:
         os.makedirs(path, exist_ok=True)
     except OSError as exc:
-        raise ResectError(f"{path}: cannot create the output folder ({exc.strerror})", path=path) from None
+        raise ResectError(N_("{path}: cannot create the output folder ({strerror})").format(
+                              path=path, strerror=exc.strerror), path=path) from None
 
 
 def _refuse_inputs(args, paths):
@@ -137,7 +139,7 @@ def _import_photomodeler(args) -> int:
     project = importers.read_photomodeler(args.export)
     fixed = importers.read_dbat_control(args.fixed) if args.fixed else None
     if args.others != CONTROL and fixed is None:
-        raise ResectError("--others: needs --fixed (which points are the control)", field="others")
+        raise ResectError(N_("--others: needs --fixed (which points are the control)"), field="others")
     stations = [project.station(i) for i in args.image] if args.image else list(project.stations)
     _mkdir(args.output)
     outputs = []  # build everything first: a bad image writes nothing
@@ -178,7 +180,7 @@ def _import_dbat(args) -> int:
     if sigma is None and project and project.image_sigma:
         sigma = project.image_sigma.get(os.path.basename(args.markpts))
     if sigma is not None and not sigma > 0:
-        raise ResectError("--image-sigma: must be a positive number of pixels", field="image_sigma")
+        raise ResectError(N_("--image-sigma: must be a positive number of pixels"), field="image_sigma")
     images = args.image or list(marks.image_keys())
     outputs = [(im, importers.dbat_control_points(marks, control, im, check, image_sigma=sigma))
                for im in images]
@@ -220,10 +222,11 @@ def _odm_write(args) -> int:
     for pair in args.pairs:
         name, sep, path = pair.partition("=")
         if not sep or not name.strip() or not path:
-            raise ResectError(f"{pair!r}: give IMAGE=GCPS.csv (the image's file name as ODM sees it)",
+            raise ResectError(N_("{pair!r}: give IMAGE=GCPS.csv (the image's file name as ODM "
+                                 "sees it)").format(pair=pair),
                               field="pairs")
         if name in images:
-            raise ResectError(f"image {name}: given twice", field="pairs")
+            raise ResectError(N_("image {name}: given twice").format(name=name), field="pairs")
         images[name.strip()] = read_csv(path)
     roles = (CONTROL, CHECK, "unused") if args.include_unused else (CONTROL, CHECK)
     odm.write_gcp_list(args.output, images, args.crs, camera, roles)
@@ -237,8 +240,9 @@ def _odm_solve(args) -> int:
     gl = odm.read_gcp_list(args.gcp_list)
     crs = CRS.from_user_input(gl.crs)
     if args.frame == "grid" and not crs.is_projected:
-        raise ResectError(f"{args.gcp_list}: CRS {gl.crs_header} is not projected; --frame grid "
-                          "works in a projected map grid (metres): use --frame local", field="crs",
+        raise ResectError(N_("{gcp_list}: CRS {crs_header} is not projected; --frame grid works in a "
+                             "projected map grid (metres): use --frame local").format(
+                              gcp_list=args.gcp_list, crs_header=gl.crs_header), field="crs",
                           path=args.gcp_list)
     camera = Camera.from_json(args.camera)
     names = args.image or list(gl.images)

@@ -14,6 +14,7 @@ import sys
 
 from ..atomic import write_text_atomic
 from ..errors import ResectError
+from ..i18n import N_
 from ..textfile import read_text
 
 TABLE_FORMATS = """\
@@ -135,9 +136,10 @@ def _footprint_command(args) -> int:
     from ..pose import Pose
 
     if args.samples < 1:
-        raise ResectError(f"--samples: must be at least 1, got {args.samples}", field="samples")
+        raise ResectError(N_("--samples: must be at least 1, got {samples}").format(samples=args.samples),
+                          field="samples")
     if args.dem is not None and args.height is not None:
-        raise ResectError("footprint: give --dem or --height, not both", field="height")
+        raise ResectError(N_("footprint: give --dem or --height, not both"), field="height")
     pose = Pose.from_report(args.report)
     dem = _read_dem(args) if args.dem is not None else None
     fp = footprint(pose, dem, height=args.height, samples=args.samples, max_distance=args.max_distance)
@@ -164,7 +166,8 @@ def _read_dem(args):
 
     sigma = args.dem_sigma
     if sigma is not None and not (math.isfinite(sigma) and sigma >= 0):
-        raise ResectError(f"--dem-sigma: must be a number ≥ 0, got {sigma!r}", field="dem_sigma")
+        raise ResectError(N_("--dem-sigma: must be a number ≥ 0, got {sigma!r}").format(sigma=sigma),
+                          field="dem_sigma")
     return read_dem(args.dem, sigma=sigma, crs=args.dem_crs)
 
 
@@ -187,7 +190,8 @@ def _read_table(path, groups, what):
     lines = [(k + 1, ln) for k, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
-        raise ResectError(f"{path}: the file is empty (no header, no points)", path=str(path))
+        raise ResectError(N_("{path}: the file is empty (no header, no points)").format(path=path),
+                          path=str(path))
     delimiter = max([",", ";", "\t"], key=lines[0][1].count)
     rows = list(csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delimiter))
     header = [h.strip() for h in rows[0]]
@@ -201,23 +205,28 @@ def _read_table(path, groups, what):
         if name is None:
             continue
         if name in index:
-            raise ResectError(f"{path}: column {h!r} appears twice", path=str(path), field=h)
+            raise ResectError(N_("{path}: column {h!r} appears twice").format(path=path, h=h), path=str(path),
+                              field=h)
         index[name] = k
     complete = [g for g in groups if all(c in index for c in g)]
     if "id" not in index or not complete:
         need = " or ".join("id," + ",".join(g) for g in groups)
-        raise ResectError(f"{path}: the header must name {need} (header: {', '.join(header)})",
+        raise ResectError(N_("{path}: the header must name {need} (header: {values})").format(
+                              path=path, need=need, values=', '.join(header)),
                           path=str(path), field="id")
     ids, seen, cols = [], set(), {c: [] for g in complete for c in g}
     for (lineno, _), row in zip(lines[1:], rows[1:]):
         if len(row) < len(header):
-            raise ResectError(f"{path}, line {lineno}: {len(row)} fields, the header has {len(header)}",
+            raise ResectError(N_("{path}, line {lineno}: {n_row} fields, the header has {n_header}").format(
+                                  path=path, lineno=lineno, n_row=len(row), n_header=len(header)),
                               path=str(path))
         pid = row[index["id"]].strip()
         if not pid:
-            raise ResectError(f"{path}, line {lineno}: empty id", path=str(path), field="id")
+            raise ResectError(N_("{path}, line {lineno}: empty id").format(path=path, lineno=lineno),
+                              path=str(path), field="id")
         if pid in seen:
-            raise ResectError(f"{path}, line {lineno}: point {pid} appears twice", path=str(path), point=pid)
+            raise ResectError(N_("{path}, line {lineno}: point {pid} appears twice").format(
+                                  path=path, lineno=lineno, pid=pid), path=str(path), point=pid)
         seen.add(pid)
         ids.append(pid)
         for c in cols:
@@ -225,14 +234,16 @@ def _read_table(path, groups, what):
             try:
                 v = float(cell)
             except ValueError:
-                raise ResectError(f"{path}, line {lineno}, point {pid}: {c} is not a number ({cell!r})",
+                raise ResectError(N_("{path}, line {lineno}, point {pid}: {c} is not a number "
+                                     "({cell!r})").format(path=path, lineno=lineno, pid=pid, c=c, cell=cell),
                                   path=str(path), point=pid, field=c) from None
             if not math.isfinite(v):
-                raise ResectError(f"{path}, line {lineno}, point {pid}: {c} is not finite ({cell!r})",
+                raise ResectError(N_("{path}, line {lineno}, point {pid}: {c} is not finite "
+                                     "({cell!r})").format(path=path, lineno=lineno, pid=pid, c=c, cell=cell),
                                   path=str(path), point=pid, field=c)
             cols[c].append(v)
     if not ids:
-        raise ResectError(f"{path}: no points after the header", path=str(path))
+        raise ResectError(N_("{path}: no points after the header").format(path=path), path=str(path))
     out = [np.column_stack([cols[c] for c in g]) if g in complete else None for g in groups]
     return ids, out
 

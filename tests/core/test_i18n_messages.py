@@ -50,7 +50,9 @@ def test_every_template_round_trips_with_its_values(chinese):
                 shown = repr(values[name]) if conv == "r" else values[name]
                 text[name] = format(shown, spec or "")
         english = msgid.format(**values)
-        expected = _FIELD.sub(lambda m, text=text: text[m.group(1)], msgstr)
+        protected = msgstr.replace("{{", "\0").replace("}}", "\1")  # literal braces
+        expected = _FIELD.sub(lambda m, text=text: text[m.group(1)], protected)
+        expected = expected.replace("\0", "{").replace("\1", "}")
         assert i18n.translate_message(english) == expected, msgid
         checked += 1
     assert checked > 100
