@@ -33,6 +33,7 @@ import numpy as np
 
 from .control import ROLES, ControlPoints, _header_index, parse_csv
 from .errors import ResectError
+from .i18n import N_
 from .plausibility import MAX_MAGNITUDE
 
 IMAGE_COLUMNS = ("image", "photo", "img", "image_id")
@@ -189,7 +190,8 @@ class _Header:
         low = [h.strip().lower() for h in cells]
         self.col = next((low.index(c) for c in IMAGE_COLUMNS if c in low), None)
         if self.col is None:
-            raise ResectError(f"{path}: missing column 'image' (the image each point is measured in)",
+            raise ResectError(N_("{path}: missing column 'image' (the image each point is "
+                                 "measured in)").format(path=path),
                               path=str(path), field="image")
         self.width = len(cells)
         self.unit, self.has_isig, self.has_gsig = "mm", False, False
@@ -301,7 +303,8 @@ class _Reader:
         try:
             fh = open(path, "rb")
         except OSError as exc:
-            raise ResectError(f"{path}: cannot read control file ({exc.strerror})", path=str(path)) from None
+            raise ResectError(N_("{path}: cannot read control file ({strerror})").format(
+                                  path=path, strerror=exc.strerror), path=str(path)) from None
         with fh:
             buf, offset, line = self._read_header(fh)
             pending: List[_Blocks] = []
@@ -338,7 +341,7 @@ class _Reader:
                 if eof and not buf:
                     break
             if not any_rows:
-                raise ResectError(f"{path}: no points after the header", path=str(path))
+                raise ResectError(N_("{path}: no points after the header").format(path=path), path=str(path))
 
     def _read_header(self, fh):
         """Skip to the header line and read it; (the bytes after it, their file offset, line number)."""
@@ -362,11 +365,12 @@ class _Reader:
                         buf += more
                         continue
             if offset >= len(buf):
-                raise ResectError(f"{path}: the file is empty (no header, no points)", path=str(path))
+                raise ResectError(N_("{path}: the file is empty (no header, no points)").format(path=path),
+                                  path=str(path))
             try:
                 text = buf[offset:end].decode("utf-8")
             except UnicodeDecodeError:
-                raise ResectError(f"{path}: not UTF-8 text", path=str(path)) from None
+                raise ResectError(N_("{path}: not UTF-8 text").format(path=path), path=str(path)) from None
             offset = next_
             if text.strip() and not text.lstrip().startswith("#"):
                 self.header = _Header(path, text, line)
@@ -404,7 +408,8 @@ class _Reader:
             cells = next(csv.reader([t], delimiter=header.delimiter))
             image = cells[header.col].strip() if header.col < len(cells) else ""
             if not image:
-                raise ResectError(f"{path}, line {lineno}: empty image name", path=str(path), field="image")
+                raise ResectError(N_("{path}, line {lineno}: empty image name").format(
+                                      path=path, lineno=lineno), path=str(path), field="image")
             if image != name:
                 if block:
                     items.append((name, block_line, offset + here,
@@ -433,7 +438,7 @@ def _check_utf8(path, piece):
         try:
             piece.decode("utf-8")
         except UnicodeDecodeError:
-            raise ResectError(f"{path}: not UTF-8 text", path=str(path)) from None
+            raise ResectError(N_("{path}: not UTF-8 text").format(path=path), path=str(path)) from None
 
 
 def _check_again(path, image, lineno, seen):
@@ -442,8 +447,9 @@ def _check_again(path, image, lineno, seen):
 
 
 def _again_error(path, image, lineno):
-    return ResectError(f"{path}, line {lineno}: image {image!r} appears again after other images; keep "
-                       "each image's rows in one block", path=str(path), field="image")
+    return ResectError(N_("{path}, line {lineno}: image {image!r} appears again after other images; keep "
+                          "each image's rows in one block").format(path=path, lineno=lineno, image=image),
+                       path=str(path), field="image")
 
 
 def _parse_block(path, header, rows, linenos, image):
@@ -619,7 +625,8 @@ class _Scanner:
                         + [(k, 2) for k in again])
         for k, kind in events:
             if kind == 0:
-                raise ResectError(f"{path}, line {blocks.lines[k]}: empty image name", path=str(path),
+                raise ResectError(N_("{path}, line {lineno}: empty image name").format(
+                                      path=path, lineno=blocks.lines[k]), path=str(path),
                                   field="image")
             if kind == 2:
                 raise _again_error(path, names[k], blocks.lines[k])

@@ -20,6 +20,7 @@ import math
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 CONVENTIONS = ("pok", "opk")
 UNITS = ("deg", "rad", "gon")
@@ -31,7 +32,8 @@ GIMBAL_LOCK_SIN = np.sin(np.radians(89.9))
 def check_convention(convention: str) -> str:
     if convention not in CONVENTIONS:
         raise ResectError(
-            f"angle convention: unknown value {convention!r} (use one of {', '.join(CONVENTIONS)})",
+            N_("angle convention: unknown value {convention!r} (use one of {values})").format(
+                convention=convention, values=', '.join(CONVENTIONS)),
             field="angles",
         )
     return convention
@@ -40,7 +42,8 @@ def check_convention(convention: str) -> str:
 def check_unit(unit: str) -> str:
     if unit not in UNITS:
         raise ResectError(
-            f"angle unit: unknown value {unit!r} (use one of {', '.join(UNITS)})", field="angle_unit"
+            N_("angle unit: unknown value {unit!r} (use one of {values})").format(
+                unit=unit, values=', '.join(UNITS)), field="angle_unit"
         )
     return unit
 
