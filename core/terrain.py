@@ -372,6 +372,28 @@ class Terrain:
         return np.where(good, t, t0), np.where(good[:, None], gg, g0)
 
 
+def for_heights(dem, crs_wkt, X: float, Y: float) -> Terrain:
+    """A terrain that answers :meth:`Terrain.height_at` in the CRS ``crs_wkt`` (None or "":
+    the DEM's own coordinates) before any pose exists — a ground point clicked on a map while
+    the first pairs are picked.  The heights depend on the control's CRS only, not on the
+    camera, so the terrain's pose holds just the ground frame at (X, Y): the grid frame for a
+    metric map grid (the terrain is then affine in it, no lattice of PROJ calls), else the local
+    frame.  It has no camera and projects nothing."""
+    from .ground_frame import GroundFrame
+    from .pose import Pose
+
+    nan = np.full((6, 6), np.nan)
+    point = np.array([[float(X), float(Y), 0.0]])
+    if not crs_wkt:
+        return Terrain(Pose(None, point[0], np.eye(3), nan, "cartesian", None), dem)
+    try:
+        frame = GroundFrame.build(crs_wkt, point, "grid")
+        return Terrain(Pose(None, point[0], np.eye(3), nan, "grid", frame), dem)
+    except ResectError:  # a geographic CRS, a grid in feet…
+        frame = GroundFrame.build(crs_wkt, point, "local")
+        return Terrain(Pose(None, frame.to_solve(point)[0], np.eye(3), nan, "local", frame), dem)
+
+
 class _Poly:
     """Ψ(u, v, z) = A(u, v) + z·B(u, v) with A of total degree ``deg`` and B of ``deg`` − 1 in
     the DEM's grid coordinates scaled to [−1, 1]: a least-squares fit to Ψ's exact values on a

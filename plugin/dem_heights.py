@@ -8,9 +8,8 @@ come from the core's :meth:`resect.core.terrain.Terrain.height_at` (the DEM's he
 horizontal coordinates of the control's CRS, in the control's height system).
 
 A ground point clicked on the map needs its height before any pose exists (the first pairs
-are being picked), and the terrain is built for a pose: the heights do not depend on the
-camera, only on the control's CRS, so such clicks get a terrain of a pose that holds the CRS
-alone (:func:`_ground_only_pose`), never used to project anything.
+are being picked): such clicks get the core's :func:`resect.core.terrain.for_heights`, a
+terrain of the control's CRS alone.
 """
 
 from __future__ import annotations
@@ -21,23 +20,6 @@ import numpy as np
 
 from ..core import ResectError
 from .i18n import tr
-
-
-def _ground_only_pose(crs_wkt: Optional[str], X: float, Y: float):
-    """A pose carrying only the control's CRS (its ground frame at (X, Y)): what the terrain
-    needs to convert the DEM's coordinates and heights to the control's.  No camera."""
-    from ..core.ground_frame import GroundFrame
-    from ..core.pose import Pose
-
-    nan = np.full((6, 6), np.nan)
-    if not crs_wkt:
-        return Pose(None, np.array([X, Y, 0.0]), np.eye(3), nan, "cartesian", None)
-    point = np.array([[X, Y, 0.0]])
-    try:  # a map grid in metres: the terrain is then affine in it (no lattice of PROJ calls)
-        return Pose(None, point[0], np.eye(3), nan, "grid", GroundFrame.build(crs_wkt, point, "grid"))
-    except ResectError:  # a geographic CRS, a grid in feet…: the local frame
-        gf = GroundFrame.build(crs_wkt, point, "local")
-        return Pose(None, gf.to_solve(point)[0], np.eye(3), nan, "local", gf)
 
 
 class DemHeights:
@@ -96,7 +78,7 @@ class DemHeights:
         if dem is None:
             return None
         if self._ground is None or self._ground[0] != (crs_wkt or ""):
-            from ..core.terrain import Terrain
+            from ..core.terrain import for_heights
 
-            self._ground = (crs_wkt or "", Terrain(_ground_only_pose(crs_wkt, X, Y), dem))
+            self._ground = (crs_wkt or "", for_heights(dem, crs_wkt, X, Y))
         return float(self._ground[1].height_at(np.array([X]), np.array([Y]))[0])

@@ -105,7 +105,8 @@ class ResectDock(QDockWidget):
         self.pose_layers = PoseLayers()
         self.overlay = ImageOverlay(self.image_canvas)
         self.monoplotter = Monoplotter(self.current_outcome, self.dem_layer, self._ground_crs,
-                                       self.image_path, self.push_message, self.monoplot_target, self)
+                                       self.image_path, self.push_message, self.monoplot_target, self,
+                                       dem_heights=self.dem_heights)
         self.monoplot_tool = MonoplotTool(self.image_canvas, self.monoplotter)
         self.monoplot_tool.setAction(self.monoplot_action)  # another tool on the image unchecks it
         self.ortho = OrthoAction(self.current_outcome, self.image_path, self.push_message, self,

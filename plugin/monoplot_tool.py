@@ -51,6 +51,7 @@ from qgis.PyQt.QtWidgets import QActionGroup, QHBoxLayout, QLabel, QMenu, QToolB
 
 from ..core import ResectError
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
+from .dem_heights import DemHeights
 from .i18n import tr
 
 POINT, LINE, POLYGON = "point", "line", "polygon"
@@ -134,13 +135,15 @@ class Monoplotter(QObject):
     status = pyqtSignal(str)
 
     def __init__(self, outcome: Callable, dem_layer: Callable, ground_crs: Callable, image_path: Callable,
-                 push_message: Callable, target_combo: Optional[QgsMapLayerComboBox] = None, parent=None):
+                 push_message: Callable, target_combo: Optional[QgsMapLayerComboBox] = None, parent=None,
+                 dem_heights: Optional[DemHeights] = None):
         super().__init__(parent)
         self._outcome, self._dem_layer, self._ground_crs = outcome, dem_layer, ground_crs
         self._image_path, self.push = image_path, push_message
         self.target_combo = target_combo
         self.mode = POINT
-        self._dem_key, self._dem, self._terrain = None, None, None
+        # the window's DEM, read once for the overlay, the footprint, the map clicks and this
+        self._dem_heights = dem_heights if dem_heights is not None else DemHeights()
 
     # ------------------------------------------------------------------ readiness
     def not_ready(self) -> Optional[str]:
@@ -158,20 +161,11 @@ class Monoplotter(QObject):
 
     # ------------------------------------------------------------------ the ground
     def _terrain_for(self, outcome):
-        """The DEM seen from the pose (built once per DEM file, its lattice reused by later poses)."""
-        from ..core.dem import read_dem
-        from ..core.monoplot import terrain_for
-
+        """The DEM seen from the pose (the DEM read once, its lattice reused by later poses)."""
         layer = self._dem_layer()
         if layer is None:
             raise ResectError(tr("choose the DEM layer"), field="dem")
-        source = layer.source().split("|")[0]  # heights and CRS as the file states them
-        if source != self._dem_key:
-            self._dem_key, self._dem, self._terrain = None, read_dem(source), None
-            self._dem_key = source
-        # a later pose of the same frame reuses the terrain's lattice (Terrain.for_pose)
-        self._terrain = terrain_for(outcome.result, self._terrain or self._dem)
-        return self._terrain
+        return self._dem_heights.terrain(layer, outcome.result)
 
     def ground(self, pixels):
         """The core's ground points of image pixels (n, 2) on the DEM (GroundPoints); ResectError

@@ -413,3 +413,20 @@ def test_height_at_map_coordinates(dem):
     Y = np.array([5000401.0, 5000800.25, 5000500.0])
     z = ter.height_at(X, Y)
     assert np.abs(z[:2] - terrain(X[:2], Y[:2])).max() < 0.05 and np.isnan(z[2])
+
+
+@pytest.mark.parametrize("crs", ["EPSG:32632", "EPSG:4326"])
+def test_heights_before_any_pose(dem, crs):
+    """terrain.for_heights: the DEM's heights under coordinates of a CRS with no pose yet (the
+    first map click), on the analytic surface the DEM samples; in degrees too."""
+    from resect.core.terrain import for_heights
+
+    X = np.array([500301.0, 500650.5, 499000.0])
+    Y = np.array([5000401.0, 5000800.25, 5000500.0])
+    if crs == "EPSG:4326":
+        X, Y = Transformer.from_crs("EPSG:32632", crs, always_xy=True).transform(X, Y)
+    wkt = CRS(crs).to_wkt()
+    z = for_heights(dem, wkt, X[0], Y[0]).height_at(X, Y)
+    assert np.abs(z[:2] - terrain(np.array([500301.0, 500650.5]), np.array([5000401.0, 5000800.25]))).max() < 0.05
+    assert np.isnan(z[2])
+    assert for_heights(dem, wkt, X[0], Y[0]).pose.camera is None
