@@ -61,10 +61,14 @@ def _version(name: str) -> str:
         return "unknown"
 
 
-# the compiled code of each kernel and the files it is made of: an edit in one of them gives
-# that kernel a new cache folder (numba's own freshness test looks only at the decorated
-# function's file).  The solver: every module here but the CSV ones, and the constants it
-# takes from the thresholds and from minimal.py; csv: the scanner and the row writer.
+# the files the compiled code of each kernel is made of: its modules and the package modules
+# they import (jit_cache aside: it says where the code is kept, not what it is).  An edit in one
+# of them gives that kernel a new cache folder (numba's own freshness test looks only at the
+# decorated function's file); an edit in the batch's Python-side modules (api, the warnings, the
+# frames, the robust fallback) compiles nothing.  A test keeps these lists equal to the imports.
+_SOLVER_FILES = ("compiled_engine.py", "kernel_adjust.py", "kernel_linalg.py", "kernel_p3p.py",
+                 "kernel_seeds.py", "cameras.py", "numpy_engine.py", "statuses.py")
+_SOLVER_CORE_FILES = ("errors.py", "minimal.py", "starts.py", "thresholds.py")
 _CSV_FILES = ("kernel_csv.py", "kernel_repr.py")
 
 
@@ -72,8 +76,7 @@ def kernel_files(kernel: str):
     """The sources the compiled code of ``kernel`` ("solver" or "csv") is made of."""
     if kernel == "csv":
         return [_HERE / name for name in _CSV_FILES]
-    return ([p for p in sorted(_HERE.glob("*.py")) if p.name not in _CSV_FILES]
-            + [_HERE.parent / "thresholds.py", _HERE.parent / "minimal.py"])
+    return [_HERE / name for name in _SOLVER_FILES] + [_HERE.parent / name for name in _SOLVER_CORE_FILES]
 
 
 def _sources_hash(kernel: str) -> str:

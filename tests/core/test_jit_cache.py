@@ -102,3 +102,37 @@ def test_unwritable_cache_compiles_for_the_process_with_one_notice(tmp_path):
     assert out["images"] == 5 and out["hits"] == 0
     lines = [ln for ln in err.splitlines() if ln.strip()]
     assert len(lines) == 1 and lines[0].startswith("resect: cannot write the compiled-kernel cache"), err
+
+
+def _package_imports(path):
+    """The package modules ``path`` imports (relative imports, at any level of the file)."""
+    import ast
+
+    out = set()
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.ImportFrom) and node.level:
+            base = path.parent
+            for _ in range(node.level - 1):
+                base = base.parent
+            names = [node.module] if node.module else [a.name for a in node.names]
+            out.update(base / (name.replace(".", "/") + ".py") for name in names)
+    return out
+
+
+def test_kernel_files_are_what_the_kernels_import():
+    """Each kernel's cache folder follows the files its compiled code is made of — its modules
+    and the package modules they import, jit_cache aside — and not the batch's Python side:
+    editing api.py or the warnings compiles nothing again."""
+    from resect.core.batch import jit_cache
+
+    here = Path(jit_cache.__file__).resolve().parent
+    own = {"solver": ["compiled_engine.py", *(p.name for p in here.glob("kernel_*.py")
+                                              if p.name not in ("kernel_csv.py", "kernel_repr.py"))],
+           "csv": ["kernel_csv.py", "kernel_repr.py"]}
+    for kernel, names in own.items():
+        files = {here / n for n in names}
+        expected = (files | set().union(*(_package_imports(f) for f in files))) - {here / "jit_cache.py"}
+        listed = {p.resolve() for p in jit_cache.kernel_files(kernel)}
+        assert listed == {p.resolve() for p in expected}, kernel
+    solver = {p.name for p in jit_cache.kernel_files("solver")}
+    assert {"api.py", "warnings.py", "jit_cache.py", "kernel_csv.py"}.isdisjoint(solver)
