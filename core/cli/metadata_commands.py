@@ -67,12 +67,15 @@ def _read(args) -> int:
 
 @_gdal_after
 def _export(args) -> int:
-    text = export(args.reports, args.to, args.output, angles=args.angles)
+    notes = []
+    text = export(args.reports, args.to, args.output, angles=args.angles, notes=notes)
     if args.output is None:
         sys.stdout.write(text)
     else:
         n = len(args.reports)
         print(f"wrote {args.to}: {args.output} ({n} image{'s' if n > 1 else ''})")
+    for note in notes:  # on stderr: standard output may be the export itself
+        print(f"resect: note: {note}", file=sys.stderr)
     return 0
 
 
@@ -100,7 +103,9 @@ def register(subparsers) -> None:
         "read-metadata",
         help="read the exterior orientation (Resect's, or a drone's approximate one) from an image")
     p.add_argument("image", metavar="IMAGE")
-    p.add_argument("--format", choices=("json", "text"), default="text")
+    p.add_argument("--format", choices=("json", "text"), default="text",
+                   help="text (default): a summary to read; json: everything read — the exact "
+                        "result, each copy by its source, the approximations, the problems")
     p.set_defaults(handler=_read)
 
     p = subparsers.add_parser(

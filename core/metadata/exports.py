@@ -42,7 +42,9 @@ camera's body axes; Resect's are x = the viewing direction, y = the left of the 
 top (:mod:`.angles`), so yaw 0, pitch 0, roll 0 looks east, level, the top of the image up.
 
 Labels (the image names): the report's ``image`` key, else the report file's name without
-``.json`` (``DJI_0028.JPG.json`` → ``DJI_0028.JPG``), else ``image_N``.
+``.json`` (``DJI_0028.JPG.json`` → ``DJI_0028.JPG``), else ``image_N``; a label not from an
+``image`` key is said so (:func:`label_notes`, the ``notes`` of :func:`export`): the other
+package matches the label against its images' names.
 """
 
 from __future__ import annotations
@@ -82,6 +84,25 @@ def _load(reports) -> List[Tuple[ExteriorOrientation, dict, str]]:
     dup = sorted({lab for lab in labels if labels.count(lab) > 1})
     if dup:
         raise ResectError(f"export: image {dup[0]!r} appears in more than one report", field="image")
+    return out
+
+
+def label_notes(block) -> List[str]:
+    """Sentences naming the labels that do not come from a report's ``image`` key."""
+    from_file = [(label, os.path.basename(data["_report_path"])) for _, data, label in block
+                 if not isinstance(data.get("image"), str) and data.get("_report_path")]
+    numbered = [label for _, data, label in block
+                if not isinstance(data.get("image"), str) and not data.get("_report_path")]
+    out = []
+    if from_file:
+        shown = ", ".join(f"{lab} (from {name})" for lab, name in from_file[:5])
+        more = f" and {len(from_file) - 5} more" if len(from_file) > 5 else ""
+        out.append(f"image names taken from the report file names, the reports having no 'image' key: "
+                   f"{shown}{more}; the export names the images so — check that they are the images' "
+                   "file names, or give the reports an 'image'")
+    if numbered:
+        out.append(f"image names made up, the reports having no 'image' key: {', '.join(numbered[:5])}"
+                   + (f" and {len(numbered) - 5} more" if len(numbered) > 5 else ""))
     return out
 
 
@@ -296,16 +317,21 @@ def stac(block) -> str:
     return json.dumps(out, indent=2) + "\n"
 
 
-def export(reports, to: str, path=None, angles: Optional[str] = None) -> str:
+def export(reports, to: str, path=None, angles: Optional[str] = None,
+           notes: Optional[List[str]] = None) -> str:
     """Export ``reports`` (dicts or JSON paths) ``to`` one of :data:`FORMATS`; write ``path`` atomically.
 
-    Returns the text.  ``angles`` ("opk" or "ypr") only for ``metashape``.
+    Returns the text.  ``angles`` ("opk" or "ypr") only for ``metashape``.  ``notes``: a list
+    that gets a sentence for the labels not taken from a report's ``image`` key (the report
+    file's name, or ``image_N``), :func:`label_notes`.
     """
     if to not in FORMATS:
         raise ResectError(f"export: unknown format {to!r} (use {', '.join(FORMATS)})", field="to")
     if angles is not None and to != "metashape":
         raise ResectError("export: --angles applies to the metashape format only", field="angles")
     block = _load(reports)
+    if notes is not None:
+        notes.extend(label_notes(block))
     if to == "geotxt":
         text = geotxt(block)
     elif to == "metashape":

@@ -86,7 +86,10 @@ class ExportOrientationsAlgorithm(ResectAlgorithm):
         if paths is None:
             return {}
         out = self.parameterAsFileOutput(parameters, self.OUTPUT, context)
-        export(paths, fmt, out, angles=angles)
+        notes = []
+        export(paths, fmt, out, angles=angles, notes=notes)
         feedback.setProgress(100)
         feedback.pushInfo(tr("{} orientations exported as {} to {}").format(len(paths), fmt, out))
+        for note in notes:  # labels from the report file names: the other package matches them
+            feedback.pushWarning(note)
         return {self.OUTPUT: out}

@@ -222,3 +222,40 @@ def test_stac_datetime_from_the_image_and_the_vertical_crs(tmp_path):
     wkt = CRS.from_user_input("EPSG:32632+5783").to_wkt()
     rep["crs"] = {"wkt": wkt, "epsg": None, "name": "UTM + DHHN2016"}
     assert json.loads(export([rep], "stac"))["properties"]["pers:vertical_crs"] == 5783
+
+
+def test_labels_not_from_an_image_key_are_said_so(tmp_path, capsys):
+    """A label from a report file's name (or made up) is one sentence in ``notes`` and, from
+    `resect export`, a note on stderr (standard output may be the export); labels from an
+    'image' key are not mentioned."""
+    from resect.core.cli import main
+
+    paths = []
+    for k, rep in enumerate(BLOCK):
+        r = dict(rep)
+        if k < 2:
+            r.pop("image")
+        path = tmp_path / f"IMG_{k}.JPG.json"
+        path.write_text(json.dumps(r))
+        paths.append(path)
+    notes = []
+    export(paths, "geotxt", notes=notes)
+    assert len(notes) == 1
+    assert "IMG_0.JPG (from IMG_0.JPG.json), IMG_1.JPG (from IMG_1.JPG.json)" in notes[0]
+    assert "report file names" in notes[0] and "'image'" in notes[0] and "DJI_0003" not in notes[0]
+    notes = []
+    export([paths[2]], "geotxt", notes=notes)
+    assert notes == []
+    made_up = dict(BLOCK[0])
+    made_up.pop("image")
+    notes = []
+    export([made_up], "geopose", notes=notes)
+    assert len(notes) == 1 and "image_1" in notes[0] and "made up" in notes[0]
+
+    assert main(["export", *map(str, paths), "--to", "geotxt"]) == 0
+    out, err = capsys.readouterr()
+    assert out.splitlines()[1].split()[0] == "IMG_0.JPG" and "note" not in out
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("resect: note: image names taken from the report file names")
+    assert main(["export", str(paths[2]), "--to", "geotxt", "-o", str(tmp_path / "geo.txt")]) == 0
+    assert "note" not in capsys.readouterr().err

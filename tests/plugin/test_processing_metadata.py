@@ -184,3 +184,35 @@ def test_model_chains_resection_into_metadata(processing, tmp_path):
     data = json.loads(report.read_text())
     assert data["frame"] == "local" and data["crs"]["epsg"] == 32650
     assert stored(image)["position"] == data["position"]
+
+
+def test_export_warns_when_labels_come_from_report_file_names(processing, tmp_path):
+    """The reports of `resect solve` have no 'image' key: the export names the images after the
+    report files, and the feedback says so as a warning (the other package matches the names)."""
+    from qgis.core import QgsProcessingFeedback
+
+    class Feedback(QgsProcessingFeedback):
+        def __init__(self):
+            super().__init__()
+            self.warnings = []
+
+        def pushWarning(self, text):
+            self.warnings.append(text)
+            super().pushWarning(text)
+
+    reports = block(tmp_path)
+    fb = Feedback()
+    processing.run("resect:exportorientations", {"REPORTS": reports, "FORMAT": "geotxt",
+                                                 "OUTPUT": str(tmp_path / "geo.txt")}, feedback=fb)
+    assert len(fb.warnings) == 1
+    assert "report file names" in fb.warnings[0] and "IMG_1 (from IMG_1.json)" in fb.warnings[0]
+    named = []
+    for k, path in enumerate(reports):
+        data = json.loads(Path(path).read_text())
+        data["image"] = f"photo_{k}.png"
+        named.append(tmp_path / f"named_{k}.json")
+        named[-1].write_text(json.dumps(data))
+    fb = Feedback()
+    processing.run("resect:exportorientations", {"REPORTS": [str(p) for p in named], "FORMAT": "geotxt",
+                                                 "OUTPUT": str(tmp_path / "geo2.txt")}, feedback=fb)
+    assert fb.warnings == []
