@@ -27,7 +27,7 @@ from ..atomic import refuse_overwrite, write_text_atomic
 from ..camera import Camera
 from ..control import CHECK, CONTROL, ControlPoints, read_csv, write_csv
 from ..errors import ResectError
-from ..i18n import N_
+from ..i18n import N_, translate_message
 from ..report import format_text, to_dict
 from ..solver import solve
 from .options import input_paths
@@ -250,7 +250,7 @@ def _odm_solve(args) -> int:
     reports, failures = {}, []
     for name in names:
         if name not in gl.images:
-            failures.append((name, f"no image {name!r} in {args.gcp_list}"))
+            failures.append((name, N_("no image {name!r} in {path}").format(name=name, path=args.gcp_list)))
             continue
         try:
             # the gcp_list's CRS decides the frame, as `resect solve --crs` does: a map grid's
@@ -272,5 +272,5 @@ def _odm_solve(args) -> int:
     else:
         sys.stdout.write(text)
     for name, message in failures:
-        print(f"resect: error: image {name}: {message}", file=sys.stderr)
+        print(f"resect: error: image {name}: {translate_message(message)}", file=sys.stderr)
     return 2 if failures else 0
