@@ -24,6 +24,8 @@ from .cameras import _camera_groups
 from .compiled_engine import _Compiled, _engine_kernel
 from .numpy_engine import _solve_chunk
 from .statuses import _MESSAGES, CONVERGED
+from .warnings import BatchWarnings, camera_values
+from .warnings import fill as fill_warnings
 
 # the images of one chunk share the temporary arrays; 8192 images of 8 points keep them in cache
 DEFAULT_CHUNK = 8192
@@ -60,6 +62,10 @@ class BatchResult(PoseAccessors):
         The Gauss–Newton iterations of the adjustment that gave the pose.
     n_used : ndarray of int, shape (B,)
         The points used (masked in and finite).
+    checks : BatchWarnings
+        The per-image warnings (:mod:`.warnings`): what the single solve would warn about —
+        ``blunder`` (the τ-test's suspect point), ``poor_fit``, ``ambiguous``, ``gimbal_lock``;
+        read them with :attr:`warning_codes`, :attr:`suspect` and :meth:`notes`.
 
     Examples
     --------
@@ -86,9 +92,29 @@ class BatchResult(PoseAccessors):
     status: np.ndarray
     iterations: np.ndarray
     n_used: np.ndarray
+    checks: Optional[BatchWarnings] = None
 
     def __len__(self):
         return len(self.status)
+
+    @property
+    def warning_codes(self) -> np.ndarray:
+        """(B,) str: each image's warning codes, ``;``-separated (``"blunder;poor_fit"``; "" none)."""
+        if self.checks is None:
+            return np.full(len(self), "", dtype=object)
+        return self.checks.codes()
+
+    @property
+    def suspect(self) -> np.ndarray:
+        """(B,) int: the column (point index in the input) of each image's blunder suspect, −1 none."""
+        return self.checks.suspect if self.checks is not None else np.full(len(self), -1)
+
+    def notes(self, b: int, ids: Optional[Sequence[str]] = None):
+        """Image ``b``'s warnings as :class:`.results.Note` s, worded as the single solve words
+        them; ``ids``: its point ids in input column order (default the column numbers)."""
+        if self.checks is None:
+            return ()
+        return self.checks.notes(b, float(self.sigma0[b]), int(self.n_used[b]), ids)
 
     @property
     def ok(self) -> np.ndarray:
@@ -208,7 +234,9 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     out = BatchResult(position=np.empty((B, 3)), rotation=np.empty((B, 3, 3)),
                       covariance=np.empty((B, 6, 6)), sigma0=np.empty(B),
                       residuals=np.empty((B, n, 2)), status=np.empty(B, dtype="<U14"),
-                      iterations=np.zeros(B, dtype=np.int64), n_used=np.zeros(B, dtype=np.int64))
+                      iterations=np.zeros(B, dtype=np.int64), n_used=np.zeros(B, dtype=np.int64),
+                      checks=BatchWarnings.empty(B))
+    out.checks.focal_length[:], out.checks.mm_per_pixel[:] = camera_values(cameras, B)
     chunk_size = max(1, int(chunk_size))
     nthreads = max(1, int(threads or os.cpu_count() or 1))
     if B < nthreads * chunk_size:
@@ -260,4 +288,10 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
         else:
             with ThreadPoolExecutor(max_workers=workers) as pool:
                 list(pool.map(exact, parts))
+    # the single solve's warnings, from the poses found (vectorised; a few µs per image)
+    if workers == 1:
+        fill_warnings(out, xy, P, mask)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(lambda b: fill_warnings(out, xy, P, mask, *b), bounds))
     return out

@@ -127,7 +127,7 @@ class _Compiled:
             self.xy[s:e], self.P[s:e], self.mask[s:e], self.table, self.cam_of[s:e], self.pixels,
             self.max_iter, PRECISION_RATIO, self.check_up_to, self.tri, self.ntri, out.position[s:e],
             out.rotation[s:e], out.covariance[s:e], out.sigma0[s:e], out.residuals[s:e], status,
-            out.iterations[s:e], out.n_used[s:e]))
+            out.iterations[s:e], out.n_used[s:e], out.checks.rivals[s:e]))
         left = np.flatnonzero(status == _PENDING)
         status[left] = _CODE[TOO_FEW]  # a placeholder, overwritten by the exact path
         out.status[s:e] = _STATUS_NAMES[status]
@@ -153,13 +153,14 @@ def _k_workspace(n):
 
 
 def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_up_to, tri, ntri, out_C,
-                 out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused):
+                 out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused, out_rivals):
     """One chunk, every image from the raw input to its row of the result: the camera's pixel
     conversion and distortion correction, the used points, :func:`_k_fast` or else
     :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table
     (:func:`.cameras._camera_table`), ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]``
     :func:`.starts.triples` (m).  ``out_status``: a code of :data:`STATUSES`, or _PENDING for
-    the images left to the numpy path (which then writes their rows)."""
+    the images left to the numpy path (which then writes their rows).  ``out_rivals``: the other
+    minima the P3P check found within AMBIGUOUS_COST_RATIO of the winner's cost."""
     B, n = xy.shape[0], xy.shape[1]
     obs = np.empty((n, 2))  # every point, corrected, relative to the principal point
     fin = np.empty(n, dtype=np.bool_)
@@ -197,6 +198,7 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
                 m += 1
         out_nused[b] = m
         out_its[b] = 0
+        out_rivals[b] = 0
         out_status[b] = _PENDING
         if m < 3:
             out_status[b] = _TOO_FEW_CODE
@@ -219,8 +221,9 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
                                   ws.Cp, ws.vp, ws.N4, ws.lam4, ws.V4, ws.wk, ws.N6, ws.g6, ws.L6, ws.st,
                                   ws.E, ws.Rt, ws.Ct, ws.Q6)
         if not ok:
-            ok, s0, its = _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]], ws, R, C,
-                                   out_cov[b])
+            ok, s0, its, rivals = _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri[m, :ntri[m]],
+                                           ws, R, C, out_cov[b])
+            out_rivals[b] = rivals
         if not ok:
             continue
         out_status[b] = _CONVERGED_CODE
@@ -271,26 +274,27 @@ def _k_fast(o, X, fb, m, max_iter, prec_ratio, R, C, cov, y3, G3, Rp, Cp, vp, N4
 
 
 def _k_exact(o, X, fb, m, max_iter, prec_ratio, check_up_to, tri, ws, R, C, cov):
-    """The exact path for one image → (decided, σ0, iterations), R, C, cov: the paper's pyramid,
+    """The exact path for one image → (decided, σ0, iterations, rivals), R, C, cov: the paper's pyramid,
     its adjustment and, for at most ``check_up_to`` points or a suspicious fit,
     :func:`.numpy_engine._p3p_check`'s P3P starts.  Not decided: not converged, behind or no consistent fit
     there (left to the numpy path)."""
     r = 2 * m - 6
     if not _k_pyramid(o, X, fb, m, max_iter, ws, R, C):
-        return False, 0.0, 0
+        return False, 0.0, 0, 0
     cost, conv, its, _ = _k_gn(o, X, fb, R, C, m, max_iter, ws.N6, ws.g6, ws.L6, ws.st, ws.E, ws.Rt, ws.Ct)
     s0 = np.sqrt(cost / r)
     suspicious = not conv or not np.isfinite(cost) or s0 > prec_ratio * fb
+    rivals = 0
     if suspicious or m <= check_up_to:
-        cost, conv, its = _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, ws.N6, ws.g6, ws.L6,
-                                   ws.st, ws.E, ws.Rt, ws.Ct, ws.N4, ws.lam4, ws.V4)
+        cost, conv, its, rivals = _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, ws.N6, ws.g6,
+                                           ws.L6, ws.st, ws.E, ws.Rt, ws.Ct, ws.N4, ws.lam4, ws.V4)
         s0 = np.sqrt(cost / r)
     # the single solve's checks: converged, every point in front, a consistent fit
     if not (conv and _k_front(X, R, C, m) and s0 <= NO_SOLUTION_RATIO * fb):
-        return False, 0.0, 0
+        return False, 0.0, 0, 0
     if not _k_cov(o, X, fb, R, C, m, s0, ws.N6, ws.g6, ws.L6, ws.Q6, cov, False):
-        return False, 0.0, 0
-    return True, s0, its
+        return False, 0.0, 0, 0
+    return True, s0, its, rivals
 
 
 def _k_clear_geometry(o, X, m):
@@ -348,7 +352,7 @@ def _k_same(R1, C1, R2, C2, scale, tol, strict):
 def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, E, Rt, Ct, N4,
              lam4, V4):
     """:func:`.numpy_engine._p3p_check` for one image: (R, C) the seed's adjustment, replaced in place by the
-    winner → (cost, converged, iterations)."""
+    winner → (cost, converged, iterations, the other minima within AMBIGUOUS_COST_RATIO of its cost)."""
     T = tri.shape[0]
     K = 4 * T
     RK = np.empty((K, 3, 3))
@@ -457,7 +461,11 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
     if win >= 0:
         R[:, :] = SR[win]
         C[:] = SC[win]
-        return Scost[win], True if win > 0 else conv, Sits[win]
+        rivals = 0
+        for s in range(nslot):
+            if s != win and (s > 0 or best_ok) and Scost[s] <= AMBIGUOUS_COST_RATIO * max(Scost[win], 1e-300):
+                rivals += 1
+        return Scost[win], True if win > 0 else conv, Sits[win], rivals
     # nothing converged in front: the best candidate with points behind, kept if it fits better
     for oi in range(nc):
         k = order[oi]
@@ -469,6 +477,6 @@ def _k_check(o, X, fb, m, tri, R, C, cost, conv, its, max_iter, N6, g6, L6, st, 
         if cva and ca < cost:
             R[:, :] = Ra
             C[:] = Ca
-            return ca, True, ita
+            return ca, True, ita, 0
         break
-    return cost, conv, its
+    return cost, conv, its, 0

@@ -65,6 +65,7 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
     cov_out = np.full((Bc, 6, 6), np.nan)
     s0_out = np.full(Bc, np.nan)
     it_out = np.zeros(Bc, dtype=np.int64)
+    rivals_out = np.zeros(Bc, dtype=np.int8)
     # images with the same number of used points are solved together, used points first
     every = bool(used.all())  # the common case: no gathering needed
     order = None if every else np.argsort(~used, axis=1, kind="stable")
@@ -86,6 +87,7 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
         cov_out[rows[good]] = res["cov"][good]
         s0_out[rows[good]] = res["sigma0"][good]
         it_out[rows] = res["iterations"]
+        rivals_out[rows[good]] = res["rivals"][good]
     sl = rows_out
     out.position[sl] = C_out
     out.rotation[sl] = R_out
@@ -94,6 +96,8 @@ def _solve_chunk(xy, P, mask, cams, unit, max_iter, check_up_to, out, rows_out, 
     out.iterations[sl] = it_out
     out.n_used[sl] = n_used
     out.status[sl] = np.asarray(STATUSES)[status]
+    if out.checks is not None:
+        out.checks.rivals[sl] = rivals_out
     # residuals of every finite point (used or not), as the single solve reports them
     out.residuals[sl] = np.nan
     ok = status == _CODE[CONVERGED]
@@ -118,6 +122,7 @@ def _solve_dense(obs, G, f, max_iter, check_up_to, exact=False):
     status = np.full(B, _CODE[CONVERGED], dtype=np.int8)
     R, C, cov, sigma0 = (np.full(shape, np.nan) for shape in ((B, 3, 3), (B, 3), (B, 6, 6), B))
     iterations = np.zeros(B, dtype=np.int64)
+    rivals = np.zeros(B, dtype=np.int8)  # other minima within AMBIGUOUS_COST_RATIO (the P3P check's)
     fast = m > max(check_up_to, 3) and not exact
     degenerate, lam, Vt = _check_geometry(obs, G)
     status[degenerate] = _CODE[DEGENERATE]
@@ -144,7 +149,9 @@ def _solve_dense(obs, G, f, max_iter, check_up_to, exact=False):
         status[live] = r["status"]
         R[live], C[live], cov[live], sigma0[live] = r["R"], r["C"], r["cov"], r["sigma0"]
         iterations[live] = r["iterations"]
-    return {"R": R, "C": C, "cov": cov, "sigma0": sigma0, "status": status, "iterations": iterations}
+        rivals[live] = r["rivals"]
+    return {"R": R, "C": C, "cov": cov, "sigma0": sigma0, "status": status, "iterations": iterations,
+            "rivals": rivals}
 
 
 def _fast_path(obs, G, f, lam, Vt, max_iter):
@@ -211,10 +218,12 @@ def _adjust_checked(obs, G, f, R0, C0, max_iter, check_up_to):
     if m > 3:
         suspicious |= sigma0 > PRECISION_RATIO * f
     check = np.flatnonzero(suspicious | (m <= check_up_to))
+    rivals = np.zeros(B, dtype=np.int8)
     for s in range(0, check.size, _P3P_CHUNK):
         rows = check[s:s + _P3P_CHUNK]
-        Rw, Cw, cw, convw, itw = _p3p_check(obs[rows], G[rows], f[rows], sc.take(rows), R[:, :, rows],
-                                            C[:, rows], cost[rows], conv[rows], its[rows], max_iter)
+        Rw, Cw, cw, convw, itw, rivals[rows] = _p3p_check(obs[rows], G[rows], f[rows], sc.take(rows),
+                                                          R[:, :, rows], C[:, rows], cost[rows], conv[rows],
+                                                          its[rows], max_iter)
         changed = np.flatnonzero(np.any(Rw != R[:, :, rows], (0, 1)) | np.any(Cw != C[:, rows], 0))
         if changed.size:
             k = rows[changed]
@@ -228,7 +237,7 @@ def _adjust_checked(obs, G, f, R0, C0, max_iter, check_up_to):
     status[np.any(qz >= 0, 0) | ~np.all(np.isfinite(qz), 0)] = _CODE[BEHIND]
     status[~conv] = _CODE[NOT_CONVERGED]
     return {"R": np.moveaxis(R, -1, 0), "C": C.T, "cov": cov, "sigma0": sigma0, "status": status,
-            "iterations": its}
+            "iterations": its, "rivals": rivals}
 
 
 def _same_pose(R1, C1, R2, C2, scale, tol):
@@ -334,6 +343,10 @@ def _p3p_check(obs, G, f, sc, R, C, cost, conv, its, max_iter):
     win = np.where(none, 0, win)
     outR, outC = SR[:, :, rows, win], SC[:, rows, win]
     outcost, outconv, outits = Scost[rows, win], Sconv[rows, win], Sits[rows, win]
+    # the single solve's rivals: the other minima found within AMBIGUOUS_COST_RATIO of the winner's cost
+    near = Sok & (Scost <= AMBIGUOUS_COST_RATIO * np.maximum(outcost, 1e-300)[:, None])
+    near[rows, win] = False
+    rivals = near.sum(1).astype(np.int8)
     # nothing converged in front: adjust the best candidate with points behind, kept if it fits better
     fb = np.flatnonzero(none & behind.any(1))
     if fb.size:
@@ -344,4 +357,4 @@ def _p3p_check(obs, G, f, sc, R, C, cost, conv, its, max_iter):
         w = fb[better]
         outR[:, :, w], outC[:, w], outcost[w], outconv[w], outits[w] = (
             Ra[:, :, better], Ca[:, better], ca[better], True, ita[better])
-    return outR, outC, outcost, outconv, outits
+    return outR, outC, outcost, outconv, outits, rivals
