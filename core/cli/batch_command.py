@@ -9,11 +9,14 @@ a folder holding ``<image>.json`` (or ``<image stem>.json``) per image, or one J
 mapping image names to camera objects or to camera-file paths (relative to that file), with an
 optional ``"*"`` entry for all other images.
 
-Output (``-o``, written atomically; ``.json`` or ``--format json`` for JSON): one row per
-image in input order — ``image, status, message, n_points, n_used, X, Y, Z``, the three angles
-of ``--angles`` in ``--angle-unit``, their σ and the position's, ``sigma0`` (mm),
-``iterations``.  JSON: a list of per-image report-like objects, one per line (the report
-JSON's keys where they apply, plus ``image``, ``status`` and ``message``).
+Output (``-o``, written atomically; ``.csv``, ``.json`` or ``--format``; another extension is
+refused): one row per image in input order — ``image, status, message, n_points, n_used, X, Y,
+Z``, the three angles of ``--angles`` in its order, named with ``--angle-unit`` (``phi_deg``),
+their σ and the position's, ``sigma0`` (mm), ``iterations``, then ``warnings`` (the image's
+warning codes, ``;``-separated) and ``suspect`` (the blunder point's id).  JSON: a list of
+per-image report-like objects, one per line (the report JSON's keys where they apply, its
+``warnings`` among them, plus ``image``, ``status`` and ``message``).  ``--crs``, ``--frame``
+and ``--robust`` as ``solve`` takes them (:mod:`.batch_pipeline`).
 
 The file is read (:mod:`..batch_csv`, in bulk), solved and written in chunks of
 ``--chunk-size`` images: memory holds one chunk at a time, and the output grows in a temporary
@@ -38,9 +41,10 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import open_atomic
-from ..batch import DEFAULT_CHUNK, solve_batch
+from ..batch import DEFAULT_CHUNK
 from ..batch.jit_cache import environment_dir, kernels_are_warm, notice
-from ..batch.statuses import _MESSAGES
+from ..batch.readouts import batch_angles_std
+from ..batch.statuses import _MESSAGES, STATUSES
 from ..batch_csv import read_chunks
 from ..camera import Camera
 from ..control import ROLES
@@ -48,6 +52,7 @@ from ..errors import ResectError
 from ..report import clean_json
 from ..rotation import angle_names, to_unit
 from ..version import __version__
+from .batch_pipeline import WARNING_COLUMNS, Pipeline, add_options, append_cells, output_format, warning_cells
 from .options import add_angle_options, add_camera_options, camera_from_options
 
 
@@ -67,9 +72,11 @@ def register(subparsers) -> None:
                    help="per-image cameras: a folder of <image>.json files, or a JSON object mapping "
                         "image names to cameras or camera files ('*' for the rest)")
     add_angle_options(p)
+    add_options(p)
     p.add_argument("-o", "--output", required=True, metavar="RESULTS.csv|json",
                    help="results, one row (CSV) or object (JSON) per image, written atomically")
-    p.add_argument("--format", choices=("csv", "json"), help="default: from the output's extension")
+    p.add_argument("--format", choices=("csv", "json"),
+                   help="default: from the output's extension, .csv or .json (any other is refused)")
     p.add_argument("--chunk-size", type=int, default=DEFAULT_CHUNK, metavar="N",
                    help=f"images read and solved at a time (default {DEFAULT_CHUNK})")
     p.add_argument("--threads", type=int, metavar="N", help="worker threads (default: the CPU count)")
@@ -168,10 +175,10 @@ class CameraMap:
 
 
 # ----------------------------------------------------------------------------- output
-def _csv_header(conv):
-    names = angle_names(conv)
+def _csv_header(conv, unit="deg"):
+    names = [f"{a}_{unit}" for a in angle_names(conv)]  # the convention's order, the unit named
     return (["image", "status", "message", "n_points", "n_used", "X", "Y", "Z", *names, "sX", "sY", "sZ",
-             *(f"s_{a}" for a in names), "sigma0", "iterations"])
+             *(f"s_{a}" for a in names), "sigma0", "iterations", *WARNING_COLUMNS])
 
 
 def _csv_cell(text):
@@ -190,32 +197,62 @@ def _status_cells(status):
     return cells[inverse]
 
 
-def csv_rows(chunk, res, conv, unit) -> str:
+def csv_rows(chunk, res, conv, unit, writer=None) -> bytes:
     """The CSV rows of one chunk (the columns of :func:`_csv_header`), built column-wise.
 
     Every number is written as ``repr`` writes it (the shortest text that reads back to the same
-    float), non-finite ones as empty cells: the rows of one chunk go through one ``repr`` of a
-    nested list, whose text is then cut into lines (no Python loop per number).
+    float), non-finite ones as empty cells.  ``writer``: the compiled row writer
+    (:func:`.batch.kernel_csv.writer`: Ryū's shortest digits, the same bytes as ``repr``), else
+    the rows go through one ``repr`` of a nested list cut into lines (no Python loop per number).
     """
     B = len(chunk)
     if B == 0:
-        return ""
-    table = np.empty((B, 16), dtype=object)
-    table[:, 0] = chunk.n_points.tolist()
-    table[:, 1] = res.n_used.tolist()
-    table[:, 2:15] = np.concatenate([res.position, res.angles(conv, unit), res.position_std,
-                                     res.angles_std(conv, unit), res.sigma0[:, None]], axis=1)
-    table[:, 15] = res.iterations.tolist()
-    text = repr(table.tolist())[2:-2]  # "[[8, 8, 1.5, …], [8, …]]" without the outer brackets
-    text = text.replace(", ", ",").replace("-inf", "").replace("inf", "").replace("nan", "")
-    numbers = text.split("],[")
+        return b""
+    ang_s = batch_angles_std(res.rotation, res.covariance, conv, unit)
+    numbers = np.concatenate([res.position, res.angles(conv, unit), res.position_std, ang_s,
+                              res.sigma0[:, None]], axis=1)
     names = chunk.names
     if any(c in "".join(names) for c in ',"\r\n'):
         names = [_csv_cell(n) for n in names]
-    return "\n".join(map(",".join, zip(names, _status_cells(res.status).tolist(), numbers))) + "\n"
+    if writer is not None:
+        return _compiled_rows(writer, numbers, chunk, res, names)
+    table = np.empty((B, 16), dtype=object)
+    table[:, 0] = chunk.n_points.tolist()
+    table[:, 1] = res.n_used.tolist()
+    table[:, 2:15] = numbers
+    table[:, 15] = res.iterations.tolist()
+    text = repr(table.tolist())[2:-2].replace(", ", ",")  # "[[8, 8, 1.5, …], [8, …]]" unbracketed
+    if not np.isfinite(numbers).all():
+        text = text.replace("-inf", "").replace("inf", "").replace("nan", "")
+    rows = text.split("],[")
+    lines = "\n".join(map(",".join, zip(names, _status_cells(res.status).tolist(), rows))) + "\n"
+    return lines.encode("utf-8")
 
 
-def json_items(chunk, cams, res, conv, unit) -> str:
+_CELLS = None
+
+
+def _compiled_rows(writer, numbers, chunk, res, names):
+    global _CELLS
+    if _CELLS is None:  # "status,message" per status, in STATUSES order
+        cells = [f"{s},{_csv_cell(_MESSAGES[s])}".encode() for s in STATUSES]
+        _CELLS = (np.frombuffer(b"".join(cells), dtype=np.uint8),
+                  np.cumsum([0] + [len(c) for c in cells]).astype(np.int64), max(len(c) for c in cells))
+    cells, cell_off, cell_max = _CELLS
+    blob = "\n".join(names).encode("utf-8")  # names hold no line ends
+    b = np.frombuffer(blob, dtype=np.uint8)
+    nl = np.flatnonzero(b == 10)
+    name_s = np.concatenate([[0], nl + 1]).astype(np.int64)
+    name_e = np.concatenate([nl, [len(b)]]).astype(np.int64)
+    num = np.ascontiguousarray(numbers)
+    ints = np.stack([chunk.n_points, res.n_used, res.iterations], axis=1).astype(np.int64)
+    code = np.argmax(res.status[:, None] == np.asarray(STATUSES), axis=1).astype(np.int64)
+    out = np.empty(len(b) + len(num) * (cell_max + 3 * 20 + num.shape[1] * 25 + 16), dtype=np.uint8)
+    n = writer(num, num.view(np.uint64), ints, b, name_s, name_e, code, cells, cell_off, out)
+    return out[:n]
+
+
+def json_items(chunk, cams, res, conv, unit, more=None) -> str:
     """The JSON objects of one chunk, one per line, each ``,``-separated (the report JSON's keys
     where they apply, plus ``image``, ``status`` and ``message``; non-finite numbers null)."""
     B = len(chunk)
@@ -223,7 +260,7 @@ def json_items(chunk, cams, res, conv, unit) -> str:
         return ""
     names = angle_names(conv)
     ang = res.angles(conv, unit).tolist()
-    ang_s = res.angles_std(conv, unit).tolist()
+    ang_s = batch_angles_std(res.rotation, res.covariance, conv, unit).tolist()
     ok = res.ok
     scale = np.ones(6)
     scale[3:] = to_unit(1.0, unit)
@@ -255,7 +292,10 @@ def json_items(chunk, cams, res, conv, unit) -> str:
             "residuals": [{"id": ids[j], "vx": vx[b][j], "vy": vy[b][j], "v": v[b][j],
                            "use": ROLES[roles[b, j]]} for j in range(k)],
             "camera": camera_json[id(cam)],
+            "warnings": [n.to_dict() for n in res.notes(b, ids)],
         }
+        if more is not None:
+            item.update(more(b))
         out.append(item)
     strings = list(chunk.names) + [i for b in range(B) for i in chunk.ids(b)]
     if any(t in s for s in strings for t in ("NaN", "Infinity")):
@@ -269,19 +309,20 @@ def json_items(chunk, cams, res, conv, unit) -> str:
 class _Output:
     """The results file, written as it grows (atomically: nothing replaces it until the end)."""
 
-    def __init__(self, fh, fmt, conv, unit):
-        self.fh, self.fmt, self.conv, self.unit = fh, fmt, conv, unit
+    def __init__(self, fh, fmt, conv, unit, writer=None):
+        self.fh, self.fmt, self.conv, self.unit, self.writer = fh, fmt, conv, unit, writer
         self.first = True
         if fmt == "csv":
-            fh.write((",".join(_csv_header(conv)) + "\n").encode("utf-8"))
+            fh.write((",".join(_csv_header(conv, unit)) + "\n").encode("utf-8"))
         else:
             fh.write(b"[\n")
 
-    def add(self, chunk, cams, res):
+    def add(self, chunk, cams, res, more=None):
         if self.fmt == "csv":
-            self.fh.write(csv_rows(chunk, res, self.conv, self.unit).encode("utf-8"))
+            rows = csv_rows(chunk, res, self.conv, self.unit, self.writer)
+            self.fh.write(append_cells(rows, warning_cells(chunk, res)))  # the warnings, last
             return
-        text = json_items(chunk, cams, res, self.conv, self.unit)
+        text = json_items(chunk, cams, res, self.conv, self.unit, more)
         if text:
             self.fh.write((("" if self.first else ",\n") + text).encode("utf-8"))
             self.first = False
@@ -293,7 +334,8 @@ class _Output:
 
 # ---------------------------------------------------------------------------- command
 def _command(args) -> int:
-    fmt = args.format or ("json" if str(args.output).lower().endswith(".json") else "csv")
+    fmt = output_format(args)
+    pipeline = Pipeline(args)
     has_default = bool(args.camera or args.focal_length is not None)
     default = camera_from_options(args) if has_default else None
     if default is None and args.cameras is None:
@@ -307,19 +349,21 @@ def _command(args) -> int:
         notice("compiling the batch kernels for this environment (once; about 30 s) into "
                f"{environment_dir()}")
     bar = _progress(args)
-    counts = {}
+    counts, warned = {}, {}
     try:
         with open_atomic(args.output) as fh:
-            out = _Output(fh, fmt, args.angles, args.angle_unit)
+            writer = _row_writer() if engine == "numba" and fmt == "csv" else None
+            out = _Output(fh, fmt, args.angles, args.angle_unit, writer)
             done = 0
             for chunk in read_chunks(args.gcps, args.chunk_size, compiled=engine == "numba"):
                 one = cameras.single
                 cams = [one] * len(chunk) if one is not None else [cameras(name) for name in chunk.names]
-                res = solve_batch(chunk.image, chunk.ground, one if one is not None else cams,
-                                  mask=chunk.used, unit=chunk.unit, threads=args.threads, engine=engine)
+                res, placed = pipeline.solve(chunk, cams, one, args.threads, engine)
+                for code in filter(None, ";".join(res.warning_codes.tolist()).split(";")):
+                    warned[code] = warned.get(code, 0) + 1
                 for s, c in zip(*np.unique(res.status, return_counts=True)):
                     counts[str(s)] = counts.get(str(s), 0) + int(c)
-                out.add(chunk, cams, res)
+                out.add(chunk, cams, res, pipeline.more(placed))
                 if bar is not None:
                     bar.update(chunk.consumed - done)
                     bar.set_postfix(images=sum(counts.values()), refresh=False)
@@ -333,7 +377,20 @@ def _command(args) -> int:
     summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()) if k != "converged")
     print(f"resect: {total - failed} of {total} images solved" + (f"; failed — {summary}" if failed else ""),
           file=sys.stderr)
+    if warned:
+        print("resect: images with warnings — " + ", ".join(f"{k}: {v}" for k, v in sorted(warned.items())),
+              file=sys.stderr)
+    if pipeline.robust:
+        print(f"resect: {pipeline.robust_count} image(s) solved again robustly", file=sys.stderr)
     return 0
+
+
+def _row_writer():
+    import numba
+
+    from ..batch import kernel_csv
+
+    return kernel_csv.writer(numba)
 
 
 def _progress(args):

@@ -89,6 +89,27 @@ def add_crs_options(p: argparse.ArgumentParser) -> None:
                         "approximation, warned about when it exceeds the result's σ)")
 
 
+def add_robust_options(g, robust_help: str = "RANSAC with the P3P solver first: outliers are named and "
+                                              "left out") -> None:
+    """Add ``--robust`` and RANSAC's options (threshold, confidence, iterations, seed).
+
+    Parameters
+    ----------
+    g : argparse.ArgumentParser or argument group
+    robust_help : str, optional
+        The help of ``--robust`` (what the command does with it).
+    """
+    g.add_argument("--robust", action="store_true", help=robust_help)
+    g.add_argument("--ransac-threshold", metavar="T[px|mm]",
+                   help="image residual above which a point is an outlier; a bare number is in the "
+                        "unit of the GCP file's image coordinates (default 3.72 σ0 a priori)")
+    g.add_argument("--ransac-confidence", type=float, default=DEFAULT_CONFIDENCE, metavar="P",
+                   help=f"probability of drawing one outlier-free triple (default {DEFAULT_CONFIDENCE})")
+    g.add_argument("--ransac-iterations", type=int, default=DEFAULT_MAX_ITERATIONS, metavar="N",
+                   help=f"most triples drawn (default {DEFAULT_MAX_ITERATIONS})")
+    g.add_argument("--seed", type=int, metavar="N", help="random seed: reproducible robust runs")
+
+
 def add_check_options(p: argparse.ArgumentParser) -> None:
     """Add robust mode, data snooping, the a-priori image σ and fixed / a-priori elements.
 
@@ -98,16 +119,7 @@ def add_check_options(p: argparse.ArgumentParser) -> None:
         The options go into their own help group; :func:`check_options` reads them back.
     """
     g = p.add_argument_group("gross errors, weights and known elements")
-    g.add_argument("--robust", action="store_true",
-                   help="RANSAC with the P3P solver first: outliers are named and left out")
-    g.add_argument("--ransac-threshold", metavar="T[px|mm]",
-                   help="image residual above which a point is an outlier; a bare number is in the "
-                        "unit of the GCP file's image coordinates (default 3.72 σ0 a priori)")
-    g.add_argument("--ransac-confidence", type=float, default=DEFAULT_CONFIDENCE, metavar="P",
-                   help=f"probability of drawing one outlier-free triple (default {DEFAULT_CONFIDENCE})")
-    g.add_argument("--ransac-iterations", type=int, default=DEFAULT_MAX_ITERATIONS, metavar="N",
-                   help=f"most triples drawn (default {DEFAULT_MAX_ITERATIONS})")
-    g.add_argument("--seed", type=int, metavar="N", help="random seed: reproducible robust runs")
+    add_robust_options(g)
     g.add_argument("--snoop", choices=SNOOP_MODES, default="flag",
                    help="data snooping after the adjustment (Baarda's w-test with a given image σ, "
                         "else the τ-test per point with the a-posteriori σ0): flag (default) names "

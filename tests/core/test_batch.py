@@ -259,10 +259,10 @@ def test_cli_solve_batch_csv_and_json_round_trip(tmp_path, capsys):
         scale = np.linalg.norm(single.position - gr.mean(0))
         pos = np.array([float(row[k]) for k in ("X", "Y", "Z")])
         assert np.abs(pos - single.position).max() <= 1e-9 * scale
-        ang = np.array([float(row[k]) for k in ("omega", "phi", "kappa")])
+        ang = np.array([float(row[k]) for k in ("omega_gon", "phi_gon", "kappa_gon")])
         assert np.allclose(ang, single.angles("opk", "gon"), rtol=0, atol=1e-7)
         assert np.isclose(float(row["sigma0"]), single.sigma0, rtol=1e-9)
-        assert np.isclose(float(row["s_kappa"]), single.angles_std("opk", "gon")[2], rtol=1e-7)
+        assert np.isclose(float(row["s_kappa_gon"]), single.angles_std("opk", "gon")[2], rtol=1e-7)
 
     out_json = tmp_path / "res.json"
     mapping = tmp_path / "map.json"
@@ -537,3 +537,45 @@ def test_compiled_gauss_newton_equals_numpy_engine():
         assert np.abs(R - R1[..., b]).max() <= 1e-12
         assert np.abs(C - C1[:, b]).max() <= 1e-12 * dist[b]
         assert abs(cost - cost1[b]) <= 1e-9 * cost1[b]
+
+
+def test_cli_compiled_row_writer_writes_the_numpy_paths_bytes():
+    """solve-batch's CSV rows through the compiled writer (``_row_writer``, the numba engine's) and
+    through the numpy path: the same bytes, on random numbers with NaN, ±inf, subnormals and huge
+    values in every column, every status, and image names that need quoting."""
+    numba = pytest.importorskip("numba")
+    from resect.core.batch import kernel_csv
+    from resect.core.cli.batch_command import csv_rows
+
+    xy, gr = _scenes(5, 60, 6)
+    res = solve_batch(xy, gr, Camera(focal_length=100.0), engine="numpy")
+    rng = np.random.default_rng(9)
+    B = len(res)
+    special = np.array([np.nan, np.inf, -np.inf, 0.0, -0.0, 5e-324, 1e300, -1e-300, 1e16, 123.456])
+
+    def scramble(a):
+        a[...] = rng.standard_normal(a.shape) * 10.0 ** rng.integers(-20, 20, a.shape)
+        pick = rng.random(a.shape) < 0.15
+        a[pick] = rng.choice(special, int(pick.sum()))
+
+    scramble(res.position)
+    scramble(res.sigma0)
+    res.rotation[rng.random(B) < 0.2] = np.nan
+    res.covariance[:] *= rng.uniform(0.5, 2.0, (B, 1, 1))
+    res.covariance[rng.random(B) < 0.1] = np.inf
+    res.covariance[rng.random(B) < 0.1] = np.nan
+    res.status[:] = rng.choice(STATUSES, B)
+    res.iterations[:] = rng.integers(0, 10**6, B)
+    res.n_used[:] = rng.integers(0, 50, B)
+    quoted = ["a,b", 'say "x"', "plain", "ü é 图像", " space ", "semi;colon", "comma,and\"quote", "x"]
+    names = tuple(f"{quoted[b % len(quoted)]}_{b}" for b in range(B))
+    counts = rng.integers(0, 50, B)
+    chunk = type("Chunk", (), {"names": names, "n_points": counts, "__len__": lambda self: B})()
+    for conv, unit in (("pok", "deg"), ("opk", "gon"), ("opk", "rad")):
+        plain = csv_rows(chunk, res, conv, unit)
+        compiled = csv_rows(chunk, res, conv, unit, kernel_csv.writer(numba))
+        assert bytes(compiled) == bytes(plain)
+        assert plain.count(b"\n") == B and b",," in plain and b'"a,b_0"' in plain
+    from resect.core.cli.batch_command import _row_writer
+
+    assert _row_writer() is kernel_csv.writer(numba)

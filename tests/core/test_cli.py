@@ -173,6 +173,11 @@ def test_solve_help_states_the_input_formats(capsys):
         assert words in text, words
 
 
+def test_read_metadata_help_states_its_default_format(capsys):
+    text = " ".join(help_text(capsys, "read-metadata").split())
+    assert "text (default)" in text and "json:" in text
+
+
 @pytest.mark.parametrize("command", COMMANDS, ids=" ".join)
 def test_help_names_no_internal_document(capsys, command):
     text = help_text(capsys, *command)
@@ -211,7 +216,8 @@ def test_solve_does_not_load_gdal(tmp_path):
 
 
 def test_command_modules_import_no_other_command_module():
-    """options is a leaf; each command module imports options only; app imports them all."""
+    """options is a leaf; each command module imports options only (and the helper modules it
+    owns: batch_pipeline is solve-batch's); app imports the command modules."""
     import ast
 
     package = ROOT / "core" / "cli"
@@ -224,6 +230,11 @@ def test_command_modules_import_no_other_command_module():
             if isinstance(node, ast.ImportFrom) and node.level == 1:
                 found |= {node.module} if node.module else {a.name for a in node.names}
         imports[name] = found & modules
+    owned = {"batch_pipeline": "batch_command"}  # helper module: its command's only
+    for helper, command in owned.items():
+        assert imports[command] - {"options"} == {helper}
+        imports[command] -= {helper}
+        assert all(helper not in found for other, found in imports.items() if other != command), helper
     assert imports.pop("options") == set()
-    assert imports.pop("app") == modules - {"app"}  # the command modules, and options for -o
+    assert imports.pop("app") == modules - {"app", *owned}  # the command modules, and options for -o
     assert imports and all(found <= {"options"} for found in imports.values()), imports
