@@ -213,8 +213,9 @@ def _write_csv(path, xy, gr, names, pixels=True):
     for b, name in enumerate(names):
         a = np.column_stack([xy[b][:, 0] / PX + 8000, 8000 - xy[b][:, 1] / PX]) if pixels else xy[b]
         for j, pid in enumerate(_ids(len(xy[b]))):
-            X, Y, Z = gr[b][j]
-            lines.append(f"{name},{pid},{a[j, 0]!r},{a[j, 1]!r},{X!r},{Y!r},{Z!r}")
+            # Python floats: numpy 2 writes np.float64(…) for the repr of its own
+            cells = ",".join(map(repr, [*a[j].tolist(), *gr[b][j].tolist()]))
+            lines.append(f"{name},{pid},{cells}")
     path.write_text("\n".join(lines) + "\n")
 
 
