@@ -101,16 +101,16 @@ class Camera:
         check_camera_value("focal_length", f, MAX_FOCAL_LENGTH, "mm")
         pp = tuple(_float(v) for v in self.principal_point)
         if len(pp) != 2 or not all(math.isfinite(v) for v in pp):
-            raise ResectError("camera: principal_point must be two finite numbers [x0, y0] in mm",
-                              field="principal_point")
+            raise ResectError(N_("{source}: principal_point must be two finite numbers [x0, y0] in "
+                                 "mm").format(source=N_("camera")), field="principal_point")
         for v in pp:
             check_camera_value("principal_point", v, MAX_MAGNITUDE, "mm")
         object.__setattr__(self, "principal_point", pp)
         if self.pixel_size is not None:
             ps = tuple(_float(v) for v in self.pixel_size)
             if len(ps) != 2 or not all(math.isfinite(v) and v > 0 for v in ps):
-                raise ResectError("camera: pixel_size must be two positive numbers [px, py] in mm",
-                                  field="pixel_size")
+                raise ResectError(N_("{source}: pixel_size must be two positive numbers [px, py] in "
+                                     "mm").format(source=N_("camera")), field="pixel_size")
             for v in ps:
                 check_camera_value("pixel_size", v, MAX_PIXEL_SIZE, "mm")
             object.__setattr__(self, "pixel_size", ps)
@@ -118,8 +118,9 @@ class Camera:
             v = getattr(self, name)
             if v is not None:
                 if not (isinstance(v, (int, float)) and _finite(v) and float(v).is_integer() and v > 0):
-                    raise ResectError(f"camera: {name} must be a positive whole number of pixels, "
-                                      f"got {_brief(v)}", field=name)
+                    raise ResectError(N_("{source}: {name} must be a positive whole number of pixels, "
+                                         "got {value}").format(source=N_("camera"), name=name,
+                                                               value=_brief(v)), field=name)
                 check_camera_value(name, v, MAX_IMAGE_SIDE, "px")
                 object.__setattr__(self, name, int(v))
 
@@ -235,7 +236,8 @@ class Camera:
         resect.core.errors.ResectError: camera: unknown camera field 'lens'
         """
         if not isinstance(data, dict):
-            raise ResectError(f"{source}: a camera must be a JSON object", path=source)
+            raise ResectError(N_("{source}: a camera must be a JSON object").format(source=source),
+                              path=source)
         known = {"focal_length", "principal_point", "pixel_size", "width", "height",
                  "distortion", "name", "principal_point_origin"}
         unknown = sorted(set(data) - known)
@@ -255,22 +257,24 @@ class Camera:
         height = data.get("height")
         dist = data.get("distortion") or {}
         if not isinstance(dist, dict):
-            raise ResectError(f"{source}: distortion must be an object with k1, k2, k3, p1, p2",
-                              field="distortion")
+            raise ResectError(N_("{source}: distortion must be an object with k1, k2, k3, p1, p2").format(
+                source=source), field="distortion")
         bad = sorted(set(dist) - {"k1", "k2", "k3", "p1", "p2"})
         if bad:
-            raise ResectError(f"{source}: unknown distortion coefficient {bad[0]!r}",
-                              field="distortion")
+            raise ResectError(N_("{source}: unknown distortion coefficient {name!r}").format(
+                source=source, name=bad[0]), field="distortion")
         distortion = Distortion(**{k: _number(v, source, f"distortion.{k}") for k, v in dist.items()})
         origin = data.get("principal_point_origin", "center")
         if origin not in PRINCIPAL_POINT_ORIGINS:
-            raise ResectError(f"{source}: principal_point_origin must be one of "
-                              f"{', '.join(PRINCIPAL_POINT_ORIGINS)}, got {origin!r}",
+            raise ResectError(N_("{source}: principal_point_origin must be one of {values}, got "
+                                 "{origin!r}").format(source=source, origin=origin,
+                                                      values=", ".join(PRINCIPAL_POINT_ORIGINS)),
                               field="principal_point_origin")
         if origin == "top-left-y-down":
             if ps is None or width is None or height is None:
-                raise ResectError(f"{source}: principal_point_origin 'top-left-y-down' needs "
-                                  "pixel_size, width and height", field="principal_point_origin")
+                raise ResectError(N_("{source}: principal_point_origin 'top-left-y-down' needs "
+                                     "pixel_size, width and height").format(source=source),
+                                  field="principal_point_origin")
             pp = (pp[0] - width * ps[0] / 2.0, height * ps[1] / 2.0 - pp[1])
         try:
             return cls(focal_length=f, principal_point=pp, pixel_size=ps, width=width, height=height,
@@ -311,8 +315,8 @@ class Camera:
         try:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
-            raise ResectError(f"{path}: not valid JSON (line {exc.lineno}: {exc.msg})",
-                              path=str(path)) from None
+            raise ResectError(N_("{path}: not valid JSON (line {lineno}: {reason})").format(
+                path=path, lineno=exc.lineno, reason=exc.msg), path=str(path)) from None
         return cls.from_dict(data, source=str(path))
 
     @classmethod
@@ -367,12 +371,12 @@ class Camera:
             data["principal_point"] = list(principal_point)
         if pixel_size is not None:
             if not 1 <= len(pixel_size) <= 2:
-                raise ResectError("--pixel-size: give one or two values (mm)", field="pixel_size")
+                raise ResectError(N_("--pixel-size: give one or two values (mm)"), field="pixel_size")
             data["pixel_size"] = [pixel_size[0], pixel_size[-1]]
         if image_size is not None:
             data["width"], data["height"] = image_size
         if "focal_length" not in data:
-            raise ResectError("camera: give --camera CAMERA.json or --focal-length", field="focal_length")
+            raise ResectError(N_("camera: give --camera CAMERA.json or --focal-length"), field="focal_length")
         data.setdefault("distortion", asdict(Distortion()))
         # the file's own values were checked by from_json: what is refused now is an option's
         overridden = any(v is not None for v in (focal_length, principal_point, pixel_size, image_size))
@@ -390,8 +394,8 @@ def _named(exc: ResectError, source: str) -> ResectError:
 
 def _number(value, source, name) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not _finite(value):
-        raise ResectError(f"{source}: field {name!r} must be a finite number, got {_brief(value)}",
-                          field=name)
+        raise ResectError(N_("{source}: field {name!r} must be a finite number, got {value}").format(
+            source=source, name=name, value=_brief(value)), field=name)
     return float(value)
 
 
@@ -417,5 +421,6 @@ def _brief(value, limit: int = 40) -> str:
 
 def _pair(value, source, name):
     if not isinstance(value, (list, tuple)) or len(value) != 2:
-        raise ResectError(f"{source}: field {name!r} must be a list of two numbers", field=name)
+        raise ResectError(N_("{source}: field {name!r} must be a list of two numbers").format(
+            source=source, name=name), field=name)
     return (_number(value[0], source, name), _number(value[1], source, name))

@@ -22,6 +22,7 @@ import numpy as np
 
 from .crs import label, parse_crs
 from .errors import ResectError
+from .i18n import N_
 
 
 @dataclass(frozen=True)
@@ -60,21 +61,23 @@ class DEM:
     def __post_init__(self):
         z = np.asarray(self.heights)
         if z.ndim != 2 or z.shape[0] < 2 or z.shape[1] < 2:
-            raise ResectError(f"{self.source}: a DEM needs at least 2 × 2 posts", path=self.source)
+            raise ResectError(N_("{source}: a DEM needs at least 2 × 2 posts").format(source=self.source),
+                              path=self.source)
         if z.dtype != np.float32 or not z.flags.c_contiguous:
             object.__setattr__(self, "heights", np.ascontiguousarray(z, dtype=np.float32))
         gt = tuple(float(v) for v in self.geotransform)
         if len(gt) != 6 or not all(math.isfinite(v) for v in gt) or gt[1] * gt[5] - gt[2] * gt[4] == 0:
-            raise ResectError(f"{self.source}: the DEM's geotransform is not an invertible affine map",
-                              path=self.source)
+            raise ResectError(N_("{source}: the DEM's geotransform is not an invertible affine map").format(
+                source=self.source), path=self.source)
         object.__setattr__(self, "geotransform", gt)
         if self.crs is not None:
             object.__setattr__(self, "crs", parse_crs(self.crs, field="dem crs"))
         if not (isinstance(self.sigma, (int, float)) and math.isfinite(self.sigma) and self.sigma >= 0):
-            raise ResectError(f"{self.source}: the DEM's accuracy must be a number ≥ 0, got {self.sigma!r}",
-                              field="dem_sigma")
+            raise ResectError(N_("{source}: the DEM's accuracy must be a number ≥ 0, got {sigma!r}").format(
+                source=self.source, sigma=self.sigma), field="dem_sigma")
         if not np.isfinite(self.heights).any():
-            raise ResectError(f"{self.source}: the DEM holds no data", path=self.source)
+            raise ResectError(N_("{source}: the DEM holds no data").format(source=self.source),
+                              path=self.source)
 
     # ------------------------------------------------------------------ grid geometry
     @property
@@ -215,7 +218,7 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
     try:
         import osgeo.gdal  # noqa: F401
     except ImportError:
-        raise ResectError("reading a DEM needs GDAL (python3-gdal), which is not installed here",
+        raise ResectError(N_("reading a DEM needs GDAL (python3-gdal), which is not installed here"),
                           path=str(path)) from None
     from .metadata.image import gdal_exceptions
 
@@ -225,11 +228,13 @@ def read_dem(path, band: int = 1, sigma: Optional[float] = None, crs=None) -> DE
         z, gt, raster_crs, opening = _read_band(gdal, name, band)
     if crs is None:
         crs = raster_crs
-    notes = [("dem_gdal", f"{name}: GDAL: {text}") for text in dict.fromkeys(opening)]
+    notes = [("dem_gdal", N_("{name}: GDAL: {text}").format(name=name, text=text))
+             for text in dict.fromkeys(opening)]
     if sigma is None:
         sigma = 0.0
-        notes.append(("dem_sigma_unknown", f"{name}: no vertical accuracy stated for the DEM; "
-                      "the σ of the intersections come from the pose alone"))
+        notes.append(("dem_sigma_unknown", N_("{name}: no vertical accuracy stated for the DEM; the σ of "
+                                              "the intersections come from the pose alone").format(
+                                                  name=name)))
     dem = DEM(z, gt, crs, float(sigma), name)
     if dem.crs is not None:
         notes.append(("dem_crs", f"{name}: {label(dem.crs)}"))
@@ -246,24 +251,27 @@ def _read_band(gdal, name, band):
         try:
             ds = gdal.Open(name, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise ResectError(f"{name}: cannot open the DEM ({_gdal_reason(exc)})", path=name) from None
+            raise ResectError(N_("{name}: cannot open the DEM ({reason})").format(
+                name=name, reason=_gdal_reason(exc)), path=name) from None
     if ds is None:
-        raise ResectError(f"{name}: cannot open the DEM", path=name)
+        raise ResectError(N_("{name}: cannot open the DEM").format(name=name), path=name)
     if not 1 <= band <= ds.RasterCount:
-        raise ResectError(f"{name}: the DEM has no band {band} ({ds.RasterCount} bands)", path=name)
+        raise ResectError(N_("{name}: the DEM has no band {band} ({count} bands)").format(
+            name=name, band=band, count=ds.RasterCount), path=name)
     gt = ds.GetGeoTransform(can_return_null=True)
     if gt is None:
-        raise ResectError(f"{name}: the DEM has no georeferencing (no geotransform)", path=name)
+        raise ResectError(N_("{name}: the DEM has no georeferencing (no geotransform)").format(name=name),
+                          path=name)
     b = ds.GetRasterBand(band)
     with gdal_messages() as decoding:
         try:
             z = b.ReadAsArray(buf_type=gdal.GDT_Float32)
         except (RuntimeError, MemoryError) as exc:
-            raise ResectError(f"{name}: cannot read the DEM's heights ({_gdal_reason(exc)})",
-                              path=name) from None
+            raise ResectError(N_("{name}: cannot read the DEM's heights ({reason})").format(
+                name=name, reason=_gdal_reason(exc)), path=name) from None
     if decoding:  # libjpeg's "Premature end of JPEG file", a libtiff read warning: rows made up
-        raise ResectError(f"{name}: the DEM's heights do not decode completely ({decoding[0]}): truncated "
-                          "or damaged", path=name)
+        raise ResectError(N_("{name}: the DEM's heights do not decode completely ({problem}): truncated "
+                             "or damaged").format(name=name, problem=decoding[0]), path=name)
     nd = b.GetNoDataValue()
     if nd is not None:
         z[z == np.float32(nd)] = np.nan

@@ -49,6 +49,7 @@ from typing import Optional, Tuple
 import numpy as np
 
 from .errors import ResectError
+from .i18n import N_
 
 SEEN, HIDDEN = 1, 2
 BLOCK = 512
@@ -116,7 +117,7 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
     try:
         from osgeo import osr
     except ImportError:
-        raise ResectError("orthorectify needs GDAL (python3-gdal), which is not installed here",
+        raise ResectError(N_("orthorectify needs GDAL (python3-gdal), which is not installed here"),
                           field="image") from None
     from .metadata.image import gdal_exceptions
 
@@ -131,28 +132,31 @@ def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, blo
     from .monoplot import terrain_for
 
     if out_path is None:
-        raise ResectError("orthorectify: give the output path", field="output")
+        raise ResectError(N_("orthorectify: give the output path"), field="output")
     if resolution is not None and not (isinstance(resolution, (int, float)) and math.isfinite(resolution)
                                        and resolution > 0):
-        raise ResectError(f"--resolution: must be a positive number of metres, got {resolution!r}",
-                          field="resolution")
+        raise ResectError(N_("--resolution: must be a positive number of metres, got {resolution!r}").format(
+            resolution=resolution), field="resolution")
     terrain = terrain_for(pose, dem, engine)
     pose = terrain.pose
     cam = pose.camera
     if not cam.has_pixel_geometry:
-        raise ResectError("orthorectify: the camera needs pixel_size, width and height", field="pixel_size")
+        raise ResectError(N_("orthorectify: the camera needs pixel_size, width and height"),
+                          field="pixel_size")
     name = os.fspath(image)
     with gdal_messages():  # what GDAL says opening an intact file is no reason to refuse it
         try:
             src = gdal.Open(name, gdal.GA_ReadOnly)
         except RuntimeError as exc:
-            raise ResectError(f"{name}: cannot open the image ({' '.join(str(exc).split())[:160]})",
-                              path=name) from None
+            raise ResectError(N_("{name}: cannot open the image ({reason})").format(
+                name=name, reason=" ".join(str(exc).split())[:160]), path=name) from None
     if (src.RasterXSize, src.RasterYSize) != (cam.width, cam.height):
-        raise ResectError(f"{name}: the image is {src.RasterXSize} × {src.RasterYSize} pixels, the camera "
-                          f"{cam.width} × {cam.height}", path=name, field="width")
+        raise ResectError(N_("{name}: the image is {width} × {height} pixels, the camera {cam_width} × "
+                             "{cam_height}").format(name=name, width=src.RasterXSize, height=src.RasterYSize,
+                                                    cam_width=cam.width, cam_height=cam.height),
+                          path=name, field="width")
     if pose.ground_frame is not None and pose.ground_frame.kind == "geocentric":
-        raise ResectError("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS",
+        raise ResectError(N_("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS"),
                           field="crs")
     # before anything is written: a JPEG, PNG or TIFF cut short opens, and its missing rows would
     # be resampled into the orthophoto as grey ground
@@ -198,7 +202,7 @@ def _plan(terrain, resolution) -> _Grid:
     t, node, code, _ = terrain.cast(rays.origin, rays.directions, refine=False)  # a depth map: cm do
     ok = (code == 0) & np.isfinite(t)  # raycast.HIT
     if not ok.any():
-        raise ResectError("orthorectify: no part of the image meets the DEM", field="dem")
+        raise ResectError(N_("orthorectify: no part of the image meets the DEM"), field="dem")
     D = np.where(ok, t, np.inf).reshape(cc.shape)
     # the map's extent: the footprint and the hits (every 4th node of the lattice each way)
     fp = footprint(pose, terrain, samples=64)
@@ -229,8 +233,8 @@ def _plan(terrain, resolution) -> _Grid:
     nx = max(1, int(math.ceil((xmax - x0) / rx)))
     ny = max(1, int(math.ceil((y1 - ymin) / ry)))
     if nx * ny > _MAX_PIXELS:
-        raise ResectError(f"--resolution: {res:g} m makes a map of {nx} × {ny} pixels; give a coarser one",
-                          field="resolution")
+        raise ResectError(N_("--resolution: {res:g} m makes a map of {nx} × {ny} pixels; give a coarser "
+                             "one").format(res=res, nx=nx, ny=ny), field="resolution")
     tol = 1.5 * terrain.cell_size + 0.5 * res
     return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, float(np.nanmean(terrain.dem.heights)))
 
@@ -468,7 +472,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
     nodata = _nodata_for(gdal, dtype)
     folder = os.path.dirname(os.path.abspath(out_path)) or "."
     if not os.path.isdir(folder):
-        raise ResectError(f"{out_path}: the folder does not exist", path=out_path)
+        raise ResectError(N_("{path}: the folder does not exist").format(path=out_path), path=out_path)
     fd, tmp = tempfile.mkstemp(prefix=".resect-ortho-", suffix=".tif", dir=folder)
     os.close(fd)
     fd, tmp_cog = tempfile.mkstemp(prefix=".resect-cog-", suffix=".tif", dir=folder)
@@ -549,7 +553,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
 
         def done(k):  # in the calling thread: the caller's feedback, and its cancel
             if progress is not None and progress((k + 1) / len(jobs)) is False:
-                raise ResectError("orthorectify: cancelled", field="progress", code="cancelled")
+                raise ResectError(N_("orthorectify: cancelled"), field="progress", code="cancelled")
 
         if workers == 1:
             for k, job in enumerate(jobs):
@@ -588,8 +592,8 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                 pass
         if isinstance(exc, RuntimeError):
             reason = " ".join(str(exc).split())[:200]
-            raise ResectError(f"{out_path}: GDAL cannot write the orthophoto ({reason})",
-                              path=out_path) from None
+            raise ResectError(N_("{path}: GDAL cannot write the orthophoto ({reason})").format(
+                path=out_path, reason=reason), path=out_path) from None
         raise
     finally:
         for p in temps:
@@ -684,8 +688,9 @@ def _reading(gdal_messages, image):
         except RuntimeError as exc:
             said.append(" ".join(str(exc).split()))
     if said:
-        raise ResectError(f"{image}: the image does not decode completely ({said[0][:200]}): truncated or "
-                          "damaged", path=image, code="damaged_image")
+        raise ResectError(N_("{image}: the image does not decode completely ({problem}): truncated or "
+                             "damaged").format(image=image, problem=said[0][:200]),
+                          path=image, code="damaged_image")
 
 
 def _strips_without_random_access(gdal, ds) -> bool:

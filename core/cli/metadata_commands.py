@@ -12,6 +12,7 @@ import functools
 import json
 import sys
 
+from ..i18n import N_, translate_message
 from ..metadata import FORMATS, PARTS, export, read_metadata, to_text, write_metadata
 from ..metadata.image import gdal_messages
 
@@ -43,13 +44,13 @@ def _write(args) -> int:
         return 0
     for w in summary["written"]:
         extra = f" [{', '.join(w['namespaces'])}]" if w.get("namespaces") else ""
-        print(f"wrote {w['part']}: {w['where']}{extra}")
+        print(translate_message(N_("wrote {part}: {where}").format(part=w["part"], where=w["where"])) + extra)
     for s in summary["skipped"]:
-        print(f"skipped {s['part']}: {s['why']}")
+        print(translate_message(N_("skipped {part}: {why}").format(part=s["part"], why=s["why"])))
     for n in summary["notes"]:
-        print(f"note: {n}")
+        print(translate_message(N_("note: {note}").format(note=n)))
     if summary.get("backup"):
-        print(f"backup: {summary['backup']}")
+        print(translate_message(N_("backup: {path}").format(path=summary["backup"])))
     return 0
 
 
@@ -61,7 +62,7 @@ def _read(args) -> int:
     else:
         sys.stdout.write(to_text(result, problems=False) + "\n")
     for problem in result["problems"]:  # what was there but ignored, and why: one line each
-        print(f"resect: warning: {problem}", file=sys.stderr)
+        print(f"resect: warning: {translate_message(problem)}", file=sys.stderr)
     return 0
 
 
@@ -73,9 +74,10 @@ def _export(args) -> int:
         sys.stdout.write(text)
     else:
         n = len(args.reports)
-        print(f"wrote {args.to}: {args.output} ({n} image{'s' if n > 1 else ''})")
+        wrote = N_("wrote {to}: {output} ({n} images)") if n > 1 else N_("wrote {to}: {output} ({n} image)")
+        print(translate_message(wrote.format(to=args.to, output=args.output, n=n)))
     for note in notes:  # on stderr: standard output may be the export itself
-        print(f"resect: note: {note}", file=sys.stderr)
+        print(f"resect: note: {translate_message(note)}", file=sys.stderr)
     return 0
 
 

@@ -382,12 +382,15 @@ def _write_metadata(image, report, backup, only) -> dict:
             where = os.path.basename(image)
             if plan.gdal_in_file:
                 summary["written"].append({"part": "gdal", "path": image,
-                                           "where": f"{where} (GeoTIFF GDAL_METADATA tag)"})
+                                           "where": N_("{file} (GeoTIFF GDAL_METADATA tag)").format(
+                                               file=where)})
             if plan.xmp_in_file:
-                summary["written"].append({"part": "xmp", "path": image, "where": f"{where} (in the file)",
+                summary["written"].append({"part": "xmp", "path": image,
+                                           "where": N_("{file} (in the file)").format(file=where),
                                            "namespaces": [p for p, _ in file_props.values()]})
             if plan.exif:
-                summary["written"].append({"part": "exif", "path": image, "where": f"{where} (EXIF GPS IFD)"})
+                summary["written"].append({"part": "exif", "path": image,
+                                           "where": N_("{file} (EXIF GPS IFD)").format(file=where)})
             summary["notes"].extend(ed.notes)
             summary["changed"] = [{"tag": c.key, "old": c.old, "new": c.new} for c in ed.changed]
         # 2. the sidecars ----------------------------------------------------------------------
@@ -395,7 +398,8 @@ def _write_metadata(image, report, backup, only) -> dict:
         if plan.gdal_sidecar:
             txn.stage_bytes(aux_path, gdal_domain.pam_with_domain(aux_old, items, aux_path).encode("utf-8"))
             summary["written"].append({"part": "gdal", "path": aux_path,
-                                       "where": f"{os.path.basename(aux_path)} (PAM sidecar)"})
+                                       "where": N_("{file} (PAM sidecar)").format(
+                                           file=os.path.basename(aux_path))})
         elif plan.gdal_in_file and gdal_domain.pam_domain(aux_old) is not None:
             _stage_text(txn, aux_path, gdal_domain.pam_with_domain(aux_old, None, aux_path))
             summary["notes"].append(N_("removed an earlier {domain} domain from {path}").format(
@@ -409,7 +413,8 @@ def _write_metadata(image, report, backup, only) -> dict:
                    N_("GDAL/exiv2 cannot write XMP into this {driver} image without rewriting it").format(
                        driver=info.driver))
             summary["written"].append({"part": "xmp", "path": xmp_path,
-                                       "where": f"{os.path.basename(xmp_path)} (XMP sidecar: {why})",
+                                       "where": N_("{file} (XMP sidecar: {why})").format(
+                                           file=os.path.basename(xmp_path), why=why),
                                        "namespaces": [p for p, _ in side_props.values()]})
         elif plan.xmp_in_file and xmp_old is not None and xmp.RESECT_NS in xmp.parse(xmp_old):
             _stage_text(txn, xmp_path, xmp.strip(xmp_old, remove, source=xmp_path))

@@ -159,3 +159,66 @@ def test_the_read_metadata_summary_labels_in_chinese(chinese):
                                  "rdf:RDF 元素）"]
     i18n.set_language(None)
     assert to_text(result).splitlines()[1] == "  no Resect exterior orientation"
+
+
+def test_a_camera_json_error_in_chinese_names_the_file(tmp_path, capsys, monkeypatch):
+    camera = tmp_path / "cam 1.json"
+    camera.write_text(json.dumps({"focal_length": 35.0, "pixel_size": [0.006, -1], "width": 10,
+                                  "height": 10}), encoding="utf-8")
+    csv = tmp_path / "gcps.csv"
+    csv.write_text((TEXTBOOK / "gcps.csv").read_text(encoding="utf-8"), encoding="utf-8")
+    args = ["solve", str(csv), "--camera", str(camera)]
+    assert main(args) == 2
+    assert capsys.readouterr().err.startswith(
+        f"resect: error: {camera}: pixel_size must be two positive numbers [px, py] in mm")
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 2
+    zh = capsys.readouterr().err
+    assert zh.startswith(f"resect: error: {camera}：pixel_size（像元尺寸）必须是两个正数 [px, py]，"
+                         "单位 mm"), zh
+    camera.write_text("[35.0]", encoding="utf-8")
+    assert main(args) == 2
+    assert capsys.readouterr().err.startswith(f"resect: error: {camera}：相机必须是一个 JSON 对象")
+    camera.write_text('{"focal_length": 35.0, "distortion": {"k4": 1}}', encoding="utf-8")
+    assert main(args) == 2
+    assert capsys.readouterr().err.startswith(f"resect: error: {camera}：未知的畸变系数 'k4'")
+
+
+def test_a_dem_error_in_chinese_names_the_file(chinese):
+    from resect.core.dem import DEM
+
+    with pytest.raises(ResectError) as info:
+        DEM(np.full((3, 3), np.nan), (0.0, 1.0, 0.0, 3.0, 0.0, -1.0), source="dem 7.tif")
+    assert str(info.value) == "dem 7.tif: the DEM holds no data"  # the exception stays English
+    assert i18n.translate_message(str(info.value)) == "dem 7.tif：DEM 不含任何数据"
+    with pytest.raises(ResectError) as info:
+        DEM(np.zeros((3, 3)), (0.0, 1.0, 0.0, 3.0, 0.0, -1.0), sigma=-0.5, source="dem 7.tif")
+    assert i18n.translate_message(str(info.value)) == "dem 7.tif：DEM 的精度必须是 ≥ 0 的数，实际为 -0.5"
+
+
+def test_an_orthophoto_error_in_chinese_names_the_image(chinese):
+    from resect.core.metadata.image import gdal_messages
+    from resect.core.ortho import _reading
+
+    with pytest.raises(ResectError) as info:  # what the pixel reading refuses (no GDAL needed)
+        with _reading(gdal_messages, "photo 3.jpg"):
+            raise RuntimeError("libjpeg: Premature end of JPEG file")
+    english = str(info.value)
+    assert english == ("photo 3.jpg: the image does not decode completely (libjpeg: Premature end of JPEG "
+                       "file): truncated or damaged")
+    assert i18n.translate_message(english) == ("photo 3.jpg：影像无法完整解码（libjpeg: Premature end of "
+                                               "JPEG file）：文件被截断或已损坏")
+
+
+def test_the_export_summary_line_in_chinese(tmp_path, capsys, monkeypatch):
+    report = tmp_path / "r.json"
+    assert main(["solve", str(TEXTBOOK / "gcps.csv"), "--camera", str(TEXTBOOK / "camera.json"),
+                 "--crs", "EPSG:32632", "--format", "json", "-o", str(report)]) == 0
+    out = tmp_path / "geo 1.txt"
+    args = ["export", str(report), "--to", "geotxt", "-o", str(out)]
+    capsys.readouterr()
+    assert main(args) == 0
+    assert capsys.readouterr().out == f"wrote geotxt: {out} (1 image)\n"
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 0
+    assert capsys.readouterr().out == f"已写入 geotxt：{out}（1 张影像）\n"
