@@ -427,6 +427,7 @@ def test_heights_before_any_pose(dem, crs):
         X, Y = Transformer.from_crs("EPSG:32632", crs, always_xy=True).transform(X, Y)
     wkt = CRS(crs).to_wkt()
     z = for_heights(dem, wkt, X[0], Y[0]).height_at(X, Y)
-    assert np.abs(z[:2] - terrain(np.array([500301.0, 500650.5]), np.array([5000401.0, 5000800.25]))).max() < 0.05
+    want = terrain(np.array([500301.0, 500650.5]), np.array([5000401.0, 5000800.25]))
+    assert np.abs(z[:2] - want).max() < 0.05
     assert np.isnan(z[2])
     assert for_heights(dem, wkt, X[0], Y[0]).pose.camera is None
