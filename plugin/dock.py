@@ -39,7 +39,7 @@ from .control_layer import ControlChoice
 from .dem_heights import DemHeights
 from .dock_ui import setup_ui
 from .exchange_actions import ExchangeActions
-from .i18n import tr
+from .i18n import core_text, tr
 from .image_canvas import ImageOpenError
 from .image_overlay import ImageOverlay
 from .image_picks import PicksByImage
@@ -439,7 +439,7 @@ class ResectDock(QDockWidget):
             try:
                 self.inputs.camera(size)
             except ResectError as exc:
-                hint = tr("Next: the camera ({0}); {1}.").format(exc, hint)
+                hint = tr("Next: the camera ({0}); {1}.").format(core_text(exc), hint)
             raise NotReadyError(hint)
         return build_job(self.inputs.camera(size), self.model.pairs(), self.inputs.options(),
                          self._ground_source(), self.image_path())
@@ -544,8 +544,8 @@ class ResectDock(QDockWidget):
         try:
             return self.dem_heights.terrain(layer, outcome.result)
         except ResectError as exc:
-            QgsMessageLog.logMessage(tr("The DEM {0} is not used: {1}").format(layer.name(), exc), LOG_TAG,
-                                     MSG_WARNING)
+            QgsMessageLog.logMessage(tr("The DEM {0} is not used: {1}").format(layer.name(), core_text(exc)),
+                                     LOG_TAG, MSG_WARNING)
             return None
 
     def _overlay_chosen(self, layer):
@@ -567,7 +567,8 @@ class ResectDock(QDockWidget):
         try:
             self.dem_heights.dem(layer)
         except ResectError as exc:
-            self.push_message(tr("The DEM {0} cannot be used: {1}").format(layer.name(), exc), MSG_WARNING)
+            self.push_message(tr("The DEM {0} cannot be used: {1}").format(layer.name(), core_text(exc)),
+                              MSG_WARNING)
         self.dem_changed.emit(layer)
         self._changed()
 

@@ -21,6 +21,7 @@ from qgis.PyQt.QtGui import QColor
 
 from ..core.errors import ResectError
 from ..core.metadata.image import gdal_exceptions, gdal_messages, verify_decodes
+from .i18n import core_text, tr
 
 _COUNTER = itertools.count(1)
 _DECODE_KINDS = {"JPEG": "jpeg", "PNG": "png"}  # drivers whose file structure is checked to its end
@@ -35,15 +36,18 @@ def _one_line(text) -> str:
 
 
 def _cause(path: str, text, said=()) -> str:
-    """GDAL's or the core's message without the path it starts with; GDAL's own words if none."""
+    """GDAL's or the core's message without the path it starts with; GDAL's own words if none.
+    The core's sentence in the plugin's language (GDAL's words stay as GDAL says them)."""
     text = _one_line(text) or next((_one_line(s) for s in said if s), "")
-    for prefix in (path + ": ", os.path.basename(path) + ": "):
-        if text.startswith(prefix):
-            text = text[len(prefix):]
     # GDAL quotes the path ("`/a/b.jpg' not recognized as …"); the core adds its metadata writers'
     # "nothing was changed"; the caller names the file and says what stays itself
     text = text.replace(f"`{path}' ", "").replace(f"'{path}' ", "").replace("; nothing was changed", "")
-    return text.rstrip(".") or "GDAL cannot read it"
+    text = core_text(text)
+    for name in (path, os.path.basename(path)):
+        for prefix in (name + ": ", name + "："):  # the translated sentence's colon is full-width
+            if text.startswith(prefix):
+                text = text[len(prefix):]
+    return text.rstrip(".") or tr("GDAL cannot read it")
 
 
 def open_checked(path: str):
@@ -57,16 +61,16 @@ def open_checked(path: str):
     messages are collected instead of printed.
     """
     if not os.path.exists(path):
-        raise ImageOpenError("no such file")
+        raise ImageOpenError(tr("no such file"))
     if os.path.isdir(path):
-        raise ImageOpenError("a folder, not an image")
+        raise ImageOpenError(tr("a folder, not an image"))
     with gdal_exceptions() as gdal, gdal_messages() as said:
         try:
             ds = gdal.OpenEx(path, gdal.OF_RASTER | gdal.OF_READONLY)
         except (RuntimeError, ValueError) as exc:
             raise ImageOpenError(_cause(path, exc, said)) from None
         if ds is None or ds.RasterCount == 0:
-            raise ImageOpenError("not an image GDAL can read (no raster bands)")
+            raise ImageOpenError(tr("not an image GDAL can read (no raster bands)"))
         try:
             verify_decodes(path, _DECODE_KINDS.get(ds.GetDriver().ShortName, "other"))
         except (ResectError, RuntimeError, ValueError) as exc:

@@ -31,7 +31,7 @@ from qgis.PyQt.QtGui import QColor
 from ..core import ResectError
 from ..core.projection import project
 from .compat import MSG_WARNING
-from .i18n import tr
+from .i18n import core_text, tr
 
 LOG_TAG = "Resect"
 COLOR = QColor(0, 230, 255)
@@ -129,14 +129,15 @@ class ImageOverlay:
             try:
                 ground[missing, 2] = height_at(ground[missing, 0], ground[missing, 1])
             except ResectError as exc:  # the DEM cannot be used: the mean height, and why in the log
-                text = tr("Heights of {0} from the DEM: {1}").format(self.layer.name(), exc)
+                text = tr("Heights of {0} from the DEM: {1}").format(self.layer.name(), core_text(exc))
                 QgsMessageLog.logMessage(text, LOG_TAG, MSG_WARNING)
         if height is not None:
             ground[np.isnan(ground[:, 2]), 2] = height
         try:
             proj = project(outcome.result, ground)
         except ResectError as exc:
-            QgsMessageLog.logMessage(tr("Cannot draw {0} in the image: {1}").format(self.layer.name(), exc),
+            QgsMessageLog.logMessage(tr("Cannot draw {0} in the image: {1}").format(self.layer.name(),
+                                                                                   core_text(exc)),
                                      LOG_TAG, MSG_WARNING)
             return
         self.pixels, self.status = np.asarray(proj.pixels, dtype=float), np.asarray(proj.status)

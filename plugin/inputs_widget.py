@@ -30,7 +30,7 @@ from qgis.PyQt.QtWidgets import (
 
 from ..core import Camera, ResectError
 from .compat import NUMERIC_FIELD_FILTER, POINT_LAYER_FILTER, RASTER_LAYER_FILTER
-from .i18n import tr
+from .i18n import core_text, tr
 from .outcome_view import MAX_EXAGGERATION
 
 CAMERA_FIELDS = ("focal_length", "x0", "y0", "px", "py", "k1", "k2", "k3", "p1", "p2")
@@ -64,10 +64,11 @@ def camera_tooltips() -> dict:
             "p1": tr("Decentring distortion p1, p2 (Brown)")}
 
 
-def _core_reason(message: str, field: str) -> str:
-    """The core's camera message without its prefix and its key: what is wrong, for the label."""
-    text = message
-    for prefix in ("camera: ", f"field '{field}' ", f"{field} "):
+def _core_reason(message: str, field: str, source: str = "camera") -> str:
+    """The core's camera message without its prefix and its key: what is wrong, for the label
+    (in the plugin's language: the translated sentence's colon is full-width)."""
+    text = core_text(message)
+    for prefix in dict.fromkeys(("camera: ", f"{source}: ", f"{source}：", f"field '{field}' ", f"{field} ")):
         if text.startswith(prefix):
             text = text[len(prefix):]
     return text
@@ -403,14 +404,15 @@ class InputsWidget(QWidget):
                               field="focal_length")
         if "pixel_size" not in data:
             raise ResectError(tr("{0}: enter the pixel size").format(labels["px"]), field="px")
+        source = tr("camera")
         try:
-            return Camera.from_dict(data, source=tr("camera"))
+            return Camera.from_dict(data, source=source)
         except ResectError as exc:
             names = CORE_FIELDS.get(exc.field or "")
             if not names:
                 raise
             label = ", ".join(labels[n] for n in names)
-            raise ResectError(tr("{0}: {1}").format(label, _core_reason(str(exc), exc.field)),
+            raise ResectError(tr("{0}: {1}").format(label, _core_reason(str(exc), exc.field, source)),
                               field=names[0]) from None
 
     # -- field-level validation ---------------------------------------------------------

@@ -20,7 +20,7 @@ from qgis.core import QgsCoordinateTransform, QgsPointXY, QgsProject, QgsVectorL
 
 from ..core import ResectError
 from .control_layer import ControlSource
-from .i18n import tr
+from .i18n import core_text, tr
 
 MAP_ID_PREFIX = "map"
 
@@ -84,7 +84,8 @@ class MapGround:
         try:
             Z = self._heights.height_at(layer, wkt, X, Y)
         except ResectError as exc:
-            raise MapGroundError(tr("No height from the DEM {0}: {1}").format(layer.name(), exc)) from None
+            raise MapGroundError(tr("No height from the DEM {0}: {1}").format(layer.name(),
+                                                                              core_text(exc))) from None
         if Z is None or not math.isfinite(Z):
             raise MapGroundError(tr("The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no "
                                     "data there)").format(layer.name(), X, Y))

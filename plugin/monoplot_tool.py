@@ -52,7 +52,7 @@ from qgis.PyQt.QtWidgets import QActionGroup, QHBoxLayout, QLabel, QMenu, QToolB
 from ..core import ResectError
 from .compat import MSG_CRITICAL, MSG_INFO, MSG_WARNING
 from .dem_heights import DemHeights
-from .i18n import tr
+from .i18n import core_text, tr
 
 POINT, LINE, POLYGON = "point", "line", "polygon"
 MODES = (POINT, LINE, POLYGON)
@@ -343,7 +343,7 @@ class MonoplotTool(QgsMapTool):
         try:
             ground = self.monoplotter.ground(self.pixels + [(col, row)])
         except ResectError as exc:
-            self.push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
+            self.push(tr("Monoplot: {0}").format(core_text(exc)), MSG_CRITICAL)
             return False
         status = str(ground.status[-1])
         if status != "ok":
@@ -389,7 +389,7 @@ class MonoplotTool(QgsMapTool):
         try:
             ground = self.monoplotter.ground(self.pixels)
         except ResectError as exc:
-            self.push(tr("Monoplot: {0}").format(exc), MSG_CRITICAL)
+            self.push(tr("Monoplot: {0}").format(core_text(exc)), MSG_CRITICAL)
             return None
         missed = np.flatnonzero(ground.status != "ok")
         if missed.size:  # the pose changed since the click

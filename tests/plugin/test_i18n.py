@@ -137,3 +137,49 @@ def test_core_errors_and_notes_shown_in_the_plugin_s_language(qtbot):
         remove_translator(translator)
     assert core_text(error) == str(error)  # English again
     assert report["warnings"][0]["message"] == english[0]  # the report itself never changes
+
+
+def test_core_refusals_of_the_image_and_the_camera_form_in_the_plugin_s_language(tmp_path):
+    """An image the core refuses (cut short) and a camera value the core refuses, shown in the
+    plugin's language with their values; English again without the translator."""
+    from pathlib import Path
+
+    from resect.core import Camera, ResectError
+    from resect.plugin.i18n import install_translator, remove_translator
+    from resect.plugin.image_canvas import ImageOpenError, open_checked
+    from resect.plugin.inputs_widget import _core_reason
+
+    textbook = Path(__file__).resolve().parents[2] / "resources" / "examples" / "textbook"
+    cut = tmp_path / "photo 2.png"
+    data = (textbook / "photo.png").read_bytes()
+    cut.write_bytes(data[: len(data) // 3])
+    bad = {"focal_length": 35.0, "pixel_size": [0.005, 0.005], "width": 0, "height": 10}
+
+    def refused(path):  # the text only: a kept traceback would hold GDAL's objects past its teardown
+        try:
+            open_checked(str(path))
+        except ImageOpenError as exc:
+            return str(exc)
+        raise AssertionError(f"{path} opened")
+
+    def refusals(source):
+        with pytest.raises(ResectError) as camera:
+            Camera.from_dict(bad, source=source)
+        reason = _core_reason(str(camera.value), camera.value.field, source)
+        return refused(cut), refused(tmp_path / "none.png"), reason
+
+    english = refusals("camera")
+    assert english[0].startswith("the image does not decode completely (") and english[0].endswith(
+        "): truncated or damaged")
+    assert english[1:] == ("no such file", "must be a positive whole number of pixels, got 0")
+    translator = install_translator("zh_CN")
+    try:
+        zh = refusals(i18n.tr("camera"))
+    finally:
+        remove_translator(translator)
+    assert zh[0].startswith("影像无法完整解码（") and zh[0].endswith("）：文件被截断或已损坏"), zh[0]
+    byte = re.search(r"at byte (\d+) inside its chunks, before the IEND chunk", english[0]).group(1)
+    assert zh[0] == (f"影像无法完整解码（文件在第 {byte} 字节处、IEND 块之前的数据块中结束）："
+                     "文件被截断或已损坏")
+    assert zh[1:] == ("文件不存在", "必须是正整数像素数，实际为 0")
+    assert refusals("camera") == english
