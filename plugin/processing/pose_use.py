@@ -24,6 +24,7 @@ from qgis.core import (
 )
 
 from ...core import ResectError
+from ...core.i18n import translate_message
 from .base import ResectAlgorithm, given, tr
 from .compat import FLAG_ADVANCED, GEOM_NULL, GEOM_POINT, GEOM_UNKNOWN, NUMBER_DOUBLE, WKT2
 from .control_layer import _find, _number, _point_id
@@ -376,9 +377,10 @@ def _unique(ids) -> None:
 
 
 def push_notes(feedback, notes) -> None:
-    """The core's notes (what was assumed about the DEM, the heights) in the log."""
+    """The core's notes (what was assumed about the DEM, the heights) in the log, in the
+    plugin's language."""
     for _, message in notes or ():
-        feedback.pushInfo(message)
+        feedback.pushInfo(translate_message(message))
 
 
 def finite(value) -> Optional[float]:

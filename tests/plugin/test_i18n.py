@@ -183,3 +183,35 @@ def test_core_refusals_of_the_image_and_the_camera_form_in_the_plugin_s_language
                      "文件被截断或已损坏")
     assert zh[1:] == ("文件不存在", "必须是正整数像素数，实际为 0")
     assert refusals("camera") == english
+
+
+def test_the_dem_notes_in_processing_s_log_in_the_plugin_s_language(tmp_path):
+    from osgeo import gdal
+    from resect.core.dem import read_dem
+    from resect.plugin.i18n import install_translator, remove_translator
+    from resect.plugin.processing.pose_use import push_notes
+
+    class Feedback:
+        def __init__(self):
+            self.lines = []
+
+        def pushInfo(self, text):  # noqa: N802 - QgsProcessingFeedback's name
+            self.lines.append(text)
+
+    path = tmp_path / "dem 1.tif"
+    ds = gdal.GetDriverByName("GTiff").Create(str(path), 3, 3, 1, gdal.GDT_Float32)
+    ds.SetGeoTransform((0.0, 1.0, 0.0, 3.0, 0.0, -1.0))
+    ds.GetRasterBand(1).Fill(10.0)
+    ds = None
+    notes = read_dem(str(path)).notes
+    assert [code for code, _ in notes] == ["dem_sigma_unknown"]
+    english, chinese = Feedback(), Feedback()
+    push_notes(english, notes)
+    translator = install_translator("zh_CN")
+    try:
+        push_notes(chinese, notes)
+    finally:
+        remove_translator(translator)
+    assert english.lines == [f"{path}: no vertical accuracy stated for the DEM; the σ of the intersections "
+                             "come from the pose alone"]
+    assert chinese.lines == [f"{path}：未说明 DEM 的高程精度；交会点的 σ 仅来自位姿"]
