@@ -109,46 +109,60 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     d = np.atleast_2d(np.asarray(directions, dtype=float))
     n = len(d)
     t, node, code, rising = terrain.cast(origin, d)
-    status = np.full(n, "off_dem", dtype="<U13")
-    status[code == raycast.HIT] = "ok"
-    status[(code == raycast.MISS) & rising] = "above_horizon"
-    status[code == raycast.NO_DATA] = "no_data"
-    status[code == raycast.BELOW] = "below_dem"
-    status[~np.all(np.isfinite(d), axis=1)] = "invalid"
-    hit = status == "ok"
+    # the status as an index into STATUSES, the strings made once at the end
+    si = np.full(n, STATUSES.index("off_dem"), dtype=np.int8)
+    si[code == raycast.HIT] = STATUSES.index("ok")
+    si[(code == raycast.MISS) & rising] = STATUSES.index("above_horizon")
+    si[code == raycast.NO_DATA] = STATUSES.index("no_data")
+    si[code == raycast.BELOW] = STATUSES.index("below_dem")
+    si[~np.all(np.isfinite(d), axis=1)] = STATUSES.index("invalid")
+    status = np.array(STATUSES, dtype="<U13")[si]
+    h = np.flatnonzero(si == 0)
     xyz = np.full((n, 3), np.nan)
     work = np.full((n, 3), np.nan)
-    cov = np.full((n, 3, 3), np.nan)
-    h = np.flatnonzero(hit)
+    cov = np.full((n, 3, 3), np.nan) if h.size < n or not with_sigma else np.empty((n, 3, 3))
     if h.size:
+        from . import ray_engine
+
+        kernels = ray_engine.kernels(terrain.engine, n)
         u, v = node[h, 0], node[h, 1]
-        z, zu, zv = terrain.dem.sample_with_gradient(u, v)
-        z = np.where(np.isfinite(z), z, node[h, 2])
+        if kernels is not None:  # the surface's height and Ψ in one compiled pass
+            z, work[h] = ray_engine.finish(terrain, kernels[2], node[h])
+            zu = zv = None
+        else:
+            z, zu, zv = terrain.dem.sample_with_gradient(u, v)
+            z = np.where(np.isfinite(z), z, node[h, 2])
+            work[h] = terrain.to_work(u, v, z)
         xyz[h] = terrain.to_control(u, v, z)
-        work[h] = terrain.to_work(u, v, z)
         if with_sigma:
-            cov[h] = _covariance_enu(terrain, np.asarray(origin, dtype=float), d[h], u, v, z, work[h], zu, zv)
+            C = np.asarray(origin, dtype=float)
+            if h.size == n:
+                _covariance_enu(terrain, kernels, C, d, u, v, z, work, zu, zv, out=cov)
+            else:
+                cov[h] = _covariance_enu(terrain, kernels, C, d[h], u, v, z, work[h], zu, zv)
     sigma = np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)))
     return GroundPoints(xyz=xyz, status=status, sigma=sigma, covariance=cov, distance=t, work=work,
                         notes=terrain.notes)
 
 
-def _covariance_enu(terrain, C, d, u, v, z, X, zu, zv) -> np.ndarray:
+def _covariance_enu(terrain, kernels, C, d, u, v, z, X, zu, zv, out=None) -> np.ndarray:
     """Σ_X (m, 3, 3): in W (compiled or numpy), then along East, North, Up — for a local pose at
     the hits' centroid: over a DEM's extent the axes turn by a few hundredths of a degree, far
-    below what changes a σ."""
+    below what changes a σ.  The compiled kernel turns each Σ itself (into ``out``)."""
     from . import ray_engine
 
     pose = terrain.pose
     S = np.asarray(pose.covariance, dtype=float)
-    kernels = ray_engine.kernels(terrain.engine, len(d))
+    E = pose.enu_rotation(X.mean(axis=0)[None])[0] if pose.frame == "local" else None
     if kernels is not None:
-        cov = ray_engine.sigma(terrain, kernels[1], C, d, np.column_stack([u, v, z]), X, S, terrain.dem.sigma)
-    else:
-        cov = _covariance(terrain, C, d, u, v, z, X, zu, zv)
-    if pose.frame == "local":
-        E = pose.enu_rotation(X.mean(axis=0)[None])[0]
+        return ray_engine.sigma(terrain, kernels[1], C, d, np.column_stack([u, v, z]), X, S,
+                                terrain.dem.sigma, E=E, out=out)
+    cov = _covariance(terrain, C, d, u, v, z, X, zu, zv)
+    if E is not None:
         cov = np.tensordot(np.tensordot(cov, E, axes=([2], [1])), E, axes=([1], [1])).transpose(0, 2, 1)
+    if out is not None:
+        out[...] = cov
+        return out
     return cov
 
 

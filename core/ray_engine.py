@@ -28,7 +28,7 @@ _KERNELS = None
 
 
 def kernels(engine: str, n: int):
-    """(cast, sigma) compiled kernels, or None for the numpy path (the rules of
+    """(cast, sigma, finish) compiled kernels, or None for the numpy path (the rules of
     :func:`.raycast._kernel`: ``auto`` compiles for many rays, or once loaded)."""
     global _KERNELS
     if raycast._kernel(engine, n) is None:
@@ -42,10 +42,10 @@ def kernels(engine: str, n: int):
         inline = numba.njit(cache=True, nogil=True, inline="always")
         g = globals()
         g["_march_ray"] = raycast._march_ray
-        for name in ("_k_psi", "_k_phi", "_k_jac", "_k_dem"):
+        for name in ("_k_psi3", "_k_psi", "_k_phi", "_k_jac", "_k_dem"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
-        _KERNELS = (jit(_k_cast), jit(_k_sigma))
+        _KERNELS = (jit(_k_cast), jit(_k_sigma), jit(_k_finish))
     return _KERNELS
 
 
@@ -90,23 +90,45 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     return t, node, code, rising
 
 
-def sigma(terrain, kernel, C, d, g, X, S, sz, threads=None):
-    """The compiled covariances (m, 3, 3) in W of hits ``g`` (u, v, z) at ``X`` (W)."""
+def sigma(terrain, kernel, C, d, g, X, S, sz, E=None, out=None, threads=None):
+    """The compiled covariances (m, 3, 3) of hits ``g`` (u, v, z) at ``X`` (W): in W, or
+    E·Σ·Eᵀ along the rows of the rotation ``E`` (3, 3) when given; into ``out`` when given."""
     m = len(d)
-    out = np.full((m, 3, 3), np.nan)
+    if out is None:
+        out = np.empty((m, 3, 3))
     mp = map_params(terrain)
     d = np.ascontiguousarray(d, dtype=np.float64)
     g = np.ascontiguousarray(g, dtype=np.float64)
     X = np.ascontiguousarray(X, dtype=np.float64)
     S = np.ascontiguousarray(S, dtype=np.float64)
+    turn = E is not None
+    E = np.eye(3) if E is None else np.ascontiguousarray(E, dtype=np.float64)
 
     def run(b):
         i, j = b
         kernel(np.asarray(C, dtype=np.float64), d[i:j], g[i:j], X[i:j], *mp, terrain.dem.heights, S,
-               float(sz), out[i:j])
+               float(sz), turn, E, out[i:j])
 
     _run_chunks(run, m, threads)
     return out
+
+
+def finish(terrain, kernel, g, threads=None):
+    """The hits ``g`` (m, 3: u, v and the ray's z) on the surface: (z, W) — the DEM's bilinear
+    height there (the ray's z where it has none) and Ψ(u, v, z), as
+    :meth:`.dem.DEM.sample` and :meth:`.terrain.Terrain.to_work` give them."""
+    m = len(g)
+    z = np.empty(m)
+    W = np.empty((m, 3))
+    mp = map_params(terrain)
+    g = np.ascontiguousarray(g, dtype=np.float64)
+
+    def run(b):
+        i, j = b
+        kernel(g[i:j], *mp, terrain.dem.heights, z[i:j], W[i:j])
+
+    _run_chunks(run, m, threads)
+    return z, W
 
 
 def _run_chunks(run, n, threads):
@@ -128,17 +150,7 @@ def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, ce
         for ax in range(3):
             out[ax] = w0[ax] + M[ax, 0] * a + M[ax, 1] * b + M[ax, 2] * c
     elif kind == 1 and na == 10:  # degree 3, written out (the usual fit)
-        a = (u - centre[0]) / scale[0]
-        b = (v - centre[1]) / scale[1]
-        a2, b2, ab = a * a, b * b, a * b
-        a3, a2b, ab2, b3 = a2 * a, a2 * b, a * b2, b2 * b
-        for ax in range(3):
-            c = coef
-            quad = c[0, ax] + a * c[1, ax] + b * c[2, ax] + a2 * c[3, ax] + ab * c[4, ax] + b2 * c[5, ax]
-            cub = a3 * c[6, ax] + a2b * c[7, ax] + ab2 * c[8, ax] + b3 * c[9, ax]
-            zb = (c[10, ax] + a * c[11, ax] + b * c[12, ax] + a2 * c[13, ax] + ab * c[14, ax]
-                  + b2 * c[15, ax])
-            out[ax] = quad + cub + z * zb
+        out[0], out[1], out[2] = _k_psi3(u, v, z, coef, centre, scale)
     elif kind == 1:
         a = (u - centre[0]) / scale[0]
         b = (v - centre[1]) / scale[1]
@@ -172,29 +184,55 @@ def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, ce
             out[ax] = va + z * vb
 
 
+def _k_psi3(u, v, z, c, centre, scale):
+    """Ψ of the degree-3 polynomial map (the usual fit), written out, as a tuple: scalars in
+    registers, no array between the steps of Φ."""
+    a = (u - centre[0]) / scale[0]
+    b = (v - centre[1]) / scale[1]
+    a2, b2, ab = a * a, b * b, a * b
+    a3, a2b, ab2, b3 = a2 * a, a2 * b, a * b2, b2 * b
+    x0 = (c[0, 0] + a * c[1, 0] + b * c[2, 0] + a2 * c[3, 0] + ab * c[4, 0] + b2 * c[5, 0]
+          + (a3 * c[6, 0] + a2b * c[7, 0] + ab2 * c[8, 0] + b3 * c[9, 0])
+          + z * (c[10, 0] + a * c[11, 0] + b * c[12, 0] + a2 * c[13, 0] + ab * c[14, 0] + b2 * c[15, 0]))
+    x1 = (c[0, 1] + a * c[1, 1] + b * c[2, 1] + a2 * c[3, 1] + ab * c[4, 1] + b2 * c[5, 1]
+          + (a3 * c[6, 1] + a2b * c[7, 1] + ab2 * c[8, 1] + b3 * c[9, 1])
+          + z * (c[10, 1] + a * c[11, 1] + b * c[12, 1] + a2 * c[13, 1] + ab * c[14, 1] + b2 * c[15, 1]))
+    x2 = (c[0, 2] + a * c[1, 2] + b * c[2, 2] + a2 * c[3, 2] + ab * c[4, 2] + b2 * c[5, 2]
+          + (a3 * c[6, 2] + a2b * c[7, 2] + ab2 * c[8, 2] + b3 * c[9, 2])
+          + z * (c[10, 2] + a * c[11, 2] + b * c[12, 2] + a2 * c[13, 2] + ab * c[14, 2] + b2 * c[15, 2]))
+    return x0, x1, x2
+
+
 def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
            out, tmp, sc):
-    """Φ = Ψ⁻¹: W point ``w`` → out (u, v, z), fixed-point steps with the affine fit's inverse."""
+    """Φ = Ψ⁻¹: W point ``w`` → out (u, v, z), fixed-point steps with the affine fit's inverse
+    (the iterate in scalars: the kernel's costliest loop)."""
+    p0, p1, p2 = w[0], w[1], w[2]
     if warm and kind != 0:
-        for ax in range(3):
-            out[ax] = start[ax]
+        u, v, z = start[0], start[1], start[2]
     else:
-        for ax in range(3):
-            out[ax] = (g0[ax] + Minv[ax, 0] * (w[0] - w0[0]) + Minv[ax, 1] * (w[1] - w0[1])
-                       + Minv[ax, 2] * (w[2] - w0[2]))
-    if kind == 0:
-        return
-    for _ in range(8):
-        _k_psi(out[0], out[1], out[2], kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
-               su, sv, nu, nv, tmp, sc)
-        r0, r1, r2 = w[0] - tmp[0], w[1] - tmp[1], w[2] - tmp[2]
-        big = 0.0
-        for ax in range(3):
-            st = Minv[ax, 0] * r0 + Minv[ax, 1] * r1 + Minv[ax, 2] * r2
-            out[ax] += st
-            big = max(big, abs(st))
-        if not big > 1e-6:  # cells and metres: a micrometre on a 1 m grid
-            break
+        u = g0[0] + Minv[0, 0] * (p0 - w0[0]) + Minv[0, 1] * (p1 - w0[1]) + Minv[0, 2] * (p2 - w0[2])
+        v = g0[1] + Minv[1, 0] * (p0 - w0[0]) + Minv[1, 1] * (p1 - w0[1]) + Minv[1, 2] * (p2 - w0[2])
+        z = g0[2] + Minv[2, 0] * (p0 - w0[0]) + Minv[2, 1] * (p1 - w0[1]) + Minv[2, 2] * (p2 - w0[2])
+    if kind != 0:
+        for _ in range(8):
+            if kind == 1 and na == 10:
+                q0, q1, q2 = _k_psi3(u, v, z, coef, centre, scale)
+            else:
+                _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
+                       su, sv, nu, nv, tmp, sc)
+                q0, q1, q2 = tmp[0], tmp[1], tmp[2]
+            r0, r1, r2 = p0 - q0, p1 - q1, p2 - q2
+            s0 = Minv[0, 0] * r0 + Minv[0, 1] * r1 + Minv[0, 2] * r2
+            s1 = Minv[1, 0] * r0 + Minv[1, 1] * r1 + Minv[1, 2] * r2
+            s2 = Minv[2, 0] * r0 + Minv[2, 1] * r1 + Minv[2, 2] * r2
+            u += s0
+            v += s1
+            z += s2
+            big = max(max(max(0.0, abs(s0)), abs(s1)), abs(s2))
+            if not big > 1e-6:  # cells and metres: a micrometre on a 1 m grid
+                break
+    out[0], out[1], out[2] = u, v, z
 
 
 def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, J, sc):
@@ -203,6 +241,19 @@ def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, ce
         for r in range(3):
             for c in range(3):
                 J[r, c] = M[r, c]
+    elif kind == 1 and na == 10:  # degree 3 (_k_psi3), written out
+        a = (u - centre[0]) / scale[0]
+        b = (v - centre[1]) / scale[1]
+        c = coef
+        for ax in range(3):
+            pa = (c[1, ax] + 2.0 * a * c[3, ax] + b * c[4, ax] + 3.0 * a * a * c[6, ax]
+                  + 2.0 * a * b * c[7, ax] + b * b * c[8, ax])
+            pb = (c[2, ax] + a * c[4, ax] + 2.0 * b * c[5, ax] + a * a * c[7, ax] + 2.0 * a * b * c[8, ax]
+                  + 3.0 * b * b * c[9, ax])
+            J[ax, 0] = (pa + z * (c[11, ax] + 2.0 * a * c[13, ax] + b * c[14, ax])) / scale[0]
+            J[ax, 1] = (pb + z * (c[12, ax] + a * c[14, ax] + 2.0 * b * c[15, ax])) / scale[1]
+            J[ax, 2] = (c[10, ax] + a * c[11, ax] + b * c[12, ax] + a * a * c[13, ax] + a * b * c[14, ax]
+                        + b * b * c[15, ax])
     elif kind == 1:
         a = (u - centre[0]) / scale[0]
         b = (v - centre[1]) / scale[1]
@@ -252,8 +303,10 @@ def _k_dem(Z, u, v):
     j = min(int(u), nx - 2)
     i = min(int(v), ny - 2)
     fx, fy = u - j, v - i
-    z00, z10 = float(Z[i, j]), float(Z[i, j + 1])
-    z01, z11 = float(Z[i + 1, j]), float(Z[i + 1, j + 1])
+    # np.float64, not float(): numba's float() of a float32 post stays float32, and q, the
+    # difference of four heights near 500 m, would lose its last 3e-5 m
+    z00, z10 = np.float64(Z[i, j]), np.float64(Z[i, j + 1])
+    z01, z11 = np.float64(Z[i + 1, j]), np.float64(Z[i + 1, j + 1])
     e, g, q = z10 - z00, z01 - z00, z00 - z10 - z01 + z11
     return z00 + e * fx + g * fy + q * fx * fy, e + q * fy, g + q * fx
 
@@ -354,13 +407,33 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
             out_g[i, ax] = g[ax]
 
 
+def _k_finish(G, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, Z,
+              out_z, out_w):
+    """The surface's height under each hit and its point in W (monoplot.intersect_rays)."""
+    sc = np.empty((2, 8))
+    w = np.empty(3)
+    for i in range(G.shape[0]):
+        u, v = G[i, 0], G[i, 1]
+        z, _, _ = _k_dem(Z, u, v)
+        if not np.isfinite(z):
+            z = G[i, 2]
+        _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
+               w, sc)
+        out_z[i] = z
+        for ax in range(3):
+            out_w[i, ax] = w[ax]
+
+
 def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
-             Z, S, sz, out):
-    """monoplot._covariance for one chunk of hits (in W; the caller turns it to E, N, U)."""
+             Z, S, sz, turn, E, out):
+    """monoplot._covariance for one chunk of hits, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
+    pose, the identity otherwise)."""
     J = np.empty((3, 3))
     sc = np.empty((2, 8))
     K = np.empty((3, 6))
     KS = np.empty((3, 6))
+    CW = np.empty((3, 3))
+    EC = np.empty((3, 3))
     for i in range(D.shape[0]):
         u, v, z = G[i, 0], G[i, 1], G[i, 2]
         _, zu, zv = _k_dem(Z, u, v)
@@ -403,7 +476,18 @@ def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scal
                 acc = 0.0
                 for k in range(6):
                     acc += KS[r, k] * K[c, k]
-                out[i, r, c] = acc + q * dr * dc
+                CW[r, c] = acc + q * dr * dc
+        if not turn:
+            for r in range(3):
+                for c in range(3):
+                    out[i, r, c] = CW[r, c]
+            continue
+        for r in range(3):
+            for c in range(3):
+                EC[r, c] = E[r, 0] * CW[0, c] + E[r, 1] * CW[1, c] + E[r, 2] * CW[2, c]
+        for r in range(3):
+            for c in range(3):
+                out[i, r, c] = EC[r, 0] * E[c, 0] + EC[r, 1] * E[c, 1] + EC[r, 2] * E[c, 2]
 
 
-__all__ = ["cast", "kernels", "map_params", "sigma"]
+__all__ = ["cast", "finish", "kernels", "map_params", "sigma"]

@@ -216,7 +216,8 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
                 z01, z11 = Z[b + 1, a], Z[b + 1, a + 1]
                 if np.isfinite(z00) and np.isfinite(z10) and np.isfinite(z01) and np.isfinite(z11):
                     r = _cell_root(p0u + s * du - a, p0v + s * dv - b, p0z + s * dz, du, dv, dz,
-                                   float(z00), float(z10), float(z01), float(z11), se - s)
+                                   np.float64(z00), np.float64(z10), np.float64(z01), np.float64(z11),
+                                   se - s)  # float64: numba's float() keeps a float32 float32
                     if r == -2.0:  # under the surface where the cell begins
                         if first and s == sa:
                             result = ENTERS_BELOW if clipped else BELOW
