@@ -628,11 +628,23 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, reading
     col, row = col[n0:n0 + nh, m0:m0 + nw], row[n0:n0 + nh, m0:m0 + nw]
     sub = seen[r0:r1, c0:c1]
     W, H = src.RasterXSize, src.RasterYSize
-    fx = (np.arange(sw) % step) / step
-    fy = (np.arange(sh) % step) / step
-    j0, i0 = np.arange(sw) // step, np.arange(sh) // step
-    pc = _interp(col, i0, j0, fy, fx, step)[sub]
-    pr = _interp(row, i0, j0, fy, fx, step)[sub]
+    # the source window: a bilinear cell's values lie between its corners', so the corners of
+    # the lattice cells holding seen pixels bound every source point GDAL will interpolate (no
+    # need to interpolate the block's pixels for it; the window is at most a cell's span wider)
+    ch, cw = col.shape
+    ia = np.minimum(np.arange(sh) // step, ch - 2)  # the cell of each pixel (as _interp takes it)
+    ja = np.minimum(np.arange(sw) // step, cw - 2)
+    si = np.flatnonzero(np.r_[True, ia[1:] > ia[:-1]])
+    sj = np.flatnonzero(np.r_[True, ja[1:] > ja[:-1]])
+    cells = np.zeros((ch - 1, cw - 1), dtype=bool)
+    cells[np.ix_(ia[si], ja[sj])] = np.logical_or.reduceat(np.logical_or.reduceat(sub, si, axis=0), sj,
+                                                           axis=1)
+    corner = np.zeros((ch, cw), dtype=bool)
+    corner[:-1, :-1] |= cells
+    corner[1:, :-1] |= cells
+    corner[:-1, 1:] |= cells
+    corner[1:, 1:] |= cells
+    pc, pr = col[corner], row[corner]
     x0 = max(0, int(math.floor(pc.min() - 0.5)) - 1)
     y0 = max(0, int(math.floor(pr.min() - 0.5)) - 1)
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
