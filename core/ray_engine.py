@@ -23,7 +23,7 @@ from . import raycast
 from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the compiled one replaces it
 
 AFFINE, POLY, LATTICE = 0, 1, 2
-_CHUNK = 8192
+_CHUNK = 32768  # rays a task: few enough tasks that handing them out costs nothing
 _KERNELS = None
 
 
