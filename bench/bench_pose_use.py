@@ -10,8 +10,10 @@ the figures.  The world is synthetic and seeded, written to a temporary folder:
   curves under the map grid) and, for comparison, in the map grid itself;
 - a 24 MP JPEG (quality 90) to orthorectify.
 
-Figures (wall-clock and this process's CPU time; the load average says how shared the machine
-was — on two shared cores the wall time of the same run varies several-fold with it):
+Figures (wall-clock, this process's CPU time over all its threads and that divided by the CPU
+count — the compiled kernels and the orthophoto's blocks run on one thread per CPU —, and the
+load average at the end of each figure: on two shared cores the wall time of the same run
+varies several-fold with it):
 
 - the DEM read (GDAL, once) and its max mipmap, and the pose's terrain (PROJ on a lattice):
   "after load" excludes them;
@@ -106,7 +108,11 @@ def timed(fn, reps=1):
 
 
 def line(label, wall, cpu, extra=""):
-    print(f"  {label:<46}{wall:>8.2f} s{cpu:>9.2f} s cpu   {extra}")
+    """One figure: wall, this process's CPU over all its threads, CPU / threads (the wall time
+    the work needs on as many free cores) and the load average when it ended."""
+    threads = os.cpu_count() or 1
+    print(f"  {label:<46}{wall:>8.2f} s{cpu:>9.2f} s cpu{cpu / threads:>7.2f} s cpu/{threads}"
+          f"   load {os.getloadavg()[0]:.1f}   {extra}")
 
 
 def main(argv=None) -> int:
