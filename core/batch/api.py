@@ -24,7 +24,7 @@ from .cameras import _camera_groups
 from .compiled_engine import _Compiled, _engine_kernel
 from .numpy_engine import _solve_chunk
 from .statuses import _MESSAGES, CONVERGED
-from .warnings import BatchWarnings, camera_values
+from .warnings import BatchWarnings, camera_values, screen_table
 from .warnings import fill as fill_warnings
 
 # the images of one chunk share the temporary arrays; 8192 images of 8 points keep them in cache
@@ -247,7 +247,7 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
 
     pending = []
     if kernel is not None:
-        compiled = _Compiled(kernel, xy, P, mask, cameras, unit, max_iter, check_up_to, out)
+        compiled = _Compiled(kernel, xy, P, mask, cameras, unit, max_iter, check_up_to, out, screen_table(n))
 
     def run(bound):
         s, e = bound

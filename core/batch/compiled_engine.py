@@ -45,6 +45,9 @@ _DISPATCHERS = []  # the kernel and its helpers, compiled (for jit_cache.call_un
 _CONVERGED_CODE = _CODE[CONVERGED]
 _TOO_FEW_CODE = _CODE[TOO_FEW]
 _STATUS_NAMES = np.asarray(STATUSES)
+# the τ screen (:func:`_k_tau_clean`) leaves to warnings.fill's numpy test every image with a
+# point within this relative margin of the critical value
+_TAU_MARGIN = 1e-6
 
 # "auto": the compiled kernel for batches from AUTO_NUMBA_WARM_FROM images when the disk cache
 # holds it (a fresh process pays ≈ 0.3 s to import numba and ≈ 0.3 s to load the kernel: the
@@ -113,11 +116,14 @@ class _Compiled:
     result's rows (the kernel converts pixels, corrects distortion, picks the used points,
     solves and computes the residuals)."""
 
-    def __init__(self, kernel, xy, P, mask, cams, unit, max_iter, check_up_to, out):
+    def __init__(self, kernel, xy, P, mask, cams, unit, max_iter, check_up_to, out, screen):
         self.kernel, self.xy, self.P, self.mask, self.out = kernel, xy, P, mask, out
         self.table, self.cam_of = _camera_table(cams, len(xy))
         self.tri, self.ntri = _triples_table(xy.shape[1])
         self.pixels, self.max_iter, self.check_up_to = unit == "px", max_iter, check_up_to
+        # the τ screen's critical value per number of used points and its least redundancy
+        # number (warnings.screen_table: the snooping module stays out of the kernel's files)
+        self.crit, self.min_red = screen
 
     def chunk(self, s, e):
         """Solve images s … e − 1 into ``out``; returns the rows left to the numpy exact path."""
@@ -127,7 +133,8 @@ class _Compiled:
             self.xy[s:e], self.P[s:e], self.mask[s:e], self.table, self.cam_of[s:e], self.pixels,
             self.max_iter, PRECISION_RATIO, self.check_up_to, self.tri, self.ntri, out.position[s:e],
             out.rotation[s:e], out.covariance[s:e], out.sigma0[s:e], out.residuals[s:e], status,
-            out.iterations[s:e], out.n_used[s:e], out.checks.rivals[s:e]))
+            out.iterations[s:e], out.n_used[s:e], out.checks.rivals[s:e], self.crit, self.min_red,
+            out.checks.screened[s:e]))
         left = np.flatnonzero(status == _PENDING)
         status[left] = _CODE[TOO_FEW]  # a placeholder, overwritten by the exact path
         out.status[s:e] = _STATUS_NAMES[status]
@@ -153,14 +160,18 @@ def _k_workspace(n):
 
 
 def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_up_to, tri, ntri, out_C,
-                 out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused, out_rivals):
+                 out_R, out_cov, out_s0, out_res, out_status, out_its, out_nused, out_rivals, crit,
+                 min_red, out_screened):
     """One chunk, every image from the raw input to its row of the result: the camera's pixel
     conversion and distortion correction, the used points, :func:`_k_fast` or else
     :func:`_k_exact`, and the residuals of every finite point.  ``cams`` (K, 13) camera table
     (:func:`.cameras._camera_table`), ``cam_of`` (B,) its row per image; ``tri[m, :ntri[m]]``
     :func:`.starts.triples` (m).  ``out_status``: a code of :data:`STATUSES`, or _PENDING for
     the images left to the numpy path (which then writes their rows).  ``out_rivals``: the other
-    minima the P3P check found within AMBIGUOUS_COST_RATIO of the winner's cost."""
+    minima the P3P check found within AMBIGUOUS_COST_RATIO of the winner's cost; ``crit`` (n + 1,)
+    the τ-test's critical value per number of used points, ``min_red`` the least redundancy
+    number it tests (a point near it goes to the numpy test), ``out_screened`` 1 where
+    :func:`_k_tau_clean` found no blunder (warnings.fill then skips the image's τ-test)."""
     B, n = xy.shape[0], xy.shape[1]
     obs = np.empty((n, 2))  # every point, corrected, relative to the principal point
     fin = np.empty(n, dtype=np.bool_)
@@ -171,6 +182,8 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
     ws = _k_workspace(n)
     R = np.empty((3, 3))
     C = np.empty(3)
+    A2 = np.empty((2, 6))
+    AQ = np.empty((2, 6))
     for b in range(B):
         cam = cams[cam_of[b]]
         fb, x0, y0 = cam[0], cam[1], cam[2]
@@ -199,6 +212,7 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
         out_nused[b] = m
         out_its[b] = 0
         out_rivals[b] = 0
+        out_screened[b] = 0
         out_status[b] = _PENDING
         if m < 3:
             out_status[b] = _TOO_FEW_CODE
@@ -245,6 +259,57 @@ def _kernel_impl(xy, P, mask, cams, cam_of, pixels, max_iter, prec_ratio, check_
             fz = -fb / qz
             out_res[b, k, 0] = obs[k, 0] - qx * fz
             out_res[b, k, 1] = obs[k, 1] - qy * fz
+        if m >= 5 and _k_tau_clean(P, b, out_C[b], R, fb, out_cov[b], s0, out_res, fin, mask, n, crit[m],
+                                   min_red, A2, AQ):
+            out_screened[b] = 1
+
+
+def _k_tau_clean(P, b, C, R, fb, cov, s0, res, fin, mask, n, crit, min_red, A, AQ):
+    """The τ-test per point of :func:`.warnings._tau` as a screen for one converged image: True
+    where every used point's τ is below the critical value ``crit`` by more than _TAU_MARGIN (no
+    blunder: nothing to name); False leaves the test to the numpy code, which decides (a
+    candidate, a redundancy number near zero, anything not finite).  The same numbers as there:
+    the Jacobian rows of :func:`.collinearity._camera_side` turned by Rᵀ, Q_vv,i = I − A_i·Σ·A_iᵀ/σ̂0²,
+    T_i = v_iᵀ·Q_vv,i⁻¹·v_i, τ_i = √T_i/σ̂0.  ``A``, ``AQ`` (2, 6) scratch."""
+    if not (s0 > 0.0 and np.isfinite(crit)):
+        return False
+    lim = crit * (1.0 - _TAU_MARGIN)
+    inv = 1.0 / (s0 * s0)
+    for k in range(n):
+        if not (fin[k] and mask[b, k]):
+            continue
+        d0, d1, d2 = P[b, k, 0] - C[0], P[b, k, 1] - C[1], P[b, k, 2] - C[2]
+        qx = R[0, 0] * d0 + R[1, 0] * d1 + R[2, 0] * d2
+        qy = R[0, 1] * d0 + R[1, 1] * d1 + R[2, 1] * d2
+        qz = R[0, 2] * d0 + R[1, 2] * d1 + R[2, 2] * d2
+        iz = 1.0 / qz
+        u, w = qx * iz, qy * iz
+        fiz, fu, fw = fb * iz, fb * u, fb * w
+        # camera-side rows (x∂C, x∂θ; y∂C, y∂θ), each turned by Rᵀ: (m·Rᵀ)_j = Σ_i m_i·R[j, i]
+        for j in range(3):
+            A[0, j] = fiz * R[j, 0] - fiz * u * R[j, 2]
+            A[0, 3 + j] = -fu * w * R[j, 0] + (fb + fu * u) * R[j, 1] - fw * R[j, 2]
+            A[1, j] = fiz * R[j, 1] - fiz * w * R[j, 2]
+            A[1, 3 + j] = (-fb - fw * w) * R[j, 0] + fu * w * R[j, 1] + fu * R[j, 2]
+        for r in range(2):
+            for j in range(6):
+                t = 0.0
+                for i in range(6):
+                    t += A[r, i] * cov[i, j]
+                AQ[r, j] = t
+        dxx = dyy = dxy = 0.0
+        for j in range(6):
+            dxx += AQ[0, j] * A[0, j]
+            dyy += AQ[1, j] * A[1, j]
+            dxy += AQ[0, j] * A[1, j]
+        qa, qd, qb = 1.0 - dxx * inv, 1.0 - dyy * inv, -dxy * inv
+        if not (qa > 2.0 * min_red and qd > 2.0 * min_red):
+            return False
+        vx, vy = res[b, k, 0], res[b, k, 1]
+        T = (qd * vx * vx - 2.0 * qb * vx * vy + qa * vy * vy) / (qa * qd - qb * qb)
+        if not (np.sqrt(max(T, 0.0)) / s0 <= lim):
+            return False
+    return True
 
 
 def _k_fill_nan(out_C, out_R, out_cov, out_s0, out_res, b):

@@ -66,7 +66,8 @@ class BatchWarnings:
     input (−1: none); ``worst`` (B,) the column of the largest |v| of a poor fit (−1);
     ``rivals`` (B,) other minima within the ambiguity ratio (the engines count them);
     ``gimbal`` (B,) 1 for pok, 2 for opk near gimbal lock; ``focal_length`` and
-    ``mm_per_pixel`` (B,) the images' cameras (NaN: no pixel size); ``snooping``: the τ-tests
+    ``mm_per_pixel`` (B,) the images' cameras (NaN: no pixel size); ``screened`` (B,) 1 where
+    the compiled engine's τ screen found no blunder (the test is skipped there); ``snooping``: the τ-tests
     of the rows with a suspect
     (the numbers of its test, :func:`_snooping` makes the test of them); ``extra``: further
     notes per row (the CRS frame's, RANSAC's), keyed by row; ``replaced``: the rows whose notes
@@ -80,6 +81,7 @@ class BatchWarnings:
     gimbal: np.ndarray
     focal_length: np.ndarray
     mm_per_pixel: np.ndarray
+    screened: np.ndarray
     snooping: Dict[int, tuple] = field(default_factory=dict)
     extra: Dict[int, Tuple[Note, ...]] = field(default_factory=dict)
     replaced: set = field(default_factory=set)
@@ -89,7 +91,7 @@ class BatchWarnings:
         return cls(flags=np.zeros(B, dtype=np.uint8), suspect=np.full(B, -1, dtype=np.int64),
                    worst=np.full(B, -1, dtype=np.int64), rivals=np.zeros(B, dtype=np.int8),
                    gimbal=np.zeros(B, dtype=np.uint8), focal_length=np.full(B, np.nan),
-                   mm_per_pixel=np.full(B, np.nan))
+                   mm_per_pixel=np.full(B, np.nan), screened=np.zeros(B, dtype=np.uint8))
 
     def __len__(self):
         return len(self.flags)
@@ -100,6 +102,7 @@ class BatchWarnings:
         where = {int(r): k for k, r in enumerate(idx.tolist())}
         return BatchWarnings(self.flags[idx], self.suspect[idx], self.worst[idx], self.rivals[idx],
                              self.gimbal[idx], self.focal_length[idx], self.mm_per_pixel[idx],
+                             self.screened[idx],
                              {where[r]: v for r, v in self.snooping.items() if r in where},
                              {where[r]: v for r, v in self.extra.items() if r in where},
                              {where[r] for r in self.replaced if r in where})
@@ -203,6 +206,14 @@ def camera_values(cams, B: int) -> Tuple[np.ndarray, np.ndarray]:
     return table[of, 0], table[of, 1]
 
 
+def screen_table(n: int) -> Tuple[np.ndarray, float]:
+    """What the compiled engine's τ screen needs for images of at most ``n`` points: the
+    critical value per number of used points m (r = 2m − 6; NaN below 5 points, no test) and
+    the least redundancy number tested."""
+    return (np.array([_critical(np.array([2 * m - 6]))[0] if m >= 5 else np.nan for m in range(n + 1)]),
+            MIN_REDUNDANCY_NUMBER)
+
+
 def fill(out, xy, P, mask, start: int = 0, stop: Optional[int] = None) -> None:
     """Compute the warnings of ``out``'s rows start … stop − 1 into ``out.checks``.
 
@@ -240,7 +251,8 @@ def _fill_chunk(out, P, use, s, e):
         w.gimbal[s:e][near] |= bit
         flags[near] |= BIT["gimbal_lock"]
     # the τ-test per point: from 5 points (r = 4; no test below r = 3)
-    test = ok & (m >= 5) & (s0 > 0)
+    # (screened: the compiled engine's τ screen found no blunder there)
+    test = ok & (m >= 5) & (s0 > 0) & (w.screened[s:e] == 0)
     if test.all():  # the common case: views, no gathering
         flags[_tau(out, P, use, m, s, slice(s, e))] |= BIT["blunder"]
     elif test.any():
@@ -318,4 +330,4 @@ def _snooping(block, t):
     return test, cols
 
 
-__all__ = ["BIT", "CODES", "BatchWarnings", "camera_values", "fill"]
+__all__ = ["BIT", "CODES", "BatchWarnings", "camera_values", "fill", "screen_table"]

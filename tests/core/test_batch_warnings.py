@@ -84,6 +84,10 @@ def test_a_40_pixel_blunder_is_named_as_the_single_solve_names_it(engine):
             assert not s_blunder and not b_blunder and res.suspect[b] == -1, b
         assert [(n.point, n.message) for n in b_blunder] == [(n.point, n.message) for n in s_blunder]
         assert _codes(res.notes(b, ids)) == _codes(single.warnings), b
+    # the compiled engine screens the clean images in its kernel (their τ-test skipped), never a blundered one
+    screened = res.checks.screened.astype(bool)
+    assert not screened[list(blundered)].any()
+    assert screened.sum() == (len(xy) - len(blundered) if engine == "numba" else 0)
 
 
 @pytest.mark.parametrize("engine", ["numpy", "numba"])
