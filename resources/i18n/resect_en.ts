@@ -59,7 +59,7 @@
             <translation>Delete pair(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dem_heights.py" line="71" />
+            <location filename="../../plugin/dem_heights.py" line="53" />
             <source>{0}: a DEM must be a raster file (GDAL), not a {1} layer</source>
             <translation>{0}: a DEM must be a raster file (GDAL), not a {1} layer</translation>
         </message>
@@ -69,97 +69,97 @@
             <translation>Resect — space resection</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="328" />
+            <location filename="../../plugin/dock.py" line="330" />
             <source>Open the image</source>
             <translation>Open the image</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="329" />
+            <location filename="../../plugin/dock.py" line="331" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="383" />
+            <location filename="../../plugin/dock.py" line="385" />
             <source>Solving the pairs of this image…</source>
             <translation>Solving the pairs of this image…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="451" />
+            <location filename="../../plugin/dock.py" line="453" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>No redundancy: residuals are zero by construction</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="629" />
+            <location filename="../../plugin/dock.py" line="632" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>Pick at least 3 pairs: a point on the image, then its control point on the map.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="249" />
+            <location filename="../../plugin/dock.py" line="251" />
             <source>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</source>
             <translation>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="428" />
+            <location filename="../../plugin/dock.py" line="430" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="433" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>Next: choose the control point layer in the Inputs tab, then pick pairs.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="387" />
+            <location filename="../../plugin/dock.py" line="389" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>No pairs on this image yet: pick them.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="435" />
+            <location filename="../../plugin/dock.py" line="437" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>{0} control point(s) paired, {1} needed to solve</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="484" />
+            <location filename="../../plugin/dock.py" line="486" />
             <source>No consistent pose with every point: {0}</source>
             <translation>No consistent pose with every point: {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="495" />
+            <location filename="../../plugin/dock.py" line="497" />
             <source>Leave out point(s) {0}</source>
             <translation>Leave out point(s) {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="368" />
+            <location filename="../../plugin/dock.py" line="370" />
             <source>Camera: from the project</source>
             <translation>Camera: from the project</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="471" />
+            <location filename="../../plugin/dock.py" line="473" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="386" />
+            <location filename="../../plugin/dock.py" line="388" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>{0} pair(s) picked on this image before.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="440" />
+            <location filename="../../plugin/dock.py" line="442" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>Next: the camera ({0}); {1}.</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="545" />
+            <location filename="../../plugin/dock.py" line="547" />
             <source>The DEM {0} is not used: {1}</source>
             <translation>The DEM {0} is not used: {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="568" />
+            <location filename="../../plugin/dock.py" line="570" />
             <source>The DEM {0} cannot be used: {1}</source>
             <translation>The DEM {0} cannot be used: {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="359" />
+            <location filename="../../plugin/dock.py" line="361" />
             <source>Cannot open the image {0}: {1}</source>
             <translation>Cannot open the image {0}: {1}</translation>
         </message>
@@ -399,6 +399,26 @@
             <translation>{0}: cannot transform its map coordinates into the control layer's CRS {1} ({2})</translation>
         </message>
         <message>
+            <location filename="../../plugin/image_canvas.py" line="50" />
+            <source>GDAL cannot read it</source>
+            <translation>GDAL cannot read it</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="64" />
+            <source>no such file</source>
+            <translation>no such file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="66" />
+            <source>a folder, not an image</source>
+            <translation>a folder, not an image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="73" />
+            <source>not an image GDAL can read (no raster bands)</source>
+            <translation>not an image GDAL can read (no raster bands)</translation>
+        </message>
+        <message>
             <location filename="../../plugin/image_overlay.py" line="132" />
             <source>Heights of {0} from the DEM: {1}</source>
             <translation>Heights of {0} from the DEM: {1}</translation>
@@ -469,252 +489,252 @@
             <translation>Decentring distortion p1, p2 (Brown)</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="132" />
-            <source>Image</source>
-            <translation>Image</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="140" />
-            <source>Open…</source>
-            <translation>Open…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="144" />
-            <source>Raster layer</source>
-            <translation>Raster layer</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="145" />
-            <source>(no image)</source>
-            <translation>(no image)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="147" />
-            <source>File</source>
-            <translation>File</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="151" />
-            <source>Ground control</source>
-            <translation>Ground control</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="158" />
-            <source>Point layer</source>
-            <translation>Point layer</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
-            <source>Id field</source>
-            <translation>Id field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="167" />
-            <source>Empty: the Z of the point geometry</source>
-            <translation>Empty: the Z of the point geometry</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="168" />
-            <source>Z field</source>
-            <translation>Z field</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="172" />
-            <source>CRS</source>
-            <translation>CRS</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="176" />
-            <source>Camera</source>
-            <translation>Camera</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="210" />
-            <source>Load JSON…</source>
-            <translation>Load JSON…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="212" />
-            <source>Load the camera from a camera JSON file</source>
-            <translation>Load the camera from a camera JSON file</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="213" />
-            <source>Save JSON…</source>
-            <translation>Save JSON…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="215" />
-            <source>Save the camera as a camera JSON file</source>
-            <translation>Save the camera as a camera JSON file</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="222" />
-            <source>Solution</source>
-            <translation>Solution</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="229" />
-            <source>Method</source>
-            <translation>Method</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="232" />
-            <source>φ-ω-κ (pok)</source>
-            <translation>φ-ω-κ (pok)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="233" />
-            <source>ω-φ-κ (opk)</source>
-            <translation>ω-φ-κ (opk)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="234" />
-            <source>Angles</source>
-            <translation>Angles</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="239" />
-            <source>Angle unit</source>
-            <translation>Angle unit</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="245" />
-            <source>Frame</source>
-            <translation>Frame</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="246" />
-            <source>Robust solve (RANSAC)</source>
-            <translation>Robust solve (RANSAC)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="248" />
-            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
-            <translation>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="257" />
-            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
-            <translation>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="260" />
-            <source>Data snooping</source>
-            <translation>Data snooping</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="264" />
-            <source>automatic</source>
-            <translation>automatic</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="265" />
-            <source>How many times longer than they are the residual vectors are drawn</source>
-            <translation>How many times longer than they are the residual vectors are drawn</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="266" />
-            <source>Residual vectors ×</source>
-            <translation>Residual vectors ×</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="203" />
-            <source>Image size</source>
-            <translation>Image size</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="226" />
-            <source>pyramid + collinearity adjustment</source>
-            <translation>pyramid + collinearity adjustment</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="226" />
-            <source>pyramid method only</source>
-            <translation>pyramid method only</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="227" />
-            <source>collinearity adjustment only</source>
-            <translation>collinearity adjustment only</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>degrees</source>
-            <translation>degrees</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>radians</source>
-            <translation>radians</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>gon</source>
-            <translation>gon</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="242" />
-            <source>cartesian (no CRS)</source>
-            <translation>cartesian (no CRS)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="242" />
-            <source>local ENU</source>
-            <translation>local ENU</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="243" />
-            <source>map grid</source>
-            <translation>map grid</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="254" />
-            <source>flag the suspect</source>
-            <translation>flag the suspect</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="254" />
-            <source>remove suspects one by one</source>
-            <translation>remove suspects one by one</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="255" />
-            <source>off</source>
-            <translation>off</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="293" />
-            <source>Camera: typed in</source>
-            <translation>Camera: typed in</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="327" />
-            <source>none (cartesian coordinates)</source>
-            <translation>none (cartesian coordinates)</translation>
-        </message>
-        <message>
             <location filename="../../plugin/inputs_widget.py" line="407" />
             <source>camera</source>
             <translation>camera</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="402" />
+            <location filename="../../plugin/inputs_widget.py" line="133" />
+            <source>Image</source>
+            <translation>Image</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="141" />
+            <source>Open…</source>
+            <translation>Open…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="145" />
+            <source>Raster layer</source>
+            <translation>Raster layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <source>(no image)</source>
+            <translation>(no image)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="148" />
+            <source>File</source>
+            <translation>File</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="152" />
+            <source>Ground control</source>
+            <translation>Ground control</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="159" />
+            <source>Point layer</source>
+            <translation>Point layer</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="163" />
+            <source>Id field</source>
+            <translation>Id field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="168" />
+            <source>Empty: the Z of the point geometry</source>
+            <translation>Empty: the Z of the point geometry</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="169" />
+            <source>Z field</source>
+            <translation>Z field</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="173" />
+            <source>CRS</source>
+            <translation>CRS</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="177" />
+            <source>Camera</source>
+            <translation>Camera</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="211" />
+            <source>Load JSON…</source>
+            <translation>Load JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="213" />
+            <source>Load the camera from a camera JSON file</source>
+            <translation>Load the camera from a camera JSON file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="214" />
+            <source>Save JSON…</source>
+            <translation>Save JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="216" />
+            <source>Save the camera as a camera JSON file</source>
+            <translation>Save the camera as a camera JSON file</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="223" />
+            <source>Solution</source>
+            <translation>Solution</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="230" />
+            <source>Method</source>
+            <translation>Method</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="233" />
+            <source>φ-ω-κ (pok)</source>
+            <translation>φ-ω-κ (pok)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="234" />
+            <source>ω-φ-κ (opk)</source>
+            <translation>ω-φ-κ (opk)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="235" />
+            <source>Angles</source>
+            <translation>Angles</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="240" />
+            <source>Angle unit</source>
+            <translation>Angle unit</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="246" />
+            <source>Frame</source>
+            <translation>Frame</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="247" />
+            <source>Robust solve (RANSAC)</source>
+            <translation>Robust solve (RANSAC)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="249" />
+            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="258" />
+            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
+            <translation>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="261" />
+            <source>Data snooping</source>
+            <translation>Data snooping</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="265" />
+            <source>automatic</source>
+            <translation>automatic</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="266" />
+            <source>How many times longer than they are the residual vectors are drawn</source>
+            <translation>How many times longer than they are the residual vectors are drawn</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="267" />
+            <source>Residual vectors ×</source>
+            <translation>Residual vectors ×</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="204" />
+            <source>Image size</source>
+            <translation>Image size</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <source>pyramid + collinearity adjustment</source>
+            <translation>pyramid + collinearity adjustment</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <source>pyramid method only</source>
+            <translation>pyramid method only</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="228" />
+            <source>collinearity adjustment only</source>
+            <translation>collinearity adjustment only</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>degrees</source>
+            <translation>degrees</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>radians</source>
+            <translation>radians</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>gon</source>
+            <translation>gon</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="243" />
+            <source>cartesian (no CRS)</source>
+            <translation>cartesian (no CRS)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="243" />
+            <source>local ENU</source>
+            <translation>local ENU</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="244" />
+            <source>map grid</source>
+            <translation>map grid</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="255" />
+            <source>flag the suspect</source>
+            <translation>flag the suspect</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="255" />
+            <source>remove suspects one by one</source>
+            <translation>remove suspects one by one</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="256" />
+            <source>off</source>
+            <translation>off</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="294" />
+            <source>Camera: typed in</source>
+            <translation>Camera: typed in</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="328" />
+            <source>none (cartesian coordinates)</source>
+            <translation>none (cartesian coordinates)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="403" />
             <source>{0}: enter the focal length</source>
             <translation>{0}: enter the focal length</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="405" />
+            <location filename="../../plugin/inputs_widget.py" line="406" />
             <source>{0}: enter the pixel size</source>
             <translation>{0}: enter the pixel size</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="399" />
+            <location filename="../../plugin/inputs_widget.py" line="400" />
             <source>{0}: not a number ({1})</source>
             <translation>{0}: not a number ({1})</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="413" />
+            <location filename="../../plugin/inputs_widget.py" line="415" />
             <source>{0}: {1}</source>
             <translation>{0}: {1}</translation>
         </message>
@@ -734,7 +754,7 @@
             <translation>A ground point from the map needs its height: choose a DEM under “Heights from the DEM” (or click a control point)</translation>
         </message>
         <message>
-            <location filename="../../plugin/map_ground.py" line="89" />
+            <location filename="../../plugin/map_ground.py" line="90" />
             <source>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</source>
             <translation>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</translation>
         </message>
@@ -749,87 +769,87 @@
             <translation>The map point cannot be transformed to {0}: {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="90" />
+            <location filename="../../plugin/monoplot_tool.py" line="91" />
             <source>it is not a valid image point</source>
             <translation>it is not a valid image point</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot points</source>
             <translation>Monoplot points</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot lines</source>
             <translation>Monoplot lines</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot polygons</source>
             <translation>Monoplot polygons</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="502" />
+            <location filename="../../plugin/monoplot_tool.py" line="496" />
             <source>New layer</source>
             <translation>New layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="504" />
+            <location filename="../../plugin/monoplot_tool.py" line="498" />
             <source>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</source>
             <translation>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="105" />
+            <location filename="../../plugin/monoplot_tool.py" line="106" />
             <source>planimetric: no ellipsoid</source>
             <translation>planimetric: no ellipsoid</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="149" />
+            <location filename="../../plugin/monoplot_tool.py" line="152" />
             <source>Monoplot: solve the pose first</source>
             <translation>Monoplot: solve the pose first</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="151" />
+            <location filename="../../plugin/monoplot_tool.py" line="154" />
             <source>Monoplot: choose the DEM layer</source>
             <translation>Monoplot: choose the DEM layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>point</source>
             <translation>point</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>line</source>
             <translation>line</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>polygon</source>
             <translation>polygon</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="498" />
+            <location filename="../../plugin/monoplot_tool.py" line="492" />
             <source>Monoplot into</source>
             <translation>Monoplot into</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="86" />
+            <location filename="../../plugin/monoplot_tool.py" line="87" />
             <source>its ray passes above the horizon and never meets the DEM</source>
             <translation>its ray passes above the horizon and never meets the DEM</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="87" />
+            <location filename="../../plugin/monoplot_tool.py" line="88" />
             <source>its ray leaves the DEM's extent before it meets the terrain</source>
             <translation>its ray leaves the DEM's extent before it meets the terrain</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="88" />
+            <location filename="../../plugin/monoplot_tool.py" line="89" />
             <source>its ray runs into a no-data area of the DEM</source>
             <translation>its ray runs into a no-data area of the DEM</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="89" />
+            <location filename="../../plugin/monoplot_tool.py" line="90" />
             <source>the camera is below the DEM's surface</source>
             <translation>the camera is below the DEM's surface</translation>
         </message>
@@ -839,97 +859,97 @@
             <translation>choose the DEM layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="183" />
+            <location filename="../../plugin/monoplot_tool.py" line="177" />
             <source>solve the pose first</source>
             <translation>solve the pose first</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="244" />
+            <location filename="../../plugin/monoplot_tool.py" line="238" />
             <source>Monoplot: cannot create the new layer</source>
             <translation>Monoplot: cannot create the new layer</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="430" />
+            <location filename="../../plugin/monoplot_tool.py" line="424" />
             <source>Monoplot: click the first vertex</source>
             <translation>Monoplot: click the first vertex</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="104" />
+            <location filename="../../plugin/monoplot_tool.py" line="105" />
             <source>on the ellipsoid {0}</source>
             <translation>on the ellipsoid {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="107" />
+            <location filename="../../plugin/monoplot_tool.py" line="108" />
             <source>area {0}, perimeter {1} ({2})</source>
             <translation>area {0}, perimeter {1} ({2})</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="110" />
+            <location filename="../../plugin/monoplot_tool.py" line="111" />
             <source>length {0} ({1})</source>
             <translation>length {0} ({1})</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="274" />
+            <location filename="../../plugin/monoplot_tool.py" line="268" />
             <source>Monoplot: add a {0}</source>
             <translation>Monoplot: add a {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="416" />
+            <location filename="../../plugin/monoplot_tool.py" line="410" />
             <source>Monoplot: {0} added to {1}{2}</source>
             <translation>Monoplot: {0} added to {1}{2}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="433" />
+            <location filename="../../plugin/monoplot_tool.py" line="427" />
             <source>Monoplot {0}: {1} vertices</source>
             <translation>Monoplot {0}: {1} vertices</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="434" />
+            <location filename="../../plugin/monoplot_tool.py" line="428" />
             <source>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</source>
             <translation>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="259" />
+            <location filename="../../plugin/monoplot_tool.py" line="253" />
             <source>Monoplot: the shape does not fit the geometry type of {0}</source>
             <translation>Monoplot: the shape does not fit the geometry type of {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="272" />
+            <location filename="../../plugin/monoplot_tool.py" line="266" />
             <source>Monoplot: the layer {0} cannot be edited</source>
             <translation>Monoplot: the layer {0} cannot be edited</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="277" />
+            <location filename="../../plugin/monoplot_tool.py" line="271" />
             <source>Monoplot: the layer {0} refused the feature</source>
             <translation>Monoplot: the layer {0} refused the feature</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="356" />
+            <location filename="../../plugin/monoplot_tool.py" line="350" />
             <source>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</source>
             <translation>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="383" />
+            <location filename="../../plugin/monoplot_tool.py" line="377" />
             <source>Monoplot: the {0} was dropped</source>
             <translation>Monoplot: the {0} was dropped</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="392" />
+            <location filename="../../plugin/monoplot_tool.py" line="386" />
             <source>Monoplot: a {0} needs at least {1} vertices ({2} so far)</source>
             <translation>Monoplot: a {0} needs at least {1} vertices ({2} so far)</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="403" />
+            <location filename="../../plugin/monoplot_tool.py" line="397" />
             <source>Monoplot: vertex {0} no longer meets the DEM: {1}</source>
             <translation>Monoplot: vertex {0} no longer meets the DEM: {1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="254" />
+            <location filename="../../plugin/monoplot_tool.py" line="248" />
             <source>Monoplot: cannot transform the shape into the CRS of {0} ({1})</source>
             <translation>Monoplot: cannot transform the shape into the CRS of {0} ({1})</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="352" />
+            <location filename="../../plugin/monoplot_tool.py" line="346" />
             <source>Monoplot: {0}</source>
             <translation>Monoplot: {0}</translation>
         </message>

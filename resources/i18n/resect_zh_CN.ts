@@ -59,7 +59,7 @@
             <translation>删除点对 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dem_heights.py" line="71" />
+            <location filename="../../plugin/dem_heights.py" line="53" />
             <source>{0}: a DEM must be a raster file (GDAL), not a {1} layer</source>
             <translation>{0}：DEM 必须是栅格文件（GDAL），而不是 {1} 图层</translation>
         </message>
@@ -69,97 +69,97 @@
             <translation>Resect — 空间后方交会</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="328" />
+            <location filename="../../plugin/dock.py" line="330" />
             <source>Open the image</source>
             <translation>打开影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="329" />
+            <location filename="../../plugin/dock.py" line="331" />
             <source>Images (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;All files (*)</source>
             <translation>影像 (*.tif *.tiff *.jpg *.jpeg *.png *.jp2 *.vrt);;所有文件 (*)</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="383" />
+            <location filename="../../plugin/dock.py" line="385" />
             <source>Solving the pairs of this image…</source>
             <translation>正在解算此影像的点对…</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="451" />
+            <location filename="../../plugin/dock.py" line="453" />
             <source>No redundancy: residuals are zero by construction</source>
             <translation>无多余观测：残差按构造为零</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="629" />
+            <location filename="../../plugin/dock.py" line="632" />
             <source>Pick at least 3 pairs: a point on the image, then its control point on the map.</source>
             <translation>至少采集 3 个点对：先在影像上点击像点，再在地图上点击对应的控制点。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="249" />
+            <location filename="../../plugin/dock.py" line="251" />
             <source>Monoplot: click vertices on the image; right click or Enter finishes, Backspace takes the last one back, Esc drops the shape.</source>
             <translation>单像测图：在影像上点击节点；右键或回车结束，退格键撤销最后一个节点，Esc 放弃图形。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="428" />
+            <location filename="../../plugin/dock.py" line="430" />
             <source>Next: open the image (toolbar or Inputs tab), choose the control point layer, then pick pairs.</source>
             <translation>下一步：打开影像（工具栏或“输入”选项卡），选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="431" />
+            <location filename="../../plugin/dock.py" line="433" />
             <source>Next: choose the control point layer in the Inputs tab, then pick pairs.</source>
             <translation>下一步：在“输入”选项卡中选择控制点图层，然后采集点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="387" />
+            <location filename="../../plugin/dock.py" line="389" />
             <source>No pairs on this image yet: pick them.</source>
             <translation>此影像尚无点对：请采集。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="435" />
+            <location filename="../../plugin/dock.py" line="437" />
             <source>{0} control point(s) paired, {1} needed to solve</source>
             <translation>已配对 {0} 个控制点，解算需要 {1} 个</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="484" />
+            <location filename="../../plugin/dock.py" line="486" />
             <source>No consistent pose with every point: {0}</source>
             <translation>使用全部点无法得到一致的位姿：{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="495" />
+            <location filename="../../plugin/dock.py" line="497" />
             <source>Leave out point(s) {0}</source>
             <translation>剔除点 {0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="368" />
+            <location filename="../../plugin/dock.py" line="370" />
             <source>Camera: from the project</source>
             <translation>相机：来自工程</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="471" />
+            <location filename="../../plugin/dock.py" line="473" />
             <source>The fit is poor. The robust solve finds a consistent pose without point(s) {0}.</source>
             <translation>拟合较差。稳健解算在去掉点 {0} 后得到一致的位姿。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="386" />
+            <location filename="../../plugin/dock.py" line="388" />
             <source>{0} pair(s) picked on this image before.</source>
             <translation>此影像之前已采集 {0} 个点对。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="440" />
+            <location filename="../../plugin/dock.py" line="442" />
             <source>Next: the camera ({0}); {1}.</source>
             <translation>下一步：相机（{0}）；{1}。</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="545" />
+            <location filename="../../plugin/dock.py" line="547" />
             <source>The DEM {0} is not used: {1}</source>
             <translation>未使用 DEM {0}：{1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="568" />
+            <location filename="../../plugin/dock.py" line="570" />
             <source>The DEM {0} cannot be used: {1}</source>
             <translation>无法使用 DEM {0}：{1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/dock.py" line="359" />
+            <location filename="../../plugin/dock.py" line="361" />
             <source>Cannot open the image {0}: {1}</source>
             <translation>无法打开影像 {0}：{1}</translation>
         </message>
@@ -399,6 +399,26 @@
             <translation>{0}：无法将其地图坐标转换到控制点图层的坐标参考系 {1}（{2}）</translation>
         </message>
         <message>
+            <location filename="../../plugin/image_canvas.py" line="50" />
+            <source>GDAL cannot read it</source>
+            <translation>GDAL 无法读取</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="64" />
+            <source>no such file</source>
+            <translation>文件不存在</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="66" />
+            <source>a folder, not an image</source>
+            <translation>这是一个文件夹，不是影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/image_canvas.py" line="73" />
+            <source>not an image GDAL can read (no raster bands)</source>
+            <translation>不是 GDAL 能读取的影像（没有栅格波段）</translation>
+        </message>
+        <message>
             <location filename="../../plugin/image_overlay.py" line="132" />
             <source>Heights of {0} from the DEM: {1}</source>
             <translation>从 DEM 取 {0} 的高程：{1}</translation>
@@ -469,252 +489,252 @@
             <translation>偏心畸变 p1, p2（Brown 模型）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="132" />
-            <source>Image</source>
-            <translation>影像</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="140" />
-            <source>Open…</source>
-            <translation>打开…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="144" />
-            <source>Raster layer</source>
-            <translation>栅格图层</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="145" />
-            <source>(no image)</source>
-            <translation>（无影像）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="147" />
-            <source>File</source>
-            <translation>文件</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="151" />
-            <source>Ground control</source>
-            <translation>地面控制</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="158" />
-            <source>Point layer</source>
-            <translation>点图层</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="162" />
-            <source>Id field</source>
-            <translation>编号字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="167" />
-            <source>Empty: the Z of the point geometry</source>
-            <translation>留空：使用点几何的 Z 值</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="168" />
-            <source>Z field</source>
-            <translation>Z 字段</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="172" />
-            <source>CRS</source>
-            <translation>坐标参考系</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="176" />
-            <source>Camera</source>
-            <translation>相机</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="210" />
-            <source>Load JSON…</source>
-            <translation>加载 JSON…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="212" />
-            <source>Load the camera from a camera JSON file</source>
-            <translation>从相机 JSON 文件加载相机</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="213" />
-            <source>Save JSON…</source>
-            <translation>保存 JSON…</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="215" />
-            <source>Save the camera as a camera JSON file</source>
-            <translation>将相机保存为相机 JSON 文件</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="222" />
-            <source>Solution</source>
-            <translation>解算</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="229" />
-            <source>Method</source>
-            <translation>方法</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="232" />
-            <source>φ-ω-κ (pok)</source>
-            <translation>φ-ω-κ (pok)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="233" />
-            <source>ω-φ-κ (opk)</source>
-            <translation>ω-φ-κ (opk)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="234" />
-            <source>Angles</source>
-            <translation>转角系统</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="239" />
-            <source>Angle unit</source>
-            <translation>角度单位</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="245" />
-            <source>Frame</source>
-            <translation>解算坐标系</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="246" />
-            <source>Robust solve (RANSAC)</source>
-            <translation>稳健解算（RANSAC）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="248" />
-            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
-            <translation>始终进行稳健解算：RANSAC 剔除不一致的点。关闭时，若无一致位姿或拟合较差，仍会运行稳健解算并提供其结果</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="257" />
-            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
-            <translation>平差后的数据探测：标记检验统计量最大且超过临界值的点，或将其剔除后重新解算，直至没有此类点（至少保留 4 个点）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="260" />
-            <source>Data snooping</source>
-            <translation>数据探测</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="264" />
-            <source>automatic</source>
-            <translation>自动</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="265" />
-            <source>How many times longer than they are the residual vectors are drawn</source>
-            <translation>残差矢量绘制时的放大倍数</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="266" />
-            <source>Residual vectors ×</source>
-            <translation>残差矢量放大 ×</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="203" />
-            <source>Image size</source>
-            <translation>影像尺寸</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="226" />
-            <source>pyramid + collinearity adjustment</source>
-            <translation>金字塔法 + 共线方程平差</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="226" />
-            <source>pyramid method only</source>
-            <translation>仅金字塔法</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="227" />
-            <source>collinearity adjustment only</source>
-            <translation>仅共线方程平差</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>degrees</source>
-            <translation>度</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>radians</source>
-            <translation>弧度</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="237" />
-            <source>gon</source>
-            <translation>百分度 (gon)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="242" />
-            <source>cartesian (no CRS)</source>
-            <translation>笛卡尔坐标（不用坐标参考系）</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="242" />
-            <source>local ENU</source>
-            <translation>局部东北天 (ENU)</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="243" />
-            <source>map grid</source>
-            <translation>地图格网</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="254" />
-            <source>flag the suspect</source>
-            <translation>标记可疑点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="254" />
-            <source>remove suspects one by one</source>
-            <translation>逐个剔除可疑点</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="255" />
-            <source>off</source>
-            <translation>关闭</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="293" />
-            <source>Camera: typed in</source>
-            <translation>相机：手工输入</translation>
-        </message>
-        <message>
-            <location filename="../../plugin/inputs_widget.py" line="327" />
-            <source>none (cartesian coordinates)</source>
-            <translation>无（笛卡尔坐标）</translation>
-        </message>
-        <message>
             <location filename="../../plugin/inputs_widget.py" line="407" />
             <source>camera</source>
             <translation>相机</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="402" />
+            <location filename="../../plugin/inputs_widget.py" line="133" />
+            <source>Image</source>
+            <translation>影像</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="141" />
+            <source>Open…</source>
+            <translation>打开…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="145" />
+            <source>Raster layer</source>
+            <translation>栅格图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="146" />
+            <source>(no image)</source>
+            <translation>（无影像）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="148" />
+            <source>File</source>
+            <translation>文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="152" />
+            <source>Ground control</source>
+            <translation>地面控制</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="159" />
+            <source>Point layer</source>
+            <translation>点图层</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="163" />
+            <source>Id field</source>
+            <translation>编号字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="168" />
+            <source>Empty: the Z of the point geometry</source>
+            <translation>留空：使用点几何的 Z 值</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="169" />
+            <source>Z field</source>
+            <translation>Z 字段</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="173" />
+            <source>CRS</source>
+            <translation>坐标参考系</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="177" />
+            <source>Camera</source>
+            <translation>相机</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="211" />
+            <source>Load JSON…</source>
+            <translation>加载 JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="213" />
+            <source>Load the camera from a camera JSON file</source>
+            <translation>从相机 JSON 文件加载相机</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="214" />
+            <source>Save JSON…</source>
+            <translation>保存 JSON…</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="216" />
+            <source>Save the camera as a camera JSON file</source>
+            <translation>将相机保存为相机 JSON 文件</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="223" />
+            <source>Solution</source>
+            <translation>解算</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="230" />
+            <source>Method</source>
+            <translation>方法</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="233" />
+            <source>φ-ω-κ (pok)</source>
+            <translation>φ-ω-κ (pok)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="234" />
+            <source>ω-φ-κ (opk)</source>
+            <translation>ω-φ-κ (opk)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="235" />
+            <source>Angles</source>
+            <translation>转角系统</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="240" />
+            <source>Angle unit</source>
+            <translation>角度单位</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="246" />
+            <source>Frame</source>
+            <translation>解算坐标系</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="247" />
+            <source>Robust solve (RANSAC)</source>
+            <translation>稳健解算（RANSAC）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="249" />
+            <source>Always solve robustly: RANSAC leaves out the points that disagree. Off, the robust solve still runs when there is no consistent pose or the fit is poor, and its result is offered</source>
+            <translation>始终进行稳健解算：RANSAC 剔除不一致的点。关闭时，若无一致位姿或拟合较差，仍会运行稳健解算并提供其结果</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="258" />
+            <source>Data snooping after the adjustment: flag the point with the largest test statistic above the critical value, or remove it and solve again until none is left (at least 4 points kept)</source>
+            <translation>平差后的数据探测：标记检验统计量最大且超过临界值的点，或将其剔除后重新解算，直至没有此类点（至少保留 4 个点）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="261" />
+            <source>Data snooping</source>
+            <translation>数据探测</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="265" />
+            <source>automatic</source>
+            <translation>自动</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="266" />
+            <source>How many times longer than they are the residual vectors are drawn</source>
+            <translation>残差矢量绘制时的放大倍数</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="267" />
+            <source>Residual vectors ×</source>
+            <translation>残差矢量放大 ×</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="204" />
+            <source>Image size</source>
+            <translation>影像尺寸</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <source>pyramid + collinearity adjustment</source>
+            <translation>金字塔法 + 共线方程平差</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="227" />
+            <source>pyramid method only</source>
+            <translation>仅金字塔法</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="228" />
+            <source>collinearity adjustment only</source>
+            <translation>仅共线方程平差</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>degrees</source>
+            <translation>度</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>radians</source>
+            <translation>弧度</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="238" />
+            <source>gon</source>
+            <translation>百分度 (gon)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="243" />
+            <source>cartesian (no CRS)</source>
+            <translation>笛卡尔坐标（不用坐标参考系）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="243" />
+            <source>local ENU</source>
+            <translation>局部东北天 (ENU)</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="244" />
+            <source>map grid</source>
+            <translation>地图格网</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="255" />
+            <source>flag the suspect</source>
+            <translation>标记可疑点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="255" />
+            <source>remove suspects one by one</source>
+            <translation>逐个剔除可疑点</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="256" />
+            <source>off</source>
+            <translation>关闭</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="294" />
+            <source>Camera: typed in</source>
+            <translation>相机：手工输入</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="328" />
+            <source>none (cartesian coordinates)</source>
+            <translation>无（笛卡尔坐标）</translation>
+        </message>
+        <message>
+            <location filename="../../plugin/inputs_widget.py" line="403" />
             <source>{0}: enter the focal length</source>
             <translation>{0}：请输入焦距</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="405" />
+            <location filename="../../plugin/inputs_widget.py" line="406" />
             <source>{0}: enter the pixel size</source>
             <translation>{0}：请输入像素尺寸</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="399" />
+            <location filename="../../plugin/inputs_widget.py" line="400" />
             <source>{0}: not a number ({1})</source>
             <translation>{0}：不是数字（{1}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/inputs_widget.py" line="413" />
+            <location filename="../../plugin/inputs_widget.py" line="415" />
             <source>{0}: {1}</source>
             <translation>{0}：{1}</translation>
         </message>
@@ -734,7 +754,7 @@
             <translation>从地图取地面点需要其高程：请在“高程取自 DEM”中选择 DEM（或点击控制点）</translation>
         </message>
         <message>
-            <location filename="../../plugin/map_ground.py" line="89" />
+            <location filename="../../plugin/map_ground.py" line="90" />
             <source>The DEM {0} has no height at X {1:.3f}, Y {2:.3f} (outside it, or no data there)</source>
             <translation>DEM {0} 在 X {1:.3f}、Y {2:.3f} 处没有高程（在其范围之外，或该处无数据）</translation>
         </message>
@@ -749,87 +769,87 @@
             <translation>无法将地图点转换到 {0}：{1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="90" />
+            <location filename="../../plugin/monoplot_tool.py" line="91" />
             <source>it is not a valid image point</source>
             <translation>它不是有效的像点</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot points</source>
             <translation>单像测图：点</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot lines</source>
             <translation>单像测图：线</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="479" />
+            <location filename="../../plugin/monoplot_tool.py" line="473" />
             <source>Monoplot polygons</source>
             <translation>单像测图：面</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="502" />
+            <location filename="../../plugin/monoplot_tool.py" line="496" />
             <source>New layer</source>
             <translation>新建图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="504" />
+            <location filename="../../plugin/monoplot_tool.py" line="498" />
             <source>The layer the monoplotted features go into (of the drawn geometry type), or a new memory layer in the control's CRS</source>
             <translation>单像测图要素写入的图层（与所绘几何类型相同），或控制点坐标系下新建的内存图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="105" />
+            <location filename="../../plugin/monoplot_tool.py" line="106" />
             <source>planimetric: no ellipsoid</source>
             <translation>平面量算：无椭球</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="149" />
+            <location filename="../../plugin/monoplot_tool.py" line="152" />
             <source>Monoplot: solve the pose first</source>
             <translation>单像测图：请先解算姿态</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="151" />
+            <location filename="../../plugin/monoplot_tool.py" line="154" />
             <source>Monoplot: choose the DEM layer</source>
             <translation>单像测图：请选择 DEM 图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>point</source>
             <translation>点</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>line</source>
             <translation>线</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="285" />
+            <location filename="../../plugin/monoplot_tool.py" line="279" />
             <source>polygon</source>
             <translation>面</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="498" />
+            <location filename="../../plugin/monoplot_tool.py" line="492" />
             <source>Monoplot into</source>
             <translation>单像测图写入</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="86" />
+            <location filename="../../plugin/monoplot_tool.py" line="87" />
             <source>its ray passes above the horizon and never meets the DEM</source>
             <translation>其光线从地平线以上穿过，不与 DEM 相交</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="87" />
+            <location filename="../../plugin/monoplot_tool.py" line="88" />
             <source>its ray leaves the DEM's extent before it meets the terrain</source>
             <translation>其光线在与地形相交之前离开了 DEM 范围</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="88" />
+            <location filename="../../plugin/monoplot_tool.py" line="89" />
             <source>its ray runs into a no-data area of the DEM</source>
             <translation>其光线进入了 DEM 的无数据区</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="89" />
+            <location filename="../../plugin/monoplot_tool.py" line="90" />
             <source>the camera is below the DEM's surface</source>
             <translation>相机位于 DEM 表面之下</translation>
         </message>
@@ -839,97 +859,97 @@
             <translation>请选择 DEM 图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="183" />
+            <location filename="../../plugin/monoplot_tool.py" line="177" />
             <source>solve the pose first</source>
             <translation>请先解算姿态</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="244" />
+            <location filename="../../plugin/monoplot_tool.py" line="238" />
             <source>Monoplot: cannot create the new layer</source>
             <translation>单像测图：无法创建新图层</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="430" />
+            <location filename="../../plugin/monoplot_tool.py" line="424" />
             <source>Monoplot: click the first vertex</source>
             <translation>单像测图：请点击第一个节点</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="104" />
+            <location filename="../../plugin/monoplot_tool.py" line="105" />
             <source>on the ellipsoid {0}</source>
             <translation>椭球 {0} 上</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="107" />
+            <location filename="../../plugin/monoplot_tool.py" line="108" />
             <source>area {0}, perimeter {1} ({2})</source>
             <translation>面积 {0}，周长 {1}（{2}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="110" />
+            <location filename="../../plugin/monoplot_tool.py" line="111" />
             <source>length {0} ({1})</source>
             <translation>长度 {0}（{1}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="274" />
+            <location filename="../../plugin/monoplot_tool.py" line="268" />
             <source>Monoplot: add a {0}</source>
             <translation>单像测图：添加{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="416" />
+            <location filename="../../plugin/monoplot_tool.py" line="410" />
             <source>Monoplot: {0} added to {1}{2}</source>
             <translation>单像测图：{0}已添加到 {1}{2}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="433" />
+            <location filename="../../plugin/monoplot_tool.py" line="427" />
             <source>Monoplot {0}: {1} vertices</source>
             <translation>单像测图{0}：{1} 个节点</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="434" />
+            <location filename="../../plugin/monoplot_tool.py" line="428" />
             <source>last vertex Z {0:.2f} m, σ E/N/Z {1:.2f}/{2:.2f}/{3:.2f} m</source>
             <translation>最后节点 Z {0:.2f} m，σ 东/北/高 {1:.2f}/{2:.2f}/{3:.2f} m</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="259" />
+            <location filename="../../plugin/monoplot_tool.py" line="253" />
             <source>Monoplot: the shape does not fit the geometry type of {0}</source>
             <translation>单像测图：该图形与 {0} 的几何类型不符</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="272" />
+            <location filename="../../plugin/monoplot_tool.py" line="266" />
             <source>Monoplot: the layer {0} cannot be edited</source>
             <translation>单像测图：图层 {0} 不可编辑</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="277" />
+            <location filename="../../plugin/monoplot_tool.py" line="271" />
             <source>Monoplot: the layer {0} refused the feature</source>
             <translation>单像测图：图层 {0} 拒绝了该要素</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="356" />
+            <location filename="../../plugin/monoplot_tool.py" line="350" />
             <source>Monoplot: vertex {0} at pixel ({1:.1f}, {2:.1f}) refused: {3}</source>
             <translation>单像测图：像素 ({1:.1f}, {2:.1f}) 处的节点 {0} 被拒绝：{3}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="383" />
+            <location filename="../../plugin/monoplot_tool.py" line="377" />
             <source>Monoplot: the {0} was dropped</source>
             <translation>单像测图：已放弃该{0}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="392" />
+            <location filename="../../plugin/monoplot_tool.py" line="386" />
             <source>Monoplot: a {0} needs at least {1} vertices ({2} so far)</source>
             <translation>单像测图：{0}至少需要 {1} 个节点（目前 {2} 个）</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="403" />
+            <location filename="../../plugin/monoplot_tool.py" line="397" />
             <source>Monoplot: vertex {0} no longer meets the DEM: {1}</source>
             <translation>单像测图：节点 {0} 不再与 DEM 相交：{1}</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="254" />
+            <location filename="../../plugin/monoplot_tool.py" line="248" />
             <source>Monoplot: cannot transform the shape into the CRS of {0} ({1})</source>
             <translation>单像测图：无法将图形转换到 {0} 的坐标系（{1}）</translation>
         </message>
         <message>
-            <location filename="../../plugin/monoplot_tool.py" line="352" />
+            <location filename="../../plugin/monoplot_tool.py" line="346" />
             <source>Monoplot: {0}</source>
             <translation>单像测图：{0}</translation>
         </message>
