@@ -118,25 +118,28 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     si[~np.all(np.isfinite(d), axis=1)] = STATUSES.index("invalid")
     status = np.array(STATUSES, dtype="<U13")[si]
     h = np.flatnonzero(si == 0)
+    every = h.size == n
+    sel = slice(None) if every else h  # every ray a hit (the usual case): views, not copies
     xyz = np.full((n, 3), np.nan)
     work = np.full((n, 3), np.nan)
-    cov = np.full((n, 3, 3), np.nan) if h.size < n or not with_sigma else np.empty((n, 3, 3))
+    cov = np.empty((n, 3, 3)) if every and with_sigma else np.full((n, 3, 3), np.nan)
     if h.size:
         from . import ray_engine
 
         kernels = ray_engine.kernels(terrain.engine, n)
-        u, v = node[h, 0], node[h, 1]
+        g = node[sel]
+        u, v = g[:, 0], g[:, 1]
         if kernels is not None:  # the surface's height and Ψ in one compiled pass
-            z, work[h] = ray_engine.finish(terrain, kernels[2], node[h])
+            z, work[sel] = ray_engine.finish(terrain, kernels[2], g)
             zu = zv = None
         else:
             z, zu, zv = terrain.dem.sample_with_gradient(u, v)
-            z = np.where(np.isfinite(z), z, node[h, 2])
-            work[h] = terrain.to_work(u, v, z)
-        xyz[h] = terrain.to_control(u, v, z)
+            z = np.where(np.isfinite(z), z, g[:, 2])
+            work[sel] = terrain.to_work(u, v, z)
+        xyz[sel] = terrain.to_control(u, v, z)
         if with_sigma:
             C = np.asarray(origin, dtype=float)
-            if h.size == n:
+            if every:
                 _covariance_enu(terrain, kernels, C, d, u, v, z, work, zu, zv, out=cov)
             else:
                 cov[h] = _covariance_enu(terrain, kernels, C, d[h], u, v, z, work[h], zu, zv)
