@@ -108,7 +108,13 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     """:func:`intersect` for rays already in the working frame (the footprint's, the ortho's)."""
     d = np.atleast_2d(np.asarray(directions, dtype=float))
     n = len(d)
-    t, node, code, rising = terrain.cast(origin, d)
+    from . import ray_engine
+
+    kernels = ray_engine.kernels(terrain.engine, n)
+    if kernels is not None:  # the surface's height and Ψ at the hits in the cast's own pass
+        t, node, code, rising, zs, ws = terrain.cast(origin, d, surface=True)
+    else:
+        t, node, code, rising = terrain.cast(origin, d)
     # the status as an index into STATUSES, the strings made once at the end
     si = np.full(n, STATUSES.index("off_dem"), dtype=np.int8)
     si[code == raycast.HIT] = STATUSES.index("ok")
@@ -124,13 +130,10 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     work = np.full((n, 3), np.nan)
     cov = np.empty((n, 3, 3)) if every and with_sigma else np.full((n, 3, 3), np.nan)
     if h.size:
-        from . import ray_engine
-
-        kernels = ray_engine.kernels(terrain.engine, n)
         g = node[sel]
         u, v = g[:, 0], g[:, 1]
-        if kernels is not None:  # the surface's height and Ψ in one compiled pass
-            z, work[sel] = ray_engine.finish(terrain, kernels[2], g)
+        if kernels is not None:  # NaN where no hit, like ``work``
+            z, work = zs[sel], ws
             zu = zv = None
         else:
             z, zu, zv = terrain.dem.sample_with_gradient(u, v)

@@ -28,7 +28,7 @@ _KERNELS = None
 
 
 def kernels(engine: str, n: int):
-    """(cast, sigma, finish) compiled kernels, or None for the numpy path (the rules of
+    """(cast, sigma) compiled kernels, or None for the numpy path (the rules of
     :func:`.raycast._kernel`: ``auto`` compiles for many rays, or once loaded)."""
     global _KERNELS
     if raycast._kernel(engine, n) is None:
@@ -45,7 +45,7 @@ def kernels(engine: str, n: int):
         for name in ("_k_psi3", "_k_psi", "_k_phi", "_k_jac", "_k_dem"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
-        _KERNELS = (jit(_k_cast), jit(_k_sigma), jit(_k_finish))
+        _KERNELS = (jit(_k_cast), jit(_k_sigma))
     return _KERNELS
 
 
@@ -65,13 +65,18 @@ def map_params(terrain):
             terrain._cells, float(terrain._su), float(terrain._sv), int(terrain._nu), int(terrain._nv))
 
 
-def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=True):
-    """Run the compiled cast over chunks of rays: (t, node, code, rising) like Terrain.cast."""
+def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=True, surface=False):
+    """Run the compiled cast over chunks of rays: (t, node, code, rising) like Terrain.cast, and
+    with ``surface`` (z, W) too: the DEM's height under each hit (the ray's where the DEM has
+    none) and Ψ there, as :meth:`.dem.DEM.sample` and :meth:`.terrain.Terrain.to_work` give them
+    (NaN without a hit) — in the same pass, while the hit's cells are in the cache."""
     n = len(d)
     t = np.full(n, np.nan)
     node = np.full((n, 3), np.nan)
     code = np.full(n, raycast.MISS, dtype=np.int8)
     rising = np.zeros(n, dtype=np.bool_)
+    zs = np.full(n if surface else 1, np.nan)
+    ws = np.full((n if surface else 1, 3), np.nan)
     dem = terrain.dem
     pyr = dem.pyramid
     wid, hei = raycast._level_sizes(dem, pyr)
@@ -84,10 +89,10 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
         i, j = b
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
                bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j],
-               rising[i:j])
+               rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws)
 
     _run_chunks(run, n, threads)
-    return t, node, code, rising
+    return (t, node, code, rising, zs, ws) if surface else (t, node, code, rising)
 
 
 def sigma(terrain, kernel, C, d, g, X, S, sz, E=None, out=None, threads=None):
@@ -111,24 +116,6 @@ def sigma(terrain, kernel, C, d, g, X, S, sz, E=None, out=None, threads=None):
 
     _run_chunks(run, m, threads)
     return out
-
-
-def finish(terrain, kernel, g, threads=None):
-    """The hits ``g`` (m, 3: u, v and the ray's z) on the surface: (z, W) — the DEM's bilinear
-    height there (the ray's z where it has none) and Ψ(u, v, z), as
-    :meth:`.dem.DEM.sample` and :meth:`.terrain.Terrain.to_work` give them."""
-    m = len(g)
-    z = np.empty(m)
-    W = np.empty((m, 3))
-    mp = map_params(terrain)
-    g = np.ascontiguousarray(g, dtype=np.float64)
-
-    def run(b):
-        i, j = b
-        kernel(g[i:j], *mp, terrain.dem.heights, z[i:j], W[i:j])
-
-    _run_chunks(run, m, threads)
-    return z, W
 
 
 def _run_chunks(run, n, threads):
@@ -313,9 +300,10 @@ def _k_dem(Z, u, v):
 
 def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,  # noqa: C901
             Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, affine, cell_size, out_t, out_g, out_code,
-            out_rising):
+            out_rising, surface, out_z, out_w):
     """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass (``affine``: no
-    refinement, the chords are exact or their hits are enough)."""
+    refinement, the chords are exact or their hits are enough; ``surface``: each hit's surface
+    height and its point in W too)."""
     kn = np.empty((max_chords + 1, 3))
     tk = np.empty(max_chords + 1)
     sc = np.empty((2, 8))
@@ -405,23 +393,15 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
         out_t[i] = th
         for ax in range(3):
             out_g[i, ax] = g[ax]
-
-
-def _k_finish(G, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, Z,
-              out_z, out_w):
-    """The surface's height under each hit and its point in W (monoplot.intersect_rays)."""
-    sc = np.empty((2, 8))
-    w = np.empty(3)
-    for i in range(G.shape[0]):
-        u, v = G[i, 0], G[i, 1]
-        z, _, _ = _k_dem(Z, u, v)
-        if not np.isfinite(z):
-            z = G[i, 2]
-        _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
-               w, sc)
-        out_z[i] = z
-        for ax in range(3):
-            out_w[i, ax] = w[ax]
+        if surface:
+            z, _, _ = _k_dem(Z, g[0], g[1])
+            if not np.isfinite(z):
+                z = g[2]
+            out_z[i] = z
+            _k_psi(g[0], g[1], z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu,
+                   nv, w, sc)
+            for ax in range(3):
+                out_w[i, ax] = w[ax]
 
 
 def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
@@ -490,4 +470,4 @@ def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scal
                 out[i, r, c] = EC[r, 0] * E[c, 0] + EC[r, 1] * E[c, 1] + EC[r, 2] * E[c, 2]
 
 
-__all__ = ["cast", "finish", "kernels", "map_params", "sigma"]
+__all__ = ["cast", "kernels", "map_params", "sigma"]

@@ -249,7 +249,7 @@ class Terrain:
         return g
 
     # ------------------------------------------------------------------ rays
-    def cast(self, origin, directions, refine: bool = True):
+    def cast(self, origin, directions, refine: bool = True, surface: bool = False):
         """First intersections of rays (W) with the DEM.
 
         Returns (t, node, code): distance along each ray (NaN without a hit), the hit in
@@ -258,7 +258,8 @@ class Terrain:
         (:data:`.raycast.HIT` …; ``MISS`` also for rays that never reach the DEM), plus
         ``rising`` (n,) bool: whether the ray climbs in the DEM's heights where it ends.
         ``refine=False`` keeps the chords' hits (off the exact curve by their sag, at most
-        :data:`_CHORD_SAG`): enough for a depth map.
+        :data:`_CHORD_SAG`): enough for a depth map.  ``surface=True`` (compiled engine only)
+        adds (z, W): the DEM's height under each hit and the hit there in W, NaN elsewhere.
         """
         from . import ray_engine
 
@@ -269,7 +270,9 @@ class Terrain:
         if kernels is not None:
             lo, hi = self._box()
             return ray_engine.cast(self, kernels[0], C, d, lo, hi, self._chord_length(), _MAX_CHORDS,
-                                   refine=refine)
+                                   refine=refine, surface=surface)
+        if surface:
+            raise ValueError("Terrain.cast: surface=True needs the compiled engine")
         t = np.full(n, np.nan)
         node = np.full((n, 3), np.nan)
         code = np.full(n, 1, dtype=np.int8)
