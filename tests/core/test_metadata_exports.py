@@ -256,6 +256,7 @@ def test_labels_not_from_an_image_key_are_said_so(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert out.splitlines()[1].split()[0] == "IMG_0.JPG" and "note" not in out
     lines = err.strip().splitlines()
-    assert len(lines) == 1 and lines[0].startswith("resect: note: image names taken from the report file names")
+    assert len(lines) == 1
+    assert lines[0].startswith("resect: note: image names taken from the report file names")
     assert main(["export", str(paths[2]), "--to", "geotxt", "-o", str(tmp_path / "geo.txt")]) == 0
     assert "note" not in capsys.readouterr().err
