@@ -3,7 +3,9 @@
 Every failure the user can cause prints one line on stderr and exits 2; no traceback, no
 partial output file.  Each command group is a module with a ``register(subparsers)``
 function, listed in :data:`COMMAND_GROUPS`; they share option builders from :mod:`.options`
-and none of them imports this module.
+and none of them imports this module.  Running one command imports only its own group's module
+(:data:`COMMANDS`): ``resect solve-batch`` does not pay for the metadata readers' or the
+importers' start-up; ``resect --help`` and anything unusual before the command import them all.
 
 :func:`main` checks ``-o`` for every command before it runs (the folder exists, the output
 is not a folder and not one of the command's inputs), keeps Python's and numpy's warnings
@@ -14,6 +16,7 @@ traceback).
 from __future__ import annotations
 
 import argparse
+import importlib
 import os
 import sys
 import traceback
@@ -23,17 +26,20 @@ from ..atomic import check_writable, refuse_overwrite
 from ..errors import ResectError
 from ..i18n import language, language_from_environment, set_language, translate_message
 from ..version import __version__
-from . import batch_command, exchange_commands, metadata_commands, pose_use_commands, solve_command
 from .options import input_paths
 
-# in the order ``resect --help`` lists them
+# the command group modules, in the order ``resect --help`` lists them, and their commands
 COMMAND_GROUPS = (
-    solve_command,  # solve
-    exchange_commands,  # import photomodeler|dbat, odm split|write|solve
-    metadata_commands,  # write-metadata, read-metadata, export
-    batch_command,  # solve-batch
-    pose_use_commands,  # project, monoplot, footprint, ortho
+    "solve_command",  # solve
+    "exchange_commands",  # import photomodeler|dbat, odm split|write|solve
+    "metadata_commands",  # write-metadata, read-metadata, export
+    "batch_command",  # solve-batch
+    "pose_use_commands",  # project, monoplot, footprint, ortho
 )
+COMMANDS = {"solve": "solve_command", "import": "exchange_commands", "odm": "exchange_commands",
+            "write-metadata": "metadata_commands", "read-metadata": "metadata_commands",
+            "export": "metadata_commands", "solve-batch": "batch_command", "project": "pose_use_commands",
+            "monoplot": "pose_use_commands", "footprint": "pose_use_commands", "ortho": "pose_use_commands"}
 
 
 class _Parser(argparse.ArgumentParser):
@@ -43,8 +49,13 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def build_parser(groups=COMMAND_GROUPS) -> argparse.ArgumentParser:
     """The ``resect`` parser with every command group's subcommands.
+
+    Parameters
+    ----------
+    groups : sequence of str, optional
+        The command group modules to register (names in :data:`COMMAND_GROUPS`); default all.
 
     Returns
     -------
@@ -61,8 +72,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "is never translated")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     sub.required = True
-    for group in COMMAND_GROUPS:
-        group.register(sub)
+    for group in groups:
+        importlib.import_module(f".{group}", __package__).register(sub)
     _add_debug(parser)
     return parser
 
@@ -96,7 +107,10 @@ def main(argv=None) -> int:
         1 on an internal error (one line ``resect: internal error: …``; the traceback with
         ``--debug``), 130 when interrupted.  A bad command line exits 2 from the parser itself.
     """
-    parser = build_parser()
+    if argv is None:
+        argv = sys.argv[1:]
+    group = COMMANDS.get(_command_of(argv))
+    parser = build_parser((group,) if group else COMMAND_GROUPS)
     args = parser.parse_args(argv)
     debug = bool(getattr(args, "debug", False))
     before = language()
@@ -126,6 +140,21 @@ def main(argv=None) -> int:
         return 1
     finally:  # main() runs in-process too (tests, Processing): leave the language as it was
         set_language(before)
+
+
+def _command_of(argv):
+    """The command argv runs, or None when anything but ``--debug`` and ``--lang CODE`` comes
+    before it (``--help``, ``--version``, an abbreviation: the parser with every group decides)."""
+    k = 0
+    while k < len(argv):
+        tok = argv[k]
+        if tok == "--debug" or tok.startswith("--lang="):
+            k += 1
+        elif tok == "--lang":
+            k += 2
+        else:
+            return None if tok.startswith("-") else tok
+    return None
 
 
 def _check_output(args):

@@ -236,5 +236,35 @@ def test_command_modules_import_no_other_command_module():
         imports[command] -= {helper}
         assert all(helper not in found for other, found in imports.items() if other != command), helper
     assert imports.pop("options") == set()
-    assert imports.pop("app") == modules - {"app", *owned}  # the command modules, and options for -o
+    assert imports.pop("app") == {"options"}  # options for -o; the command modules by name:
+    from resect.core.cli import app
+
+    assert set(app.COMMAND_GROUPS) == modules - {"app", "options", *owned}
     assert imports and all(found <= {"options"} for found in imports.values()), imports
+
+
+def test_each_command_registers_only_its_own_group():
+    """app.COMMANDS names every command of every group, and running one imports only its own
+    group's module (solve-batch: not the metadata readers, GDAL or the importers)."""
+    import argparse
+
+    from resect.core.cli import app
+
+    def commands(parser):
+        return set(next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction)).choices)
+
+    assert commands(app.build_parser()) == set(app.COMMANDS)
+    for group in app.COMMAND_GROUPS:
+        own = {c for c, g in app.COMMANDS.items() if g == group}
+        assert commands(app.build_parser((group,))) == own, group
+    assert app._command_of(["--debug", "--lang", "zh_CN", "solve-batch", "x.csv"]) == "solve-batch"
+    assert app._command_of(["--lang=en", "odm", "split"]) == "odm"
+    assert app._command_of(["--help", "solve-batch"]) is None
+    assert app._command_of(["--la", "en", "solve"]) is None  # an abbreviation: every group
+    script = ("import sys; from resect.core.cli import main\n"
+              "try:\n    main(['solve-batch', '--help'])\nexcept SystemExit:\n    pass\n"
+              "print(sorted(m for m in sys.modules if m.startswith(('resect.core.metadata', "
+              "'resect.core.importers', 'resect.core.odm', 'osgeo'))))")
+    p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.strip().splitlines()[-1] == "[]"
