@@ -472,6 +472,21 @@ def _parse_block(path, header, rows, linenos, image):
 
 
 # --------------------------------------------------------------------------- in bulk
+def _duplicate_ids(block, idh, nb):
+    """The blocks holding two rows with the same id hash, by one sort: of one 64-bit key, the
+    block in the high bits and the hash's high bits below, while the blocks fit (a shared key
+    whose full hashes differ flags its image too: cautious, the single-image reader rereads
+    it); else of the (block, hash) pairs."""
+    if nb < 1 << 24:
+        key = (block.astype(np.uint64) << np.uint64(40)) | (idh >> np.uint64(24))
+        key.sort()
+        same = key[1:] == key[:-1]
+        return np.unique(key[1:][same] >> np.uint64(40)).tolist()
+    order = np.lexsort((idh, block))
+    same = (block[order][1:] == block[order][:-1]) & (idh[order][1:] == idh[order][:-1])
+    return np.unique(block[order][1:][same]).tolist()
+
+
 class _Scanner:
     """The plain pieces through the compiled scanner, checked column by column."""
 
@@ -533,28 +548,32 @@ class _Scanner:
         bad = a["nf"] < header.width
         self._python_cells(piece, a, bad)
         bad |= (a["id"][:, 1] - a["id"][:, 0]) <= 0
-        bad |= np.any(vst[:, :5] != kc.NUM_OK, axis=1)
+        # column by column: numpy's any(axis=1) over 5 columns costs more than 10 passes over one
+        for q in range(5):
+            bad |= vst[:, q] != kc.NUM_OK
         bad |= a["use"] == kc.USE_UNKNOWN
         image, ground = vals[:, 0:2], vals[:, 2:5]
-        bad |= np.any(np.abs(vals[:, :5]) > MAX_MAGNITUDE, axis=1)
+        for q in range(5):
+            bad |= np.abs(vals[:, q]) > MAX_MAGNITUDE
         isig = gsig = None
         j = 5
         if header.has_isig:
             isig, j = self._image_sigma(vals, vst, j), j + sum(c in header.index for c in ("sx", "sy"))
-            bad |= np.any(~(isig > 0) | (isig > MAX_MAGNITUDE), axis=1)
+            for q in range(2):
+                bad |= ~(isig[:, q] > 0) | (isig[:, q] > MAX_MAGNITUDE)
         if header.has_gsig:
             gsig = np.zeros((R, 3))
             for q, c in enumerate(("sX", "sY", "sZ")):
                 if c in header.index:
                     gsig[:, q] = np.where(vst[:, j] == kc.NUM_EMPTY, 0.0, vals[:, j])
                     j += 1
-            bad |= np.any(~(gsig >= 0) | (gsig > MAX_MAGNITUDE), axis=1)
+            for q in range(3):
+                bad |= ~(gsig[:, q] >= 0) | (gsig[:, q] > MAX_MAGNITUDE)
         flagged = set(np.unique(block[bad]).tolist())
-        # duplicate ids within an image: equal (image, id hash) pairs, by one sort
-        order = np.lexsort((a["idh"], block))
-        same = (block[order][1:] == block[order][:-1]) & (a["idh"][order][1:] == a["idh"][order][:-1])
-        flagged.update(np.unique(block[order][1:][same]).tolist())
-        names = [piece[s:e].decode("utf-8") for s, e in a["img"][first].tolist()]
+        flagged.update(_duplicate_ids(block, a["idh"], nb))
+        sl = a["img"][first]  # the names by maps, no Python loop: half the time of a comprehension
+        names = list(map(bytes.decode, map(piece.__getitem__, map(slice, sl[:, 0].tolist(),
+                                                                  sl[:, 1].tolist()))))
         roles = a["use"].astype(np.int8)
         ids = _Ids.of(piece, a["id"].copy())
         # each image's end: past its last line's \n (or \r\n), for the progress bar
