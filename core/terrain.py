@@ -171,9 +171,9 @@ class Terrain:
             n = 2 * n - 1
         self.lattice_error = err
         if err > _LATTICE_TOL:
-            self.notes += (("dem_lattice", f"the DEM's map to the pose's frame is interpolated to "
-                            f"{err:.3g} m (more than {_LATTICE_TOL} m): crop the DEM to the area of "
-                            "interest"),)
+            self.notes += (("dem_lattice", N_("the DEM's map to the pose's frame is interpolated to "
+                                              "{err:.3g} m (more than {tol} m): crop the DEM to the area of "
+                                              "interest").format(err=err, tol=_LATTICE_TOL)),)
 
     def _fit_affine(self, uu, vv, lo, hi):
         """The best affine fit of Ψ, its inverse (the fixed-point iteration's Jacobian) and how
@@ -501,14 +501,17 @@ def _dem_to_control(dem, pose):
     notes = []
     if same_v:
         if not src_vertical:
-            notes.append(("dem_heights_assumed", f"{name}: the DEM's CRS ({label(src)}) is 2-D; its heights "
-                          f"are taken to be in the control's height system ({_heights_of(ctrl)})"))
+            assumed = N_("{name}: the DEM's CRS ({label}) is 2-D; its heights are taken to be in the "
+                         "control's height system ({heights})")
+            notes.append(("dem_heights_assumed", assumed.format(name=name, label=label(src),
+                                                                heights=_heights_of(ctrl))))
         if same_h:
             return None, notes
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             tr = Transformer.from_crs(src_h, dst_h, always_xy=True)
-        notes.append(("dem_horizontal", f"{name}: horizontal coordinates through PROJ: {tr.description}"))
+        notes.append(("dem_horizontal", N_("{name}: horizontal coordinates through PROJ: {how}").format(
+            name=name, how=tr.description)))
 
         def horizontal(x, y, z):
             X, Y = tr.transform(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
@@ -535,8 +538,9 @@ def _dem_to_control(dem, pose):
                               name=name, label=label(src), label2=label(target), need=need),
                           field="dem", code="crs_transform")
     tr = usable[0]
-    notes.append(("dem_heights_converted", f"{name}: heights converted to the control's height system "
-                  f"({_heights_of(ctrl)}) by PROJ: {tr.description}"))
+    notes.append(("dem_heights_converted", N_("{name}: heights converted to the control's height system "
+                                              "({heights}) by PROJ: {how}").format(
+                                                  name=name, heights=_heights_of(ctrl), how=tr.description)))
     scale = 1.0 if (ctrl.is_compound or len(ctrl.axis_info) == 3) else 1.0 / z_factor
 
     def full(x, y, z):
@@ -554,8 +558,8 @@ def _dem_to_control(dem, pose):
 
 def _heights_of(crs) -> str:
     if crs.is_compound:
-        return f"{crs.sub_crs_list[1].name} heights"
-    return "ellipsoidal heights"
+        return N_("{name} heights").format(name=crs.sub_crs_list[1].name)
+    return N_("ellipsoidal heights")
 
 
 __all__ = ["Terrain"]

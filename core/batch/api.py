@@ -18,6 +18,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..errors import ResectError
+from ..i18n import N_
 from ..results import PoseAccessors
 from ..thresholds import CHECK_ALWAYS_UP_TO
 from .cameras import _camera_groups
@@ -212,22 +213,24 @@ def solve_batch(image_xy, ground_xyz, camera: Union[Camera, Sequence[Camera]], m
     xy = np.ascontiguousarray(image_xy, dtype=float)
     P = np.ascontiguousarray(ground_xyz, dtype=float)
     if xy.ndim != 3 or xy.shape[2] != 2 or P.shape != xy.shape[:2] + (3,):
-        raise ResectError(f"solve_batch: image_xy must be (B, n, 2) and ground_xyz (B, n, 3), got "
-                          f"{xy.shape} and {P.shape}", field="image_xy")
+        raise ResectError(N_("solve_batch: image_xy must be (B, n, 2) and ground_xyz (B, n, 3), got "
+                             "{xy} and {ground}").format(xy=xy.shape, ground=P.shape), field="image_xy")
     B, n = xy.shape[:2]
     if unit not in ("mm", "px"):
-        raise ResectError(f"solve_batch: unknown image unit {unit!r} (use mm or px)", field="unit")
+        raise ResectError(N_("solve_batch: unknown image unit {unit!r} (use mm or px)").format(unit=unit),
+                          field="unit")
     cameras = _camera_groups(camera, B, unit)
     if mask is None:
         mask = np.ones((B, n), dtype=bool)
     mask = np.ascontiguousarray(mask, dtype=bool)
     if mask.shape != (B, n):
-        raise ResectError(f"solve_batch: mask must be (B, n) = {(B, n)}, got {mask.shape}", field="mask")
+        raise ResectError(N_("solve_batch: mask must be (B, n) = {expected}, got {shape}").format(
+            expected=(B, n), shape=mask.shape), field="mask")
     if check_up_to is None:
         check_up_to = CHECK_ALWAYS_UP_TO
     if engine not in ("auto", "numpy", "numba"):
-        raise ResectError(f"solve_batch: unknown engine {engine!r} (use auto, numpy or numba)",
-                          field="engine")
+        raise ResectError(N_("solve_batch: unknown engine {engine!r} (use auto, numpy or numba)").format(
+            engine=engine), field="engine")
     kernel = _engine_kernel(engine, B)
     # every chunk writes all its rows of these (NaN where not converged): no fill here, the
     # pages are first touched by the worker threads

@@ -6,6 +6,7 @@ import numpy as np
 
 from ..camera import Camera
 from ..errors import ResectError
+from ..i18n import N_
 
 
 class _OneCamera:
@@ -25,16 +26,16 @@ def _camera_groups(camera, B, unit):
     else:
         seq = list(camera)
         if len(seq) != B or not all(isinstance(c, Camera) for c in seq):
-            raise ResectError(f"solve_batch: give one Camera or a sequence of {B} (one per image)",
-                              field="camera")
+            raise ResectError(N_("solve_batch: give one Camera or a sequence of {count} (one per "
+                                 "image)").format(count=B), field="camera")
         cams = np.empty(B, dtype=object)
         cams[:] = seq
         distinct = set(seq)
     if unit == "px":
         for cam in distinct:
             if not cam.has_pixel_geometry:
-                raise ResectError("camera: pixel coordinates (col, row) need pixel_size, width and "
-                                  "height", field="pixel_size")
+                raise ResectError(N_("camera: pixel coordinates (col, row) need pixel_size, width and "
+                                     "height"), field="pixel_size")
     return cams
 
 

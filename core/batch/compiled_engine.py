@@ -22,6 +22,7 @@ from collections import namedtuple
 import numpy as np
 
 from ..errors import ResectError
+from ..i18n import N_
 from ..starts import triples
 from ..thresholds import (
     AMBIGUOUS_COST_RATIO,
@@ -74,7 +75,7 @@ def _engine_kernel(engine, B=None):
             import numba
         except ImportError:
             if engine == "numba":
-                raise ResectError("solve_batch: engine='numba' needs numba (pip install resect[fast])",
+                raise ResectError(N_("solve_batch: engine='numba' needs numba (pip install resect[fast])"),
                                   field="engine") from None
             _KERNEL = False
         else:

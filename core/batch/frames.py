@@ -25,6 +25,7 @@ import numpy as np
 from ..crs import check_ranges, label
 from ..geodesy import ecef_to_geodetic, enu_matrix
 from ..ground_frame import GroundFrame
+from ..i18n import N_
 from ..results import Note
 
 _JACOBIAN_STEP = 1.0  # m, as ground_frame's central differences of the CRS ↔ solving-frame maps
@@ -220,7 +221,7 @@ def point_names(names: Sequence[str], starts, ids) -> callable:
     image's first point, ``ids(b, j)`` the j-th point id of image b) as "ID of image NAME"."""
     def name(k):
         b = int(np.searchsorted(starts, k, side="right")) - 1
-        return f"{ids(b, k - int(starts[b]))} of image {names[b]}"
+        return N_("{point} of image {image}").format(point=ids(b, k - int(starts[b])), image=names[b])
 
     return name
 

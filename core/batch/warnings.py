@@ -36,6 +36,7 @@ from typing import Dict, Optional, Sequence, Tuple
 import numpy as np
 
 from ..collinearity import _camera_side
+from ..i18n import N_
 from ..results import Note
 from ..rotation import angle_names, near_gimbal_lock
 from ..snooping import (
@@ -154,21 +155,24 @@ class BatchWarnings:
         # in the single solve's order: its checks of the pose, then data snooping
         ambiguous = flags & BIT["ambiguous"]
         if ambiguous and n_used > 3:
-            out.append(Note("ambiguous", f"{int(self.rivals[b])} other pose(s) fit the points almost as well "
-                            f"(residual cost within {AMBIGUOUS_COST_RATIO:g}×); the geometry does not "
-                            "decide between them: add well-spread control points"))
+            out.append(Note("ambiguous", N_("{n} other pose(s) fit the points almost as well (residual cost "
+                                            "within {ratio}×); the geometry does not decide between them: "
+                                            "add well-spread control points").format(
+                n=int(self.rivals[b]), ratio=f"{AMBIGUOUS_COST_RATIO:g}")))
         if flags & BIT["poor_fit"]:
             worst = name(int(self.worst[b]))
             text = poor_fit_text(sigma0, float(self.focal_length[b]), worst)
             out.append(Note("poor_fit", text, point=worst))
         if ambiguous and n_used == 3:
-            out.append(Note("ambiguous", "3 control points: no redundancy, the pose is not checked and "
-                            "P3P may have other solutions; add points"))
+            out.append(Note("ambiguous", N_("3 control points: no redundancy, the pose is not checked and "
+                                            "P3P may have other solutions; add points")))
         for conv, bit in _GIMBAL:
             if self.gimbal[b] & bit:
                 names = angle_names(conv)
-                out.append(Note("gimbal_lock", f"{conv}: {names[1]} is within 0.1° of ±90°; {names[0]} "
-                                f"and {names[2]} are poorly defined (the rotation matrix is exact)"))
+                out.append(Note("gimbal_lock", N_("{conv}: {second} is within 0.1° of ±90°; {first} and "
+                                                  "{third} are poorly defined (the rotation matrix is "
+                                                  "exact)").format(
+                    conv=conv, first=names[0], second=names[1], third=names[2])))
         if b in self.snooping:
             px = float(self.mm_per_pixel[b])
             s, columns = _snooping(*self.snooping[b])
@@ -182,9 +186,9 @@ class BatchWarnings:
 
 def poor_fit_text(sigma0: float, f: float, worst: str) -> str:
     """The single solve's ``poor_fit`` sentence."""
-    return (f"σ0 = {sigma0:.4g} mm is far above measuring precision (rays off by {1e3 * sigma0 / f:.1f} "
-            f"mrad): the pose is doubtful; check point {worst} first, the ids, the coordinates and the "
-            "interior orientation")
+    return N_("σ0 = {sigma0} mm is far above measuring precision (rays off by {mrad} mrad): the pose is "
+              "doubtful; check point {worst} first, the ids, the coordinates and the interior "
+              "orientation").format(sigma0=f"{sigma0:.4g}", mrad=f"{1e3 * sigma0 / f:.1f}", worst=worst)
 
 
 def camera_values(cams, B: int) -> Tuple[np.ndarray, np.ndarray]:

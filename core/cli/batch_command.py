@@ -49,6 +49,7 @@ from ..batch_csv import read_chunks
 from ..camera import Camera
 from ..control import ROLES
 from ..errors import ResectError
+from ..i18n import N_, translate_message
 from ..report import clean_json
 from ..rotation import angle_names, to_unit
 from ..version import __version__
@@ -121,27 +122,32 @@ class CameraMap:
             try:
                 self._listing = set(os.listdir(p))
             except OSError as exc:
-                raise ResectError(f"--cameras: {spec}: cannot list the folder ({exc.strerror})",
+                raise ResectError(N_("--cameras: {spec}: cannot list the folder ({strerror})").format(
+                                      spec=spec, strerror=exc.strerror),
                                   path=str(spec), field="cameras") from None
             self._lower = {n.lower() for n in self._listing}
         elif p.is_file():
             try:
                 data = json.loads(p.read_text(encoding="utf-8-sig"))
             except (OSError, UnicodeDecodeError) as exc:
-                raise ResectError(f"{p}: cannot read cameras file ({exc})", path=str(p)) from None
+                raise ResectError(N_("{path}: cannot read cameras file ({reason})").format(
+                                      path=p, reason=exc), path=str(p)) from None
             except json.JSONDecodeError as exc:
-                raise ResectError(f"{p}: not valid JSON (line {exc.lineno}: {exc.msg})",
-                                  path=str(p)) from None
+                raise ResectError(N_("{path}: not valid JSON (line {lineno}: {reason})").format(
+                                      path=p, lineno=exc.lineno, reason=exc.msg), path=str(p)) from None
             if not isinstance(data, dict):
-                raise ResectError(f"{p}: must be a JSON object mapping image names to cameras", path=str(p))
+                raise ResectError(N_("{path}: must be a JSON object mapping image names to cameras").format(
+                                      path=p), path=str(p))
             for image, entry in data.items():
                 if isinstance(entry, str):
                     self.mapping[image] = self._load(p.parent / entry)
                 else:
-                    self.mapping[image] = Camera.from_dict(entry, source=f"{p}, camera of {image!r}")
+                    source = N_("{path}, camera of {image!r}").format(path=p, image=image)
+                    self.mapping[image] = Camera.from_dict(entry, source=source)
             self.default = self.mapping.pop("*", self.default)
         else:
-            raise ResectError(f"--cameras: {spec}: no such folder or file", path=str(spec), field="cameras")
+            raise ResectError(N_("--cameras: {spec}: no such folder or file").format(spec=spec),
+                              path=str(spec), field="cameras")
 
     @property
     def single(self):
@@ -167,8 +173,8 @@ class CameraMap:
                     if cand.is_file():
                         return self._load(cand)
         if self.default is None:
-            raise ResectError(f"image {image}: no camera (not in --cameras, and no --camera or "
-                              "--focal-length)", field="camera")
+            raise ResectError(N_("image {image}: no camera (not in --cameras, and no --camera or "
+                                 "--focal-length)").format(image=image), field="camera")
         return self.default
 
 
@@ -339,11 +345,11 @@ def _command(args) -> int:
     has_default = bool(args.camera or args.focal_length is not None)
     default = camera_from_options(args) if has_default else None
     if default is None and args.cameras is None:
-        raise ResectError("camera: give --camera CAMERA.json, --focal-length or --cameras",
+        raise ResectError(N_("camera: give --camera CAMERA.json, --focal-length or --cameras"),
                           field="focal_length")
     cameras = CameraMap(args.cameras, default)
     if args.chunk_size < 1:
-        raise ResectError("--chunk-size: must be at least 1", field="chunk_size")
+        raise ResectError(N_("--chunk-size: must be at least 1"), field="chunk_size")
     engine = choose_engine(args.engine, args.gcps)
     if engine == "numba" and not kernels_are_warm():
         notice("compiling the batch kernels for this environment (once; about 30 s) into "
@@ -375,13 +381,17 @@ def _command(args) -> int:
     total = sum(counts.values())
     failed = total - counts.get("converged", 0)
     summary = ", ".join(f"{k}: {v}" for k, v in sorted(counts.items()) if k != "converged")
-    print(f"resect: {total - failed} of {total} images solved" + (f"; failed — {summary}" if failed else ""),
-          file=sys.stderr)
+    failures = N_("; failed — {summary}").format(summary=summary) if failed else ""
+    solved = N_("{solved} of {total} images solved{failures}").format(solved=total - failed, total=total,
+                                                                      failures=failures)
+    print(f"resect: {translate_message(solved)}", file=sys.stderr)
     if warned:
-        print("resect: images with warnings — " + ", ".join(f"{k}: {v}" for k, v in sorted(warned.items())),
-              file=sys.stderr)
+        with_warnings = N_("images with warnings — {summary}").format(
+            summary=", ".join(f"{k}: {v}" for k, v in sorted(warned.items())))
+        print(f"resect: {translate_message(with_warnings)}", file=sys.stderr)
     if pipeline.robust:
-        print(f"resect: {pipeline.robust_count} image(s) solved again robustly", file=sys.stderr)
+        again = N_("{n} image(s) solved again robustly").format(n=pipeline.robust_count)
+        print(f"resect: {translate_message(again)}", file=sys.stderr)
     return 0
 
 

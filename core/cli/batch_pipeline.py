@@ -27,6 +27,7 @@ import numpy as np
 from ..batch import solve_batch
 from ..batch.fallback import needs_robust, robust_rows, thresholds
 from ..errors import ResectError
+from ..i18n import N_, translate_message
 from .options import add_crs_options, add_robust_options
 
 FORMATS = {".csv": "csv", ".json": "json"}
@@ -49,9 +50,9 @@ def output_format(args) -> str:
         return args.format
     ext = os.path.splitext(str(args.output))[1].lower()
     if ext not in FORMATS:
-        shown = f"extension {ext!r}" if ext else "no extension"
-        raise ResectError(f"-o {args.output}: {shown}; name it .csv or .json, or give --format csv|json",
-                          field="format", path=str(args.output))
+        shown = N_("extension {ext!r}").format(ext=ext) if ext else N_("no extension")
+        raise ResectError(N_("-o {output}: {shown}; name it .csv or .json, or give --format csv|json").format(
+                              output=args.output, shown=shown), field="format", path=str(args.output))
     return FORMATS[ext]
 
 
@@ -62,7 +63,8 @@ class Pipeline:
     def __init__(self, args):
         self.crs, self.frame = getattr(args, "crs", None), getattr(args, "frame", None)
         if self.crs is None and self.frame not in (None, "cartesian"):
-            raise ResectError(f"--frame {self.frame}: needs the control's CRS (--crs)", field="frame")
+            raise ResectError(N_("--frame {frame}: needs the control's CRS (--crs)").format(frame=self.frame),
+                              field="frame")
         self.robust = bool(getattr(args, "robust", False))
         self.options = {key: getattr(args, key) for key in ("ransac_threshold", "ransac_confidence",
                                                             "ransac_iterations", "seed")}
@@ -94,10 +96,11 @@ class Pipeline:
 
     def _frame(self, BatchFrames, chunk):
         k = next((b for b in range(len(chunk)) if chunk.n_points[b]), 0)
-        ids = [f"{i} of image {chunk.names[k]}" for i in chunk.ids(k)] if len(chunk) else None
+        of_image = N_("{point} of image {image}")
+        ids = [of_image.format(point=i, image=chunk.names[k]) for i in chunk.ids(k)] if len(chunk) else None
         gf = BatchFrames.frame_for(self.crs, self.frame or "local", chunk.ground[k, :chunk.n_points[k]], ids)
         for _, message in gf.notes:  # about the CRS, not an image: once
-            print(f"resect: note: {message}", file=sys.stderr)
+            print(f"resect: note: {translate_message(message)}", file=sys.stderr)
         return gf
 
     @staticmethod

@@ -132,7 +132,7 @@ def _write_points(points: ControlPoints, path, comment: str = "") -> None:
 
 
 def _say(path, what):
-    print(f"wrote {path} ({what})")
+    print(translate_message(N_("wrote {path} ({what})").format(path=path, what=what)))
 
 
 def _import_photomodeler(args) -> int:
@@ -152,9 +152,9 @@ def _import_photomodeler(args) -> int:
     _refuse_inputs(args, [cam_path, st_path] + [os.path.join(args.output, f"{st.stem}_gcps.csv")
                                                  for st, _ in outputs])
     importers.write_camera_json(project.camera_json, cam_path)
-    _say(cam_path, "camera")
+    _say(cam_path, N_("camera"))
     importers.write_stations_csv(stations, st_path)
-    _say(st_path, f"{len(stations)} PhotoModeler orientations, opk degrees, camera to world")
+    _say(st_path, N_("{n} PhotoModeler orientations, opk degrees, camera to world").format(n=len(stations)))
     for st, pts in outputs:
         path = os.path.join(args.output, f"{st.stem}_gcps.csv")
         _write_points(pts, path, f"{st.name} from {os.path.basename(args.export)} (pixels, top-left "
@@ -165,7 +165,10 @@ def _import_photomodeler(args) -> int:
 
 def _count(pts: ControlPoints) -> str:
     n_check = int(pts.check.sum())
-    return f"{int(pts.used.sum())} control" + (f", {n_check} check" if n_check else "")
+    n_control = int(pts.used.sum())
+    if n_check:
+        return N_("{n} control, {m} check").format(n=n_control, m=n_check)
+    return N_("{n} control").format(n=n_control)
 
 
 def _import_dbat(args) -> int:
@@ -190,7 +193,7 @@ def _import_dbat(args) -> int:
     if project:
         cam_path = os.path.join(args.output, "camera.json")
         importers.write_camera_json(project.camera_json, cam_path)
-        _say(cam_path, "camera")
+        _say(cam_path, N_("camera"))
     for im, pts in outputs:
         path = os.path.join(args.output, f"image{im}_gcps.csv")
         _write_points(pts, path, f"image {im} from {os.path.basename(args.markpts)} and "
@@ -230,7 +233,7 @@ def _odm_write(args) -> int:
         images[name.strip()] = read_csv(path)
     roles = (CONTROL, CHECK, "unused") if args.include_unused else (CONTROL, CHECK)
     odm.write_gcp_list(args.output, images, args.crs, camera, roles)
-    _say(args.output, f"{len(images)} image(s)")
+    _say(args.output, N_("{n} image(s)").format(n=len(images)))
     return 0
 
 

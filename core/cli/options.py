@@ -10,6 +10,7 @@ import os
 
 from ..camera import Camera
 from ..errors import ResectError
+from ..i18n import N_
 from ..priors import Prior
 from ..robust import DEFAULT_CONFIDENCE, DEFAULT_MAX_ITERATIONS
 from ..rotation import CONVENTIONS, UNITS
@@ -165,8 +166,9 @@ def check_options(args: argparse.Namespace) -> dict:
             except ValueError:
                 numbers = []
             if not name.strip() or len(numbers) != (1 if flag == "--fix" else 2):
-                raise ResectError(f"{flag} {spec!r}: expected "
-                                  f"{'NAME=VALUE' if flag == '--fix' else 'NAME=VALUE,SIGMA'}", field=flag)
+                raise ResectError(N_("{flag} {spec!r}: expected {form}").format(
+                    flag=flag, spec=spec, form="NAME=VALUE" if flag == "--fix" else "NAME=VALUE,SIGMA"),
+                    field=flag)
             items[name.strip()] = (numbers[0], 0.0) if flag == "--fix" else tuple(numbers)
     return {"robust": args.robust, "ransac_threshold": args.ransac_threshold,
             "ransac_confidence": args.ransac_confidence, "ransac_iterations": args.ransac_iterations,

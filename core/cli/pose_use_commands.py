@@ -14,7 +14,7 @@ import sys
 
 from ..atomic import write_text_atomic
 from ..errors import ResectError
-from ..i18n import N_
+from ..i18n import N_, translate_message
 from ..textfile import read_text
 
 TABLE_FORMATS = """\
@@ -155,8 +155,10 @@ def _ortho_command(args) -> int:
     dem = _read_dem(args)
     res = orthorectify(args.image, pose, dem, args.resolution, args.output, compress=args.compress)
     c = res.counts
-    print(f"resect: wrote {res.path}: {res.size[0]} × {res.size[1]} pixels of {res.resolution_m:g} m, "
-          f"{c['seen']} seen, {c['hidden']} hidden behind terrain", file=sys.stderr)
+    wrote = N_("wrote {path}: {width} × {height} pixels of {resolution:g} m, {seen} seen, {hidden} hidden "
+               "behind terrain").format(path=res.path, width=res.size[0], height=res.size[1],
+                                        resolution=res.resolution_m, seen=c["seen"], hidden=c["hidden"])
+    print(f"resect: {translate_message(wrote)}", file=sys.stderr)
     return 0
 
 

@@ -57,6 +57,7 @@ from typing import Iterable, List, Optional, Tuple
 
 from ..atomic import write_text_atomic
 from ..errors import ResectError
+from ..i18n import N_
 from . import angles as ang
 from . import exif as exif_mod
 from .fields import utc_now
@@ -79,11 +80,12 @@ def _load(reports) -> List[Tuple[ExteriorOrientation, dict, str]]:
             data = dict(data, _report_path=src)
         out.append((eo, data, label))
     if not out:
-        raise ResectError("export: no reports given", field="reports")
+        raise ResectError(N_("export: no reports given"), field="reports")
     labels = [lab for _, _, lab in out]
     dup = sorted({lab for lab in labels if labels.count(lab) > 1})
     if dup:
-        raise ResectError(f"export: image {dup[0]!r} appears in more than one report", field="image")
+        raise ResectError(N_("export: image {image!r} appears in more than one report").format(image=dup[0]),
+                          field="image")
     return out
 
 
@@ -96,13 +98,22 @@ def label_notes(block) -> List[str]:
     out = []
     if from_file:
         shown = ", ".join(f"{lab} (from {name})" for lab, name in from_file[:5])
-        more = f" and {len(from_file) - 5} more" if len(from_file) > 5 else ""
-        out.append(f"image names taken from the report file names, the reports having no 'image' key: "
-                   f"{shown}{more}; the export names the images so — check that they are the images' "
-                   "file names, or give the reports an 'image'")
+        # with and without the count of the others: each a whole sentence of the catalogue
+        if len(from_file) > 5:
+            text = N_("image names taken from the report file names, the reports having no 'image' key: "
+                      "{shown} and {n} more; the export names the images so — check that they are the "
+                      "images' file names, or give the reports an 'image'")
+        else:
+            text = N_("image names taken from the report file names, the reports having no 'image' key: "
+                      "{shown}; the export names the images so — check that they are the images' file "
+                      "names, or give the reports an 'image'")
+        out.append(text.format(shown=shown, n=len(from_file) - 5))
     if numbered:
-        out.append(f"image names made up, the reports having no 'image' key: {', '.join(numbered[:5])}"
-                   + (f" and {len(numbered) - 5} more" if len(numbered) > 5 else ""))
+        if len(numbered) > 5:
+            text = N_("image names made up, the reports having no 'image' key: {shown} and {n} more")
+        else:
+            text = N_("image names made up, the reports having no 'image' key: {shown}")
+        out.append(text.format(shown=", ".join(numbered[:5]), n=len(numbered) - 5))
     return out
 
 
@@ -115,18 +126,20 @@ def _same_crs(block, fmt) -> None:
     for eo, _, label in block[1:]:
         if (eo.crs_epsg, eo.crs_wkt if eo.crs_epsg is None else None) != \
                 (first.crs_epsg, first.crs_wkt if first.crs_epsg is None else None):
-            raise ResectError(f"export {fmt}: {label} is in another CRS than {block[0][2]} "
-                              "(one file holds one CRS)", field="crs")
+            raise ResectError(N_("export {fmt}: {label} is in another CRS than {other} (one file holds one "
+                                 "CRS)").format(fmt=fmt, label=label, other=block[0][2]), field="crs")
 
 
 def _need(eo, label, fmt, crs=True, enu=False, wgs84=False):
     if crs and not eo.has_crs:
-        raise ResectError(f"export {fmt}: {label}: the report has no CRS (frame cartesian)", field="crs")
+        raise ResectError(N_("export {fmt}: {label}: the report has no CRS (frame cartesian)").format(
+            fmt=fmt, label=label), field="crs")
     if enu and eo.R_enu is None:
-        raise ResectError(f"export {fmt}: {label}: the report has no attitude.enu.rotation_matrix",
-                          field="attitude")
+        raise ResectError(N_("export {fmt}: {label}: the report has no attitude.enu.rotation_matrix").format(
+            fmt=fmt, label=label), field="attitude")
     if wgs84 and eo.wgs84 is None:
-        raise ResectError(f"export {fmt}: {label}: the report has no position_wgs84", field="position_wgs84")
+        raise ResectError(N_("export {fmt}: {label}: the report has no position_wgs84").format(
+            fmt=fmt, label=label), field="position_wgs84")
 
 
 def _projection_line(eo) -> str:
@@ -144,8 +157,8 @@ def geotxt(block) -> str:
     for eo, _, label in block:
         _need(eo, label, "geotxt", enu=True)
         if any(c.isspace() for c in label):
-            raise ResectError(f"export geotxt: image name {label!r} contains spaces (geo.txt is "
-                              "space-separated)", field="image")
+            raise ResectError(N_("export geotxt: image name {label!r} contains spaces (geo.txt is "
+                                 "space-separated)").format(label=label), field="image")
     _same_crs(block, "geotxt")
     lines = [_projection_line(block[0][0])]
     for eo, _, label in block:
@@ -166,7 +179,8 @@ def _std_metres(eo):
 
 def metashape(block, angles: str = "opk") -> str:
     if angles not in ("opk", "ypr"):
-        raise ResectError(f"export metashape: angles must be opk or ypr, got {angles!r}", field="angles")
+        raise ResectError(N_("export metashape: angles must be opk or ypr, got {angles!r}").format(
+            angles=angles), field="angles")
     for eo, _, label in block:
         if angles == "ypr":
             _need(eo, label, "metashape --angles ypr", enu=True)
@@ -326,9 +340,10 @@ def export(reports, to: str, path=None, angles: Optional[str] = None,
     file's name, or ``image_N``), :func:`label_notes`.
     """
     if to not in FORMATS:
-        raise ResectError(f"export: unknown format {to!r} (use {', '.join(FORMATS)})", field="to")
+        raise ResectError(N_("export: unknown format {to!r} (use {formats})").format(
+            to=to, formats=", ".join(FORMATS)), field="to")
     if angles is not None and to != "metashape":
-        raise ResectError("export: --angles applies to the metashape format only", field="angles")
+        raise ResectError(N_("export: --angles applies to the metashape format only"), field="angles")
     block = _load(reports)
     if notes is not None:
         notes.extend(label_notes(block))
@@ -344,7 +359,8 @@ def export(reports, to: str, path=None, angles: Optional[str] = None,
         try:
             write_text_atomic(path, text)
         except OSError as exc:
-            raise ResectError(f"{path}: cannot write ({exc.strerror})", path=os.fspath(path)) from None
+            raise ResectError(N_("{path}: cannot write ({strerror})").format(
+                path=path, strerror=exc.strerror), path=os.fspath(path)) from None
     return text
 
 

@@ -222,3 +222,115 @@ def test_the_export_summary_line_in_chinese(tmp_path, capsys, monkeypatch):
     monkeypatch.setenv("RESECT_LANG", "zh_CN")
     assert main(args) == 0
     assert capsys.readouterr().out == f"已写入 geotxt：{out}（1 张影像）\n"
+
+
+def _blundered_batch_csv(path, count=4):
+    """``count`` images of 10 points in mm, image 0's point P03 off by 0.2 mm (40 px), image 3
+    measured far too coarsely (a poor fit)."""
+    from resect.core.synthetic import make_scene
+
+    rng = np.random.default_rng(5)
+    lines = ["image,id,x,y,X,Y,Z"]
+    scenes = []
+    for b in range(count):
+        _, _, _, ground, noisy = make_scene(rng, "vertical", 10, noise=0.4 if b == 3 else 0.004)
+        if b == 0:
+            noisy[3] += [0.2, 0.0]
+        scenes.append((noisy, ground))
+        for j in range(10):
+            cells = ",".join(map(repr, [*noisy[j].tolist(), *ground[j].tolist()]))
+            lines.append(f"IMG {b}.jpg,P{j:02d},{cells}")
+    path.write_text("\n".join(lines) + "\n", encoding="utf-8")
+    return scenes
+
+
+def test_a_solve_batch_error_in_chinese_names_the_image(tmp_path, capsys, monkeypatch):
+    gcps = tmp_path / "batch 1.csv"
+    _blundered_batch_csv(gcps, count=2)
+    folder = tmp_path / "cams"
+    folder.mkdir()
+    args = ["solve-batch", str(gcps), "--cameras", str(folder), "-o", str(tmp_path / "r.csv")]
+    assert main(args) == 2
+    assert capsys.readouterr().err == ("resect: error: image IMG 0.jpg: no camera (not in --cameras, and no "
+                                       "--camera or --focal-length)\n")
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 2
+    assert capsys.readouterr().err == ("resect: error: 影像 IMG 0.jpg：没有相机（不在 --cameras 中，也没有 "
+                                       "--camera 或 --focal-length）\n")
+    missing = tmp_path / "nowhere"
+    assert main(["solve-batch", str(gcps), "--cameras", str(missing), "-o", str(tmp_path / "r.csv")]) == 2
+    assert capsys.readouterr().err == f"resect: error: --cameras：{missing}：没有这个文件夹或文件\n"
+    with pytest.raises(ResectError) as info:  # the API's errors: English objects, Chinese when read
+        from resect.core import Camera, solve_batch
+        solve_batch(np.zeros((2, 4, 2)), np.zeros((2, 4, 3)), Camera(focal_length=100.0), engine="fast")
+    assert str(info.value) == "solve_batch: unknown engine 'fast' (use auto, numpy or numba)"
+    i18n.set_language("zh_CN")
+    try:
+        assert i18n.translate_message(str(info.value)) == ("solve_batch：未知的计算引擎 'fast'（请使用 auto、"
+                                                           "numpy 或 numba）")
+    finally:
+        i18n.set_language(None)
+
+
+def test_a_batch_warning_in_chinese_names_the_point(tmp_path, capsys, monkeypatch, chinese):
+    from resect.core import Camera, ControlPoints, solve, solve_batch
+
+    gcps = tmp_path / "batch 2.csv"
+    scenes = _blundered_batch_csv(gcps)
+    camera = Camera(focal_length=100.0)
+    ids = [f"P{j:02d}" for j in range(10)]
+    res = solve_batch(np.array([s[0] for s in scenes]), np.array([s[1] for s in scenes]), camera,
+                      engine="numpy")
+    batch = [n for n in res.notes(0, ids) if n.code == "blunder"]
+    single = [n for n in solve(ControlPoints(ids, *scenes[0]), camera).warnings if n.code == "blunder"]
+    assert [n.message for n in batch] == [n.message for n in single] and batch[0].point == "P03"
+    zh = i18n.translate_message(batch[0].message)
+    assert zh.startswith("疑似粗差：其两坐标的标准化残差为 τ = "), zh
+    assert zh == i18n.translate_message(single[0].message)
+    poor = [n for n in res.notes(3, ids) if n.code == "poor_fit"]  # a sentence naming its point
+    assert len(poor) == 1 and poor[0].point in ids
+    assert poor[0].message == next(n.message for n in solve(ControlPoints(ids, *scenes[3]), camera).warnings
+                                   if n.code == "poor_fit")
+    zh = i18n.translate_message(poor[0].message)
+    assert zh.startswith("σ0 = ") and f"位姿可疑；请先检查点 {poor[0].point}，" in zh, zh
+    # the command line's summary of the warnings, in Chinese
+    i18n.set_language(None)
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(["solve-batch", str(gcps), "--focal-length", "100", "-o", str(tmp_path / "r.csv"),
+                 "--engine", "numpy"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert err[-2:] == ["resect: 4 张影像中已解算 4 张",
+                        "resect: 有警告的影像 — blunder: 1, poor_fit: 1"], err
+
+
+def test_the_export_label_note_in_chinese(tmp_path, capsys, monkeypatch):
+    report = tmp_path / "pose_9.json"
+    assert main(["solve", str(TEXTBOOK / "gcps.csv"), "--camera", str(TEXTBOOK / "camera.json"),
+                 "--crs", "EPSG:32632", "--format", "json", "-o", str(report)]) == 0
+    args = ["export", str(report), "--to", "geotxt", "-o", str(tmp_path / "geo.txt")]
+    capsys.readouterr()
+    assert main(args) == 0
+    english = capsys.readouterr().err
+    assert english == ("resect: note: image names taken from the report file names, the reports having no "
+                       "'image' key: pose_9 (from pose_9.json); the export names the images so — check that "
+                       "they are the images' file names, or give the reports an 'image'\n"), english
+    monkeypatch.setenv("RESECT_LANG", "zh_CN")
+    assert main(args) == 0
+    assert capsys.readouterr().err == ("resect: note: 影像名取自报告文件名，因为报告中没有 'image' 键："
+                                       "pose_9 (from pose_9.json)；导出文件按此命名影像 — 请检查它们"
+                                       "是否为影像的文件名，或在报告中给出 'image'\n")
+    spaced = tmp_path / "pose 9.json"  # a label geo.txt cannot hold: refused, naming it
+    spaced.write_text(report.read_text(encoding="utf-8"), encoding="utf-8")
+    assert main(["export", str(spaced), "--to", "geotxt", "-o", str(tmp_path / "geo.txt")]) == 2
+    assert capsys.readouterr().err == ("resect: error: export geotxt：影像名 'pose 9' 含有空格（geo.txt "
+                                       "以空格分隔）\n")
+
+
+def test_a_dem_note_in_chinese_with_its_height_system(chinese):
+    from resect.core.terrain import _heights_of
+
+    english = ("dem 7.tif: the DEM's CRS (EPSG:32632) is 2-D; its heights are taken to be in the "
+               f"control's height system ({_heights_of(parse_crs('EPSG:4979'))})")
+    assert english.endswith("(ellipsoidal heights)")
+    assert i18n.translate_message(english) == ("dem 7.tif：DEM 的坐标参考系（EPSG:32632）是二维的；"
+                                               "其高程被视为采用控制点的高程系统（椭球高）")
