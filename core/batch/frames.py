@@ -199,12 +199,12 @@ class BatchFrames:
         name = label(gf.crs)
         for j in np.flatnonzero(exceeds).tolist():
             dC, dth = delta[j, :3], delta[j, 3:]
-            notes.append(Note("grid_approximation", (
-                f"solving in the map grid of {name} shifts the centre by "
-                f"({dC[0]:.3f}, {dC[1]:.3f}, {dC[2]:.3f}) m and the attitude by "
-                f"{1e3 * np.linalg.norm(dth):.3f} mrad (scale error, turning grid north, earth curvature: "
-                f"up to {deform[j]:.2f} m of deformation over the block), more than the result's "
-                "own σ; solve in frame 'local'")))
+            notes.append(Note("grid_approximation", N_(  # the single solve's sentence (crs_solve)
+                "solving in the map grid of {crs} shifts the centre by ({dx:.3f}, {dy:.3f}, {dz:.3f}) m and "
+                "the attitude by {dtheta:.3f} mrad (scale error, turning grid north, earth curvature: up to "
+                "{deformation:.2f} m of deformation over the block), more than the result's own σ; solve in "
+                "frame 'local'").format(crs=name, dx=dC[0], dy=dC[1], dz=dC[2],
+                                        dtheta=1e3 * np.linalg.norm(dth), deformation=deform[j])))
         return rows[exceeds], notes
 
     def describe_origin(self, b: int) -> Optional[dict]:
