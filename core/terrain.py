@@ -484,12 +484,13 @@ def _dem_to_control(dem, pose):
     ctrl = pose.crs
     name = dem.source
     if ctrl is None:
-        note = [] if dem.crs is None else [("dem_crs_ignored", f"{name}: the pose has no CRS; the DEM's "
-                                            "coordinates are taken to be the control's")]
+        note = [] if dem.crs is None else [("dem_crs_ignored", N_("{name}: the pose has no CRS; the DEM's "
+                                                                  "coordinates are taken to be the "
+                                                                  "control's").format(name=name))]
         return None, note
     if dem.crs is None:
-        return None, [("dem_crs_assumed", f"{name}: the DEM has no CRS; taken to be the control's, "
-                       f"{label(ctrl)}")]
+        return None, [("dem_crs_assumed", N_("{name}: the DEM has no CRS; taken to be the control's, "
+                                             "{label}").format(name=name, label=label(ctrl)))]
     src = dem.crs
     src_h = src.sub_crs_list[0] if src.is_compound else src
     dst_h = ctrl.sub_crs_list[0] if ctrl.is_compound else ctrl

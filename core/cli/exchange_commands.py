@@ -275,5 +275,6 @@ def _odm_solve(args) -> int:
     else:
         sys.stdout.write(text)
     for name, message in failures:
-        print(f"resect: error: image {name}: {translate_message(message)}", file=sys.stderr)
+        failed = N_("image {name}: {message}").format(name=name, message=message)
+        print(f"resect: error: {translate_message(failed)}", file=sys.stderr)
     return 2 if failures else 0

@@ -334,3 +334,12 @@ def test_a_dem_note_in_chinese_with_its_height_system(chinese):
     assert english.endswith("(ellipsoidal heights)")
     assert i18n.translate_message(english) == ("dem 7.tif：DEM 的坐标参考系（EPSG:32632）是二维的；"
                                                "其高程被视为采用控制点的高程系统（椭球高）")
+
+
+def test_an_odm_image_failure_and_the_dem_crs_notes_in_chinese(chinese):
+    failed = ("image bad.jpg: control points: 2 usable point(s), at least 3 are needed (2 given, the others "
+              "unused or check points)")
+    assert i18n.translate_message(failed) == ("影像 bad.jpg：控制点：2 个可用点，至少需要 3 个（共给出 2 个，"
+                                              "其余为不用的点或检查点）")
+    assert i18n.translate_message("dem 7.tif: the DEM has no CRS; taken to be the control's, EPSG:32632") == (
+        "dem 7.tif：DEM 没有坐标参考系；视为与控制点相同，即 EPSG:32632")
