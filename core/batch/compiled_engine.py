@@ -22,7 +22,6 @@ from collections import namedtuple
 import numpy as np
 
 from ..errors import ResectError
-from ..i18n import N_
 from ..starts import triples
 from ..thresholds import (
     AMBIGUOUS_COST_RATIO,
@@ -75,8 +74,7 @@ def _engine_kernel(engine, B=None):
             import numba
         except ImportError:
             if engine == "numba":
-                raise ResectError(N_("solve_batch: engine='numba' needs numba (pip install resect[fast])"),
-                                  field="engine") from None
+                raise ResectError(jit_cache.NEEDS_NUMBA, field="engine") from None
             _KERNEL = False
         else:
             # contract: fused multiply-adds (rounding-level differences only; 20–30 % faster

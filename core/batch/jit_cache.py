@@ -29,9 +29,15 @@ import sys
 import tempfile
 from pathlib import Path
 
+from ..i18n import N_, translate_message
+
 _HERE = Path(__file__).resolve().parent
 
 _STATE = {"dirs": {}, "failed": {}, "noticed": set()}
+
+# solve_batch's refusal when numba is asked for and missing: here, not in compiled_engine, whose
+# imports are the files that key the kernels' cache (a catalogue edit recompiles nothing)
+NEEDS_NUMBA = N_("solve_batch: engine='numba' needs numba (pip install resect[fast])")
 
 
 def user_cache_base() -> Path:
@@ -150,7 +156,7 @@ def notice(message: str) -> None:
     """``resect: message`` on stderr, once per process."""
     if message not in _STATE["noticed"]:
         _STATE["noticed"].add(message)
-        print(f"resect: {message}", file=sys.stderr, flush=True)
+        print(f"resect: {translate_message(message)}", file=sys.stderr, flush=True)
 
 
 def jit(numba, kernel: str, **options):
@@ -168,8 +174,8 @@ def jit(numba, kernel: str, **options):
             _prune(folder, kernel)
     reason = _STATE["failed"][kernel]
     if reason is not None:
-        notice(f"cannot write the compiled-kernel cache {folder} ({reason}); compiling for this "
-               "process only")
+        notice(N_("cannot write the compiled-kernel cache {folder} ({reason}); compiling for this "
+                  "process only").format(folder=folder, reason=reason))
         return numba.njit(cache=False, **options)
 
     def decorate(fn):
@@ -194,6 +200,6 @@ def call_uncached_on_failure(dispatchers, call):
 
         for d in dispatchers:
             d._cache = NullCache()
-        notice(f"cannot write the compiled-kernel cache ({exc.strerror or exc}); compiling for this "
-               "process only")
+        notice(N_("cannot write the compiled-kernel cache ({reason}); compiling for this process "
+                  "only").format(reason=exc.strerror or exc))
         return call()

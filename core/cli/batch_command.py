@@ -352,8 +352,8 @@ def _command(args) -> int:
         raise ResectError(N_("--chunk-size: must be at least 1"), field="chunk_size")
     engine = choose_engine(args.engine, args.gcps)
     if engine == "numba" and not kernels_are_warm():
-        notice("compiling the batch kernels for this environment (once; about 30 s) into "
-               f"{environment_dir()}")
+        notice(N_("compiling the batch kernels for this environment (once; about 30 s) into {folder}").format(
+            folder=environment_dir()))
     bar = _progress(args)
     counts, warned = {}, {}
     try:
