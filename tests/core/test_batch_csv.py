@@ -22,7 +22,7 @@ def _write_csv(path, images=300, n=8, seed=0, fmt="{:.4f}"):
         g = rng.uniform(-1000, 1000, (k, 3))
         for j in range(k):
             use = ("1", "0", "check", "")[(b + j) % 4]
-            numbers = [fmt.format(v) for v in (*px[j], *g[j])]
+            numbers = [fmt.format(float(v)) for v in (*px[j], *g[j])]  # numpy 2's repr: np.float64(…)
             lines.append(",".join([f"IMG_{b:05d}.jpg", f"p{j}", *numbers, use]))
         if b % 50 == 3:
             lines.append("# a comment")
