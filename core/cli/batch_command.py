@@ -30,8 +30,6 @@ stderr); 2 on bad input.
 
 from __future__ import annotations
 
-import csv
-import io
 import json
 import os
 import sys
@@ -53,7 +51,15 @@ from ..i18n import N_, translate_message
 from ..report import clean_json
 from ..rotation import angle_names, to_unit
 from ..version import __version__
-from .batch_pipeline import WARNING_COLUMNS, Pipeline, add_options, append_cells, output_format, warning_cells
+from .batch_pipeline import (
+    WARNING_COLUMNS,
+    Pipeline,
+    add_options,
+    append_cells,
+    csv_cell,
+    output_format,
+    warning_cells,
+)
 from .options import add_angle_options, add_camera_options, camera_from_options
 
 
@@ -187,19 +193,10 @@ def _csv_header(conv, unit="deg"):
              *(f"s_{a}" for a in names), "sigma0", "iterations", *WARNING_COLUMNS])
 
 
-def _csv_cell(text):
-    """A cell as csv.writer writes it (quoted where it holds a comma, a quote or a line end)."""
-    if any(c in text for c in ',"\r\n'):
-        out = io.StringIO()
-        csv.writer(out, lineterminator="").writerow([text])
-        return out.getvalue()
-    return text
-
-
 def _status_cells(status):
     """``status,message`` per image: one lookup per distinct status."""
     names, inverse = np.unique(status, return_inverse=True)
-    cells = np.array([f"{s},{_csv_cell(_MESSAGES[s])}" for s in names.tolist()], dtype=object)
+    cells = np.array([f"{s},{csv_cell(_MESSAGES[s])}" for s in names.tolist()], dtype=object)
     return cells[inverse]
 
 
@@ -219,7 +216,7 @@ def csv_rows(chunk, res, conv, unit, writer=None) -> bytes:
                               res.sigma0[:, None]], axis=1)
     names = chunk.names
     if any(c in "".join(names) for c in ',"\r\n'):
-        names = [_csv_cell(n) for n in names]
+        names = [csv_cell(n) for n in names]
     if writer is not None:
         return _compiled_rows(writer, numbers, chunk, res, names)
     table = np.empty((B, 16), dtype=object)
@@ -241,7 +238,7 @@ _CELLS = None
 def _compiled_rows(writer, numbers, chunk, res, names):
     global _CELLS
     if _CELLS is None:  # "status,message" per status, in STATUSES order
-        cells = [f"{s},{_csv_cell(_MESSAGES[s])}".encode() for s in STATUSES]
+        cells = [f"{s},{csv_cell(_MESSAGES[s])}".encode() for s in STATUSES]
         _CELLS = (np.frombuffer(b"".join(cells), dtype=np.uint8),
                   np.cumsum([0] + [len(c) for c in cells]).astype(np.int64), max(len(c) for c in cells))
     cells, cell_off, cell_max = _CELLS

@@ -135,7 +135,7 @@ class Pipeline:
         return keys
 
 
-def _csv_cell(text):
+def csv_cell(text):
     """A cell as csv.writer writes it (quoted where it holds a comma, a quote or a line end)."""
     if any(c in text for c in ',"\r\n'):
         out = io.StringIO()
@@ -148,11 +148,11 @@ def warning_cells(chunk, res) -> list:
     """``,codes,suspect`` per image (bytes, CSV-quoted where needed), appended to each row."""
     codes = res.warning_codes
     values, inverse = np.unique(codes.astype(str), return_inverse=True)
-    cells = np.array([f",{_csv_cell(v)},".encode() for v in values.tolist()], dtype=object)[inverse]
+    cells = np.array([f",{csv_cell(v)},".encode() for v in values.tolist()], dtype=object)[inverse]
     suspect = res.suspect
     for b in np.flatnonzero(suspect >= 0).tolist():
         pid = chunk.ids(b)[suspect[b]]
-        cells[b] = cells[b] + _csv_cell(pid).encode("utf-8")
+        cells[b] = cells[b] + csv_cell(pid).encode("utf-8")
     return cells.tolist()
 
 

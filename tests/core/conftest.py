@@ -1,8 +1,12 @@
 """Shared fixtures for the core tests."""
 
+import importlib.util
 import os
+from pathlib import Path
 
 import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
 
 # pytest-qgis (installed in the full environment) starts a QgsApplication even for core tests
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
@@ -27,3 +31,23 @@ def no_network():
     pyproj.network.set_network_enabled(False)
     yield
     pyproj.network.set_network_enabled(before)
+
+
+@pytest.fixture()
+def chinese():
+    """The core's catalogue in Simplified Chinese for one test, English again after it."""
+    from resect.core import i18n
+
+    assert i18n.set_language("zh_CN") == "zh_CN"
+    yield
+    i18n.set_language(None)
+
+
+@pytest.fixture(scope="session")
+def catalogue_compiler():
+    """resources/i18n/compile_core_catalogue.py as a module (it is a script, not in the package)."""
+    spec = importlib.util.spec_from_file_location(
+        "compile_core_catalogue", ROOT / "resources" / "i18n" / "compile_core_catalogue.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module

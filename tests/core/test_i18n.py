@@ -4,7 +4,6 @@ The text report and the messages a person reads are translated; the report JSON 
 values, the warnings' sentences included) never is.
 """
 
-import importlib.util
 import json
 import re
 import string
@@ -20,19 +19,6 @@ GOLDEN = Path(__file__).resolve().parent / "data" / "golden"
 PO = ROOT / "resources" / "i18n" / "core" / "resect_zh_CN.po"
 
 
-def _compiler():
-    spec = importlib.util.spec_from_file_location(
-        "compile_core_catalogue", ROOT / "resources" / "i18n" / "compile_core_catalogue.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-@pytest.fixture()
-def chinese():
-    assert i18n.set_language("zh_CN") == "zh_CN"
-    yield
-    i18n.set_language(None)
 
 
 @pytest.fixture(scope="module")
@@ -71,10 +57,10 @@ def test_english_report_is_byte_identical_to_the_golden_one(textbook):
     assert to_text(textbook) == (GOLDEN / "textbook.txt").read_text(encoding="utf-8")
 
 
-def test_the_textbook_report_in_chinese_has_no_untranslated_label(textbook, chinese):
+def test_the_textbook_report_in_chinese_has_no_untranslated_label(textbook, chinese, catalogue_compiler):
     text = "\n".join(line for line in to_text(textbook).splitlines() if not line.startswith("Resect "))
-    catalogue = _compiler().parse_po(PO)
-    report_strings = {k for k, v in _compiler().extract(ROOT / "core").items()
+    catalogue = catalogue_compiler.parse_po(PO)
+    report_strings = {k for k, v in catalogue_compiler.extract(ROOT / "core").items()
                       if v.startswith(("core/report.py", "core/snooping.py", "core/diagnostics.py"))}
     left = []
     for msgid in report_strings:
@@ -95,8 +81,8 @@ def test_report_json_is_never_translated(textbook, chinese):
     assert d == json.loads(to_json(textbook))
 
 
-def test_catalogue_complete_and_compiled():
-    compiler = _compiler()
+def test_catalogue_complete_and_compiled(catalogue_compiler):
+    compiler = catalogue_compiler
     assert compiler.problems(PO) == []
     entries = compiler.parse_po(PO)
     assert len(entries) > 30
@@ -107,8 +93,8 @@ def test_catalogue_complete_and_compiled():
         assert sorted(f for _, f, _, _ in string.Formatter().parse(msgstr) if f is not None) == fields, msgid
 
 
-def test_a_stale_mo_is_found(tmp_path):
-    compiler = _compiler()
+def test_a_stale_mo_is_found(tmp_path, catalogue_compiler):
+    compiler = catalogue_compiler
     po = tmp_path / PO.name
     po.write_text(PO.read_text(encoding="utf-8").replace('msgstr "外方位元素"', 'msgstr "外方位"'),
                   encoding="utf-8")

@@ -1,7 +1,6 @@
 """The core's errors and warnings in Chinese: each sentence found in the catalogue and its
 values (point ids, file names, numbers) carried over unchanged; the objects stay English."""
 
-import importlib.util
 import json
 import re
 import string
@@ -20,26 +19,13 @@ PO = ROOT / "resources" / "i18n" / "core" / "resect_zh_CN.po"
 _FIELD = re.compile(r"\{([^{}:!]*)(![rsa])?(:[^{}]*)?\}")
 
 
-def _compiler():
-    spec = importlib.util.spec_from_file_location(
-        "compile_core_catalogue", ROOT / "resources" / "i18n" / "compile_core_catalogue.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
-@pytest.fixture()
-def chinese():
-    assert i18n.set_language("zh_CN") == "zh_CN"
-    yield
-    i18n.set_language(None)
-
-
-def test_every_template_round_trips_with_its_values(chinese):
+def test_every_template_round_trips_with_its_values(chinese, catalogue_compiler):
     """Each catalogue template formatted with distinct values comes back as its translation
     formatted with the same value texts (no value lost, swapped or left in English)."""
     checked = 0
-    for msgid, msgstr in _compiler().parse_po(PO).items():
+    for msgid, msgstr in catalogue_compiler.parse_po(PO).items():
         parsed = [(f, spec, conv) for _, f, spec, conv in string.Formatter().parse(msgid) if f is not None]
         if not parsed or any(not f or f.isdigit() for f, _, _ in parsed):
             continue
