@@ -93,33 +93,8 @@ def write_bytes_atomic(path, data: bytes) -> None:
         The target cannot be written (:func:`check_writable`, or the system refuses); the
         target is unchanged and no temporary file remains.
     """
-    path = os.fspath(path)
-    check_writable(path)
-    folder = os.path.dirname(os.path.abspath(path))
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".resect-", suffix=".tmp", dir=folder)
-    except OSError as exc:
-        raise ResectError(N_("{path}: cannot write ({strerror})").format(path=path, strerror=exc.strerror),
-                          path=path) from None
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
-            os.fsync(fh.fileno())
-        if os.path.exists(path):
-            os.chmod(tmp, os.stat(path).st_mode & 0o7777)
-        else:
-            os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, path)
-    except BaseException as exc:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        if isinstance(exc, OSError):
-            raise ResectError(N_("{path}: cannot write ({value})").format(
-                                  path=path, value=exc.strerror or exc), path=path) from None
-        raise
+    with open_atomic(path) as fh:
+        fh.write(data)
 
 
 @contextlib.contextmanager
