@@ -262,10 +262,11 @@ def read_points(features, fields, choice: FieldChoice,
                          ground_sigma=np.array(gsig) if gsig else None)
 
 
-def _single_vertex(feat, pid):
+def _single_vertex(feat, pid, fields="the ground X, Y fields"):
+    """The feature's one vertex; a missing geometry's message points to ``fields`` instead."""
     geom = feat.geometry()
     if geom is None or geom.isNull() or geom.isEmpty():
-        raise ResectError(f"point {pid}: the feature has no geometry; choose the ground X, Y fields",
+        raise ResectError(f"point {pid}: the feature has no geometry; choose {fields}",
                           point=pid, field="geometry")
     vertices = list(geom.vertices())
     if len(vertices) != 1:

@@ -27,7 +27,7 @@ from ...core import ResectError
 from ...core.i18n import translate_message
 from .base import ResectAlgorithm, given, tr
 from .compat import FLAG_ADVANCED, GEOM_NULL, GEOM_POINT, GEOM_UNKNOWN, NUMBER_DOUBLE, WKT2
-from .control_layer import _find, _number, _point_id
+from .control_layer import _find, _number, _point_id, _single_vertex
 from .metadata_algorithm import check_report
 
 _ID_NAMES = ("id", "name", "point", "point_id", "pid")
@@ -357,15 +357,7 @@ def read_image_points(source, choice, feedback=None):
 
 
 def _vertex(feat, pid):
-    geom = feat.geometry()
-    if geom is None or geom.isNull() or geom.isEmpty():
-        raise ResectError(f"point {pid}: the feature has no geometry; choose the coordinate fields",
-                          point=pid, field="geometry")
-    vertices = list(geom.vertices())
-    if len(vertices) != 1:
-        raise ResectError(f"point {pid}: the geometry is not a single point ({len(vertices)} vertices)",
-                          point=pid, field="geometry")
-    return vertices[0]
+    return _single_vertex(feat, pid, "the coordinate fields")
 
 
 def _unique(ids) -> None:
