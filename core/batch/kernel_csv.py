@@ -318,12 +318,15 @@ def _k_int(v, out, p):
     return p + n
 
 
-def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, out):
-    """The results CSV's rows: per image ``name,cell,i0,i1,num…,i2\\n`` — the name's bytes
-    ``names[name_s[b]:name_e[b]]`` (already CSV-quoted where needed), the status and message
-    cell ``cells[cell_off[code[b]]:cell_off[code[b] + 1]]``, n_points and n_used (``ints[b, :2]``),
-    every number of ``num[b]`` as ``repr`` writes it (empty where not finite; ``bits`` their IEEE
-    bits), the iterations ``ints[b, 2]``.  Returns the bytes written."""
+def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, wcode, wcells, wcell_off,
+                extra, extra_s, extra_e, out):
+    """The results CSV's rows: per image ``name,cell,i0,i1,num…,i2,warnings,suspect\n`` — the
+    name's bytes ``names[name_s[b]:name_e[b]]`` (already CSV-quoted where needed), the status and
+    message cell ``cells[cell_off[code[b]]:cell_off[code[b] + 1]]``, n_points and n_used
+    (``ints[b, :2]``), every number of ``num[b]`` as ``repr`` writes it (empty where not finite;
+    ``bits`` their IEEE bits), the iterations ``ints[b, 2]``, the warnings cell
+    ``wcells[wcell_off[wcode[b]]:wcell_off[wcode[b] + 1]]`` and the suspect's id
+    ``extra[extra_s[b]:extra_e[b]]`` (both already CSV-quoted).  Returns the bytes written."""
     p = 0
     for b in range(num.shape[0]):
         for k in range(name_s[b], name_e[b]):
@@ -343,6 +346,16 @@ def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, o
             p = _k_repr(num[b, j], bits[b, j], out, p + 1)
         out[p] = 44
         p = _k_int(ints[b, 2], out, p + 1)
+        out[p] = 44
+        p += 1
+        for k in range(wcell_off[wcode[b]], wcell_off[wcode[b] + 1]):
+            out[p] = wcells[k]
+            p += 1
+        out[p] = 44
+        p += 1
+        for k in range(extra_s[b], extra_e[b]):
+            out[p] = extra[k]
+            p += 1
         out[p] = 10
         p += 1
     return p

@@ -39,6 +39,7 @@ from pathlib import Path
 import numpy as np
 
 from ..atomic import open_atomic
+from ..background import Behind, ahead
 from ..batch import DEFAULT_CHUNK
 from ..batch.jit_cache import environment_dir, kernels_are_warm, notice
 from ..batch.readouts import batch_angles_std
@@ -59,6 +60,7 @@ from .batch_pipeline import (
     csv_cell,
     output_format,
     warning_cells,
+    warning_parts,
 )
 from .options import add_angle_options, add_camera_options, camera_from_options
 
@@ -229,7 +231,13 @@ def csv_rows(chunk, res, conv, unit, writer=None) -> bytes:
         text = text.replace("-inf", "").replace("inf", "").replace("nan", "")
     rows = text.split("],[")
     lines = "\n".join(map(",".join, zip(names, _status_cells(res.status).tolist(), rows))) + "\n"
-    return lines.encode("utf-8")
+    return append_cells(lines.encode("utf-8"), warning_cells(chunk, res))  # the warnings, last
+
+
+def _byte_table(cells):
+    """Byte strings as one uint8 array and the (len + 1,) offsets of each in it."""
+    blob = np.frombuffer(b"".join(cells), dtype=np.uint8)
+    return blob, np.cumsum([0] + [len(c) for c in cells]).astype(np.int64)
 
 
 _CELLS = None
@@ -239,8 +247,7 @@ def _compiled_rows(writer, numbers, chunk, res, names):
     global _CELLS
     if _CELLS is None:  # "status,message" per status, in STATUSES order
         cells = [f"{s},{csv_cell(_MESSAGES[s])}".encode() for s in STATUSES]
-        _CELLS = (np.frombuffer(b"".join(cells), dtype=np.uint8),
-                  np.cumsum([0] + [len(c) for c in cells]).astype(np.int64), max(len(c) for c in cells))
+        _CELLS = (*_byte_table(cells), max(len(c) for c in cells))
     cells, cell_off, cell_max = _CELLS
     blob = "\n".join(names).encode("utf-8")  # names hold no line ends
     b = np.frombuffer(blob, dtype=np.uint8)
@@ -250,8 +257,18 @@ def _compiled_rows(writer, numbers, chunk, res, names):
     num = np.ascontiguousarray(numbers)
     ints = np.stack([chunk.n_points, res.n_used, res.iterations], axis=1).astype(np.int64)
     code = np.argmax(res.status[:, None] == np.asarray(STATUSES), axis=1).astype(np.int64)
-    out = np.empty(len(b) + len(num) * (cell_max + 3 * 20 + num.shape[1] * 25 + 16), dtype=np.uint8)
-    n = writer(num, num.view(np.uint64), ints, b, name_s, name_e, code, cells, cell_off, out)
+    codes, wcode, ids = warning_parts(chunk, res)
+    wcells, wcell_off = _byte_table(codes)
+    extra, extra_off = _byte_table(list(ids.values()))
+    extra_s = np.zeros(len(num), dtype=np.int64)
+    extra_e = np.zeros(len(num), dtype=np.int64)
+    rows = np.fromiter(ids, dtype=np.int64, count=len(ids))
+    extra_s[rows], extra_e[rows] = extra_off[:-1], extra_off[1:]
+    longest = (cell_max + 3 * 20 + num.shape[1] * 25 + 16 + max(map(len, codes))
+               + max(map(len, ids.values()), default=0))
+    out = np.empty(len(b) + len(num) * longest, dtype=np.uint8)
+    n = writer(num, num.view(np.uint64), ints, b, name_s, name_e, code, cells, cell_off,
+               wcode.astype(np.int64), wcells, wcell_off, extra, extra_s, extra_e, out)
     return out[:n]
 
 
@@ -322,8 +339,7 @@ class _Output:
 
     def add(self, chunk, cams, res, more=None):
         if self.fmt == "csv":
-            rows = csv_rows(chunk, res, self.conv, self.unit, self.writer)
-            self.fh.write(append_cells(rows, warning_cells(chunk, res)))  # the warnings, last
+            self.fh.write(csv_rows(chunk, res, self.conv, self.unit, self.writer))
             return
         text = json_items(chunk, cams, res, self.conv, self.unit, more)
         if text:
@@ -358,19 +374,23 @@ def _command(args) -> int:
             writer = _row_writer() if engine == "numba" and fmt == "csv" else None
             out = _Output(fh, fmt, args.angles, args.angle_unit, writer)
             done = 0
-            for chunk in read_chunks(args.gcps, args.chunk_size, compiled=engine == "numba"):
-                one = cameras.single
-                cams = [one] * len(chunk) if one is not None else [cameras(name) for name in chunk.names]
-                res, placed = pipeline.solve(chunk, cams, one, args.threads, engine)
-                for code in filter(None, ";".join(res.warning_codes.tolist()).split(";")):
-                    warned[code] = warned.get(code, 0) + 1
-                for s, c in zip(*np.unique(res.status, return_counts=True)):
-                    counts[str(s)] = counts.get(str(s), 0) + int(c)
-                out.add(chunk, cams, res, pipeline.more(placed))
-                if bar is not None:
-                    bar.update(chunk.consumed - done)
-                    bar.set_postfix(images=sum(counts.values()), refresh=False)
-                done = chunk.consumed
+            # the next chunk read and the last one written while this one is solved (the
+            # compiled scanner, solver and row writer release the GIL)
+            chunks = read_chunks(args.gcps, args.chunk_size, compiled=engine == "numba")
+            with Behind(out.add) as behind:
+                for chunk in ahead(chunks):
+                    one = cameras.single
+                    cams = [one] * len(chunk) if one is not None else [cameras(name) for name in chunk.names]
+                    res, placed = pipeline.solve(chunk, cams, one, args.threads, engine)
+                    for code in filter(None, ";".join(res.warning_codes.tolist()).split(";")):
+                        warned[code] = warned.get(code, 0) + 1
+                    for s, c in zip(*np.unique(res.status, return_counts=True)):
+                        counts[str(s)] = counts.get(str(s), 0) + int(c)
+                    behind.call(chunk, cams, res, pipeline.more(placed))
+                    if bar is not None:
+                        bar.update(chunk.consumed - done)
+                        bar.set_postfix(images=sum(counts.values()), refresh=False)
+                    done = chunk.consumed
             out.close()
     finally:
         if bar is not None:

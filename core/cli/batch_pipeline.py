@@ -144,15 +144,24 @@ def csv_cell(text):
     return text
 
 
+def warning_parts(chunk, res):
+    """The two warning cells of each image as CSV-quoted bytes: the distinct ``;``-joined code
+    strings, each image's index into them, and {image: its blunder suspect's id} (images with
+    one only)."""
+    values, inverse = np.unique(res.warning_codes.astype(str), return_inverse=True)
+    codes = [csv_cell(v).encode() for v in values.tolist()]
+    suspect = res.suspect
+    ids = {b: csv_cell(chunk.ids(b)[suspect[b]]).encode("utf-8")
+           for b in np.flatnonzero(suspect >= 0).tolist()}
+    return codes, inverse, ids
+
+
 def warning_cells(chunk, res) -> list:
     """``,codes,suspect`` per image (bytes, CSV-quoted where needed), appended to each row."""
-    codes = res.warning_codes
-    values, inverse = np.unique(codes.astype(str), return_inverse=True)
-    cells = np.array([f",{csv_cell(v)},".encode() for v in values.tolist()], dtype=object)[inverse]
-    suspect = res.suspect
-    for b in np.flatnonzero(suspect >= 0).tolist():
-        pid = chunk.ids(b)[suspect[b]]
-        cells[b] = cells[b] + csv_cell(pid).encode("utf-8")
+    codes, inverse, ids = warning_parts(chunk, res)
+    cells = np.array([b"," + c + b"," for c in codes], dtype=object)[inverse]
+    for b, pid in ids.items():
+        cells[b] = cells[b] + pid
     return cells.tolist()
 
 
@@ -171,4 +180,4 @@ def append_cells(data: bytes, cells) -> bytes:
 
 
 __all__ = ["FORMATS", "WARNING_COLUMNS", "Pipeline", "add_options", "append_cells", "output_format",
-           "warning_cells"]
+           "warning_cells", "warning_parts"]

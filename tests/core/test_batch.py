@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 from resect.core import solve
 from resect.core.batch import STATUSES, solve_batch
+from resect.core.batch.warnings import BIT
 from resect.core.camera import Camera, Distortion
 from resect.core.control import ControlPoints
 from resect.core.errors import ResectError
@@ -570,12 +571,17 @@ def test_cli_compiled_row_writer_writes_the_numpy_paths_bytes():
     quoted = ["a,b", 'say "x"', "plain", "ü é 图像", " space ", "semi;colon", "comma,and\"quote", "x"]
     names = tuple(f"{quoted[b % len(quoted)]}_{b}" for b in range(B))
     counts = rng.integers(0, 50, B)
-    chunk = type("Chunk", (), {"names": names, "n_points": counts, "__len__": lambda self: B})()
+    ids = [f"p{k}" if k % 3 else f'q,"{k}"' for k in range(res.residuals.shape[1])]
+    chunk = type("Chunk", (), {"names": names, "n_points": counts, "__len__": lambda self: B,
+                               "ids": lambda self, b: ids})()
+    res.checks.suspect[:] = np.where(rng.random(B) < 0.3, rng.integers(0, len(ids), B), -1)
+    res.checks.flags[3] |= BIT["poor_fit"]
     for conv, unit in (("pok", "deg"), ("opk", "gon"), ("opk", "rad")):
         plain = csv_rows(chunk, res, conv, unit)
         compiled = csv_rows(chunk, res, conv, unit, kernel_csv.writer(numba))
         assert bytes(compiled) == bytes(plain)
         assert plain.count(b"\n") == B and b",," in plain and b'"a,b_0"' in plain
+        assert b',"q,""0"""\n' in plain and b",p1\n" in plain and b"poor_fit" in plain
     from resect.core.cli.batch_command import _row_writer
 
     assert _row_writer() is kernel_csv.writer(numba)

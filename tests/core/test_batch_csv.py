@@ -167,7 +167,8 @@ def test_cli_streams_the_output_atomically(tmp_path, capsys, engine):
 def test_compiled_row_writer_writes_what_repr_writes():
     """Ryū in the compiled row writer against Python's repr: random bit patterns (subnormals,
     huge and tiny values), typical results, integers, powers of two and ten, signed zeros, and
-    non-finite numbers as empty cells; the integers and the prefix cells as given."""
+    non-finite numbers as empty cells; the integers, the prefix cells and the two warning cells
+    as given."""
     numba = pytest.importorskip("numba")
     from resect.core.batch import kernel_csv
 
@@ -188,15 +189,20 @@ def test_compiled_row_writer_writes_what_repr_writes():
     nb = np.frombuffer(names, np.uint8)
     nl = np.flatnonzero(nb == 10)
     cells = np.frombuffer(b'convergedno_solution,"a, b"', np.uint8)
-    out = np.empty(len(nb) + B * 400, np.uint8)
+    wcells = np.frombuffer(b'blunder;poor_fit', np.uint8)  # "" and "blunder;poor_fit"
+    extra = np.frombuffer(b'"p,1"', np.uint8)
+    has = np.arange(B) % 3 == 0
+    out = np.empty(len(nb) + B * 420, np.uint8)
     n = writer(num, num.view(np.uint64), ints, nb, np.r_[0, nl + 1], np.r_[nl, len(nb)],
-               np.arange(B) % 2, cells, np.array([0, 9, len(cells)]), out)
+               np.arange(B) % 2, cells, np.array([0, 9, len(cells)]), np.arange(B) % 2, wcells,
+               np.array([0, 0, len(wcells)]), extra, np.zeros(B, np.int64), np.where(has, len(extra), 0), out)
     lines = out[:n].tobytes().decode().splitlines()
     assert len(lines) == B
     for b in range(0, B, 7):
         cell = "converged" if b % 2 == 0 else 'no_solution,"a, b"'
         expect = [f"img{b}", cell, str(ints[b, 0]), str(ints[b, 1]),
-                  *(repr(v) if np.isfinite(v) else "" for v in num[b].tolist()), str(ints[b, 2])]
+                  *(repr(v) if np.isfinite(v) else "" for v in num[b].tolist()), str(ints[b, 2]),
+                  "" if b % 2 == 0 else "blunder;poor_fit", '"p,1"' if has[b] else ""]
         assert lines[b] == ",".join(expect)
 
 
