@@ -48,6 +48,8 @@ def _tables():
 
 
 POW5_INV_SPLIT, POW5_SPLIT = _tables()
+# "00" … "99": the digits of 0 ≤ r < 100 at DIGIT_PAIRS[2r], DIGIT_PAIRS[2r + 1]
+DIGIT_PAIRS = np.frombuffer(b"".join(b"%02d" % r for r in range(100)), dtype=np.uint8).copy()
 
 
 def _k_umul128_hi(a, b):
@@ -189,11 +191,11 @@ def _k_repr(x, bits, out, p):
         out[p], out[p + 1], out[p + 2] = 48, 46, 48  # 0.0
         return p + 3
     digits, e = _k_shortest(bits)
-    n = 0
-    d = digits
-    while d > _U(0):
+    n = 1  # the digit count by products, not divisions (a division is ≈ 10 times a product)
+    t = _U(10)
+    while n < 19 and digits >= t:
         n += 1
-        d //= _U(10)
+        t *= _U(10)
     decpt = n + e  # the decimal point sits after decpt digits
     if -4 < decpt <= 16:
         if decpt <= 0:
@@ -239,7 +241,15 @@ def _k_repr(x, bits, out, p):
 
 
 def _k_put_digits(digits, n, out, p):
+    """The n decimal digits of ``digits`` into out[p:p + n], two at a time (half the divisions)."""
     d = digits
-    for k in range(n - 1, -1, -1):
-        out[p + k] = 48 + np.int64(d % _U(10))
-        d //= _U(10)
+    k = n
+    while k >= 2:
+        q = d // _U(100)
+        r = np.int64(d - q * _U(100)) * 2
+        out[p + k - 2] = DIGIT_PAIRS[r]
+        out[p + k - 1] = DIGIT_PAIRS[r + 1]
+        d = q
+        k -= 2
+    if k == 1:
+        out[p] = 48 + np.int64(d)
