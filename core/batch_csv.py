@@ -38,7 +38,9 @@ from .plausibility import MAX_MAGNITUDE
 
 IMAGE_COLUMNS = ("image", "photo", "img", "image_id")
 # bytes read at a time (a piece holds whole lines; an image's rows are never split between two)
-PIECE_BYTES = 16 << 20
+# about one chunk of 8 points an image (8192 × 8 rows): solve-batch solves the first chunk while
+# the next piece is scanned, so a large first piece would only delay the start
+PIECE_BYTES = 4 << 20
 _LINE_END = re.compile(rb"\r\n|\r|\n")  # the file reader's line ends (newline="")
 _ROLE_CODE = {r: k for k, r in enumerate(ROLES)}  # control 0, unused 1, check 2 (kernel_csv's codes)
 
@@ -630,9 +632,10 @@ class _Scanner:
         reader = self.reader
         path = reader.path
         names = blocks.names
-        empty = [k for k, n in enumerate(names) if not n]
+        distinct = set(names)
+        empty = [k for k, n in enumerate(names) if not n] if "" in distinct else []
         again = []
-        if len(set(names)) != len(names) or not reader.seen.isdisjoint(names):
+        if len(distinct) != len(names) or not reader.seen.isdisjoint(distinct):
             local = set()
             for k, n in enumerate(names):
                 if n and (n in reader.seen or n in local):
