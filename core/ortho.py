@@ -20,19 +20,25 @@ Per block of the map grid (bounded memory, whatever the image's size):
    the lattice cannot tell (near silhouettes, where the depth jumps), the ground point's own ray
    is cast.  Ground behind a hill is marked occluded instead of receiving the hill's pixels a
    second time;
-3. the resampling is GDAL's: the lattice goes to GDAL's warper as a destination geolocation
-   array (``DST_METHOD=GEOLOC_ARRAY``, exact transformation, interpolated between the nodes as
-   above), which reads an in-memory copy of the image window the block needs and interpolates
-   the image bilinearly at exactly those points (``XSCALE=YSCALE=1``: no widening of the
-   kernel where a map pixel spans several image pixels).
+3. the resampling: the image window the block's seen pixels need is read (GDAL) and
+   interpolated bilinearly at each seen pixel's source point — the lattice interpolated as in
+   step 1 — by :mod:`.ortho_engine` (compiled, or numpy): the same source positions and grey
+   levels as GDAL's warper given the lattice as a destination geolocation array (exact,
+   bilinear, ``XSCALE=YSCALE=1``), which the tests compare it with, at a sixth of its time;
+4. the file: the blocks and their overviews (2 × 2 means of what is not no-data, level from
+   level, as GDAL's AVERAGE) go to a tiled GeoTIFF, which GDAL's COG driver copies into the
+   cloud-optimised layout, compressed.
 
 Why not the alternatives: GDAL's RPC transformer with a DEM would need rational polynomials
 fitted to the frame camera, which cannot follow a wide-angle oblique view with distortion to a
 fraction of a pixel near the horizon, and knows nothing of occlusion; a source geolocation
 array (the ground point of each image pixel) makes GDAL invert a map that folds behind every
-hill — the double mapping this module exists to avoid.  Giving GDAL the exact per-map-pixel
-source coordinates keeps the geometry ours and the resampling, no-data handling and file
-writing GDAL's.
+hill — the double mapping this module exists to avoid.  GDAL's warper through the destination
+lattice gives exactly our resampling but spends most of its time on the geolocation machinery
+(a backmap it builds for every block, the transformation of every pixel), its approximate
+transformer and a plain geotransform per block do not help; and GDAL's own overviews cost the
+COG copy twice what the blocks' averages do.  The geometry, the interpolation and the
+overviews are ours; reading the image, no-data and file writing GDAL's.
 """
 
 from __future__ import annotations
@@ -506,6 +512,10 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                          "RESECT_VISIBILITY_HIDDEN": str(HIDDEN),
                          "RESECT_IMAGE": os.path.basename(src.GetDescription()),
                          "RESECT_RESOLUTION_M": f"{grid.res_m:g}"})
+        levels = _overview_levels(grid.nx, grid.ny, block)
+        own_overviews = all(block % f == 0 for f in levels)
+        if levels and own_overviews:
+            out.BuildOverviews("NONE", levels)  # made empty here, filled block by block below
         jobs = [(bx, by, min(block, grid.nx - bx), min(block, grid.ny - by))
                 for by in range(0, grid.ny, block) for bx in range(0, grid.nx, block)]
         lock = threading.Lock()
@@ -513,19 +523,20 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
         image_name = source = src.GetDescription()
         if _strips_without_random_access(gdal, src):
             # a JPEG (or a compressed strip TIFF) decodes from its start for every window read
-            # out of order: a tiled copy beside the output, once, reads any window directly
+            # out of order: a tiled copy beside the output, once, reads any window directly;
+            # uncompressed (the image's bytes on disk, for the call): compressing it cost as
+            # much as decoding the JPEG three times over
             fd, tmp_src = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=folder)
             os.close(fd)
             temps.append(tmp_src)
             with _reading(gdal_messages, source):
                 gdal.Translate(tmp_src, src, options=gdal.TranslateOptions(
-                    format="GTiff", creationOptions=["TILED=YES", "COMPRESS=ZSTD", "ZSTD_LEVEL=1",
-                                                     "BIGTIFF=IF_SAFER", "NUM_THREADS=ALL_CPUS"]))
+                    format="GTiff", creationOptions=["TILED=YES", "BIGTIFF=IF_SAFER"]))
             image_name = tmp_src
 
         def run(job):
             # GDAL's handler stack is per thread: each worker collects its own messages (none
-            # reach stderr); those of reading the image refuse it (_reading), the warper's are
+            # reach stderr); those of reading the image refuse it (_reading), the others' are
             # dropped
             with gdal_messages():
                 _run(job)
@@ -535,16 +546,18 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
             step, col, row, cls = _block_sources(terrain, grid, bx, by, w, h)
             if getattr(local, "src", None) is None:
                 local.src = gdal.Open(image_name, gdal.GA_ReadOnly)
-                # GDAL's geolocation backmap fills its holes in temporary files: in memory
-                gdal.SetThreadLocalConfigOption("CPL_TMPDIR", "/vsimem")
-                gdal.SetThreadLocalConfigOption("GDAL_GEOLOC_USE_TEMP_DATASETS", "NO")
-            data = _warp_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h,
-                               lambda: _reading(gdal_messages, source))
+            data = _resample_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h,
+                                   terrain.engine, lambda: _reading(gdal_messages, source))
+            # pixel-interleaved (rows, cols, bands), as the GeoTIFF: a pixel's bands side by side
+            marks = np.where(cls == 0, nodata, cls).astype(data.dtype)
+            data = np.concatenate([data, marks[..., None]], axis=2)
+            pyramid = _halvings(data, nodata, len(levels), terrain.engine) if own_overviews else []
             with lock:
-                for k in range(nb):
-                    out.GetRasterBand(k + 1).WriteArray(data[k], bx, by)
-                marks = np.where(cls == 0, nodata, cls).astype(data.dtype)
-                out.GetRasterBand(nb + 1).WriteArray(marks, bx, by)
+                for k in range(nb + 1):
+                    band = out.GetRasterBand(k + 1)
+                    band.WriteArray(data[..., k], bx, by)
+                    for m, (f, a) in enumerate(zip(levels, pyramid)):
+                        band.GetOverview(m).WriteArray(a[..., k], bx // f, by // f)
                 counts["seen"] += int(np.sum(cls == SEEN))
                 counts["hidden"] += int(np.sum(cls == HIDDEN))
                 counts["outside"] += int(np.sum(cls == 0))
@@ -605,18 +618,20 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                       resolution_m=grid.res_m, counts=counts, crs=wkt, notes=terrain.notes)
 
 
-def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, reading=contextlib.nullcontext):
-    """GDAL's bilinear resampling of the image through the block's geolocation lattice.
+def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, engine="auto",
+                    reading=contextlib.nullcontext):
+    """The image resampled bilinearly at the block's seen pixels (module docstring, step 3):
+    (h, w, bands), no data where not seen.
 
-    Only the part of the block that holds seen pixels is warped (its rows and columns from the
-    lattice node before the first to the last), from an in-memory copy of just the image window
-    those pixels need: the warper finds its source window by sampling the transformation,
-    which can miss the extremes of a lattice that folds (an oblique view, a hill); with the
-    window made exactly, nothing is missed and memory stays bounded by the window.
+    Only the image window the seen pixels need is read: a bilinear cell's values lie between
+    its corners', so the corners of the lattice cells holding seen pixels bound every source
+    point interpolated (the window is at most a cell's span wider than the points).
     """
+    from . import ortho_engine
+
     seen = cls == SEEN
     np_type = _numpy_type(gdal, dtype)
-    out = np.full((nb, h, w), nodata, dtype=np_type)
+    out = np.full((h, w, nb), nodata, dtype=np_type)
     if not seen.any():
         return out
     rows_any, cols_any = np.flatnonzero(seen.any(axis=1)), np.flatnonzero(seen.any(axis=0))
@@ -628,9 +643,6 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, reading
     col, row = col[n0:n0 + nh, m0:m0 + nw], row[n0:n0 + nh, m0:m0 + nw]
     sub = seen[r0:r1, c0:c1]
     W, H = src.RasterXSize, src.RasterYSize
-    # the source window: a bilinear cell's values lie between its corners', so the corners of
-    # the lattice cells holding seen pixels bound every source point GDAL will interpolate (no
-    # need to interpolate the block's pixels for it; the window is at most a cell's span wider)
     ch, cw = col.shape
     ia = np.minimum(np.arange(sh) // step, ch - 2)  # the cell of each pixel (as _interp takes it)
     ja = np.minimum(np.arange(sw) // step, cw - 2)
@@ -649,44 +661,71 @@ def _warp_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, reading
     y0 = max(0, int(math.floor(pr.min() - 0.5)) - 1)
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
     y1 = min(H, int(math.ceil(pr.max() + 0.5)) + 1)
-    win = gdal.GetDriverByName("MEM").Create("", x1 - x0, y1 - y0, nb, dtype)
-    with reading():
-        pixels = src.ReadRaster(x0, y0, x1 - x0, y1 - y0)
-    win.WriteRaster(0, 0, x1 - x0, y1 - y0, pixels)
-    tag = f"/vsimem/resect-geoloc-{threading.get_ident()}-{id(col)}"
-    paths = []
-    try:
-        for name, a in (("x", col - x0), ("y", row - y0)):
-            p = f"{tag}-{name}.tif"
-            d = gdal.GetDriverByName("GTiff").Create(p, a.shape[1], a.shape[0], 1, gdal.GDT_Float64)
-            d.GetRasterBand(1).WriteArray(a)
-            d = None
-            paths.append(p)
-        dst = gdal.GetDriverByName("MEM").Create("", sw, sh, nb, dtype)
-        # node k of the lattice is map pixel k·step's centre: pixel coordinate 0.5 + k·step
-        # (GDAL's PIXEL_CENTER convention would put it at the centre of a step × step cell)
-        dst.SetMetadata({"X_DATASET": paths[0], "X_BAND": "1", "Y_DATASET": paths[1], "Y_BAND": "1",
-                         "PIXEL_OFFSET": "0.5", "LINE_OFFSET": "0.5", "PIXEL_STEP": str(step),
-                         "LINE_STEP": str(step), "GEOREFERENCING_CONVENTION": "TOP_LEFT_CORNER"},
-                        "GEOLOCATION")
-        # no destination no-data: GDAL's fast bilinear kernel (the pixels not seen are masked
-        # below); its source window sampled over the whole block and widened by 64 pixels,
-        # within the exact window copied above
-        gdal.Warp(dst, win, options=gdal.WarpOptions(
-            resampleAlg="bilinear", errorThreshold=0, multithread=False,
-            transformerOptions=["SRC_METHOD=NO_GEOTRANSFORM", "DST_METHOD=GEOLOC_ARRAY"],
-            warpOptions=["INIT_DEST=0", "XSCALE=1", "YSCALE=1", "SAMPLE_GRID=YES", "SOURCE_EXTRA=64"]))
-        out[:, r0:r1, c0:c1] = dst.ReadAsArray().reshape(nb, sh, sw)
-        dst = None
-    finally:
-        for p in paths:
-            gdal.Unlink(p)
+    size = np.dtype(np_type).itemsize
+    with reading():  # pixel-interleaved: the bands of a pixel in one cache line
+        buf = src.ReadRaster(x0, y0, x1 - x0, y1 - y0, buf_pixel_space=nb * size,
+                             buf_line_space=nb * size * (x1 - x0), buf_band_space=size)
+    img = np.frombuffer(buf, dtype=np_type).reshape(y1 - y0, x1 - x0, nb)
+    integer = np.issubdtype(np_type, np.integer) or dtype in (gdal.GDT_CInt16, gdal.GDT_CInt32)
+    if integer:
+        info = np.iinfo(np.int16 if dtype == gdal.GDT_CInt16 else np.int32 if dtype == gdal.GDT_CInt32
+                        else np_type)
+        lo, hi = float(info.min), float(info.max)
+    else:
+        lo = hi = 0.0
+    k = None if np.iscomplexobj(img) else ortho_engine.resampler(engine, sw * sh)
+    if k is not None:
+        part = np.ascontiguousarray(out[r0:r1, c0:c1])
+        k(img, float(x0), float(y0), np.ascontiguousarray(col), np.ascontiguousarray(row), step,
+          np.ascontiguousarray(sub), bool(integer), lo, hi, part)
+        out[r0:r1, c0:c1] = part
+    else:
+        fx = (np.arange(sw) % step) / step
+        fy = (np.arange(sh) % step) / step
+        j0, i0 = np.arange(sw) // step, np.arange(sh) // step
+        on = np.flatnonzero(sub.ravel())
+        c = _interp(col, i0, j0, fy, fx, step).ravel()[on]
+        r = _interp(row, i0, j0, fy, fx, step).ravel()[on]
+        part = out[r0:r1, c0:c1].reshape(-1, nb)
+        part[on] = ortho_engine.resample_numpy(img, x0, y0, c, r, integer, lo, hi)
+        out[r0:r1, c0:c1] = part.reshape(sh, sw, nb)
     if np.issubdtype(out.dtype, np.integer):
         # a seen pixel whose value equals the no-data value would vanish: move it by one step
         bump = 1 if nodata == np.iinfo(out.dtype).min else -1
-        clash = (out == nodata) & seen[None]
+        clash = (out == nodata) & seen[..., None]
         out[clash] = out[clash] + bump
-    out[:, ~seen] = nodata
+    out[~seen] = nodata
+    return out
+
+
+def _overview_levels(nx, ny, block):
+    """The overview factors GDAL's COG driver makes (2, 4, … until the level fits in a block)."""
+    levels, f = [], 2
+    while nx > block or ny > block:
+        levels.append(f)
+        f, nx, ny = 2 * f, nx // 2, ny // 2
+    return levels
+
+
+def _halvings(data, nodata, n, engine="auto"):
+    """``n`` successive 2 × 2 averages of a block's bands (rows, cols, bands) — what GDAL's
+    AVERAGE overviews compute from each level for the next: the mean of a cell's pixels that
+    are not no-data (no-data where none is), integers rounded half up; an odd last row or
+    column averages what it has."""
+    from . import ortho_engine
+
+    out = []
+    floats = bool(np.issubdtype(data.dtype, np.floating))
+    k = None if np.iscomplexobj(data) else ortho_engine.halver(engine, data[..., 0].size)
+    for _ in range(n):
+        h, w, nb = data.shape
+        if k is not None:
+            half = np.empty(((h + 1) // 2, (w + 1) // 2, nb), dtype=data.dtype)
+            k(data, float(nodata), floats, half)
+        else:
+            half = ortho_engine.halve_numpy(data, nodata, floats)
+        out.append(half)
+        data = half
     return out
 
 

@@ -91,3 +91,136 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
             if dist < dmin - tol:
                 cls = 1
             out[i, j] = cls
+
+
+# ---------------------------------------------------------------------------- resampling
+_RESAMPLE = None
+
+
+def resampler(engine: str, n: int):
+    """The compiled bilinear resampling, or None for the numpy path (:func:`resample_numpy`)."""
+    global _RESAMPLE
+    if raycast._kernel(engine, n) is None:
+        return None
+    if _RESAMPLE is None:
+        import numba
+
+        _RESAMPLE = numba.njit(cache=True, nogil=True)(_k_resample)
+    return _RESAMPLE
+
+
+def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, out):
+    """out[i, j, :] for every seen map pixel (i, j) of a block: the image window ``img`` (rows,
+    cols, bands: pixel-interleaved, the bands of a pixel side by side in memory; its pixel
+    (0, 0) is the image's (x0, y0)) interpolated bilinearly at the source point the lattice
+    ``col``, ``row`` (nh, nw, every ``step``-th map pixel) gives it.
+
+    The lattice is interpolated as :func:`_k_classify` does; the image as GDAL's bilinear warp
+    kernel does (pixel centres at +0.5, the four neighbours clamped to the window, integer types
+    rounded half up and clamped to ``lo`` … ``hi``).
+    """
+    wh, ww, nb = img.shape
+    h, w = seen.shape
+    nh, nw = col.shape
+    for i in range(h):
+        ia = min(i // step, nh - 2)
+        fy = (i - ia * step) / step
+        for j in range(w):
+            if not seen[i, j]:
+                continue
+            ja = min(j // step, nw - 2)
+            fx = (j - ja * step) / step
+            w00, w10 = (1 - fx) * (1 - fy), fx * (1 - fy)
+            w01, w11 = (1 - fx) * fy, fx * fy
+            c = w00 * col[ia, ja] + w10 * col[ia, ja + 1] + w01 * col[ia + 1, ja] + w11 * col[ia + 1, ja + 1]
+            r = w00 * row[ia, ja] + w10 * row[ia, ja + 1] + w01 * row[ia + 1, ja] + w11 * row[ia + 1, ja + 1]
+            x = c - x0 - 0.5
+            y = r - y0 - 0.5
+            px = int(np.floor(x))
+            py = int(np.floor(y))
+            dx, dy = x - px, y - py
+            p0, p1 = min(max(px, 0), ww - 1), min(max(px + 1, 0), ww - 1)
+            q0, q1 = min(max(py, 0), wh - 1), min(max(py + 1, 0), wh - 1)
+            for b in range(nb):
+                v = ((img[q0, p0, b] * (1 - dx) + img[q0, p1, b] * dx) * (1 - dy)
+                     + (img[q1, p0, b] * (1 - dx) + img[q1, p1, b] * dx) * dy)
+                if integer:
+                    v = min(max(np.floor(v + 0.5), lo), hi)
+                out[i, j, b] = v
+
+
+def resample_numpy(img, x0, y0, c, r, integer, lo, hi):
+    """:func:`_k_resample`'s interpolation at source points c, r (n,): (n, bands) values."""
+    wh, ww, nb = img.shape
+    x, y = c - x0 - 0.5, r - y0 - 0.5
+    px, py = np.floor(x), np.floor(y)
+    dx, dy = (x - px)[:, None], (y - py)[:, None]
+    px, py = px.astype(np.int64), py.astype(np.int64)
+    p0, p1 = np.clip(px, 0, ww - 1), np.clip(px + 1, 0, ww - 1)
+    q0, q1 = np.clip(py, 0, wh - 1), np.clip(py + 1, 0, wh - 1)
+    v = ((img[q0, p0] * (1 - dx) + img[q0, p1] * dx) * (1 - dy)
+         + (img[q1, p0] * (1 - dx) + img[q1, p1] * dx) * dy)
+    if integer:
+        if np.iscomplexobj(v):
+            return np.clip(np.floor(v.real + 0.5), lo, hi) + 1j * np.clip(np.floor(v.imag + 0.5), lo, hi)
+        return np.clip(np.floor(v + 0.5), lo, hi)
+    return v
+
+
+# ---------------------------------------------------------------------------- overviews
+_HALVE = None
+
+
+def halver(engine: str, n: int):
+    """The compiled 2 × 2 averaging, or None for the numpy path (:func:`halve_numpy`)."""
+    global _HALVE
+    if raycast._kernel(engine, n) is None:
+        return None
+    if _HALVE is None:
+        import numba
+
+        _HALVE = numba.njit(cache=True, nogil=True)(_k_halve)
+    return _HALVE
+
+
+def _k_halve(data, nodata, floats, out):
+    """out (⌈rows/2⌉, ⌈cols/2⌉, bands): the mean of each 2 × 2 cell's pixels of ``data`` (rows,
+    cols, bands) that are not no-data (NaN for floats), no-data where none is; integers rounded
+    half up."""
+    h, w, nb = data.shape
+    for i2 in range(out.shape[0]):
+        ni = min(2, h - 2 * i2)
+        for j2 in range(out.shape[1]):
+            nj = min(2, w - 2 * j2)
+            for b in range(nb):
+                s = 0.0
+                n = 0
+                for i in range(2 * i2, 2 * i2 + ni):
+                    for j in range(2 * j2, 2 * j2 + nj):
+                        v = data[i, j, b]
+                        if (v == v) if floats else (v != nodata):
+                            s += v
+                            n += 1
+                if n == 0:
+                    out[i2, j2, b] = nodata
+                elif floats:
+                    out[i2, j2, b] = s / n
+                else:
+                    out[i2, j2, b] = np.floor(s / n + 0.5)
+
+
+def halve_numpy(data, nodata, floats):
+    """:func:`_k_halve` with whole-array operations."""
+    h, w, nb = data.shape
+    valid = ~np.isnan(data) if floats else data != nodata
+    v = np.zeros((h + h % 2, w + w % 2, nb))
+    v[:h, :w] = np.where(valid, data, 0)
+    c = np.zeros(v.shape, dtype=np.uint8)
+    c[:h, :w] = valid
+    s = v[::2, ::2] + v[1::2, ::2] + v[::2, 1::2] + v[1::2, 1::2]
+    k = c[::2, ::2] + c[1::2, ::2] + c[::2, 1::2] + c[1::2, 1::2]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        m = s / k
+    if not floats:
+        m = np.floor(m + 0.5)
+    return np.where(k > 0, m, nodata).astype(data.dtype)
