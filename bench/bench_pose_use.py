@@ -119,6 +119,7 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the 10k DEM; one run per figure")
     ap.add_argument("--reps", type=int, default=3, help="runs per monoplot figure (median), default 3")
+    ap.add_argument("--no-ortho", action="store_true", help="skip the orthophoto figures")
     args = ap.parse_args(argv)
     reps = 1 if args.quick else args.reps
     print(f"bench_pose_use: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at the start")
@@ -164,6 +165,9 @@ def main(argv=None) -> int:
             wall, cpu, g = timed(lambda: intersect(ter.pose, px, ter), reps)
             line("  1 M rays, local frame, σ included", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
             del big, ter
+        if args.no_ortho:
+            print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
+            return 0
         print("orthorectify a 24 MP JPEG on the 4096² DEM, default resolution:")
         write_photo(tmp / "photo.jpg")
         for frame in ("local", "grid"):

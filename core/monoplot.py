@@ -111,8 +111,8 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     from . import ray_engine
 
     kernels = ray_engine.kernels(terrain.engine, n)
-    if kernels is not None:  # the surface's height and Ψ at the hits in the cast's own pass
-        t, node, code, rising, zs, ws = terrain.cast(origin, d, surface=True)
+    if kernels is not None:  # the surface's height, gradient and Ψ at the hits in the cast's own pass
+        t, node, code, rising, zs, ws, grad = terrain.cast(origin, d, surface=True, gradient=True)
     else:
         t, node, code, rising = terrain.cast(origin, d)
     # the status as an index into STATUSES, the strings made once at the end
@@ -123,6 +123,8 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     si[code == raycast.BELOW] = STATUSES.index("below_dem")
     si[~np.all(np.isfinite(d), axis=1)] = STATUSES.index("invalid")
     status = np.array(STATUSES, dtype="<U13")[si]
+    if kernels is not None:
+        return _compiled_points(terrain, kernels, origin, d, t, node, si, status, zs, ws, grad, with_sigma)
     h = np.flatnonzero(si == 0)
     every = h.size == n
     sel = slice(None) if every else h  # every ray a hit (the usual case): views, not copies
@@ -148,6 +150,33 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
                 cov[h] = _covariance_enu(terrain, kernels, C, d[h], u, v, z, work[h], zu, zv)
     sigma = np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)))
     return GroundPoints(xyz=xyz, status=status, sigma=sigma, covariance=cov, distance=t, work=work,
+                        notes=terrain.notes)
+
+
+def _compiled_points(terrain, kernels, origin, d, t, node, si, status, zs, ws, grad, with_sigma):
+    """:func:`intersect_rays`' answer from the compiled cast's arrays: every ray at once (the
+    cast and σ kernels leave NaN where there is no hit), no copies of the hits' rows."""
+    from . import ray_engine
+
+    hit = si == 0  # the cast's hits (its directions are finite)
+    every = bool(hit.all())
+    if every or terrain._transform is None:  # NaN in, NaN out where there is no hit
+        xyz = terrain.to_control(node[:, 0], node[:, 1], zs)
+    else:  # PROJ only on the hits
+        xyz = np.full((len(d), 3), np.nan)
+        xyz[hit] = terrain.to_control(node[hit, 0], node[hit, 1], zs[hit])
+    if not with_sigma or not hit.any():
+        cov = np.full((len(d), 3, 3), np.nan)
+    else:
+        pose = terrain.pose
+        S = np.asarray(pose.covariance, dtype=float)
+        E = None
+        if pose.frame == "local":  # along E, N, U at the hits' centroid (_covariance_enu)
+            E = pose.enu_rotation((ws if every else ws[hit]).mean(axis=0)[None])[0]
+        cov = ray_engine.sigma(terrain, kernels[1], np.asarray(origin, dtype=float), d, node, zs, grad, ws, S,
+                               terrain.dem.sigma, hit, E=E)
+    sigma = np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)))
+    return GroundPoints(xyz=xyz, status=status, sigma=sigma, covariance=cov, distance=t, work=ws,
                         notes=terrain.notes)
 
 

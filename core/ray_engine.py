@@ -41,7 +41,8 @@ def kernels(engine: str, n: int):
         # counting) than the helper's arithmetic
         inline = numba.njit(cache=True, nogil=True, inline="always")
         g = globals()
-        g["_march_ray"] = raycast._march_ray
+        # the march inlined too: a call per ray that passes seven arrays costs as much
+        g["_march_ray"] = inline(raycast._march_ray.py_func)
         for name in ("_k_psi3", "_k_psi", "_k_phi", "_k_jac", "_k_dem"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
@@ -62,14 +63,17 @@ def map_params(terrain):
         centre, scale = np.asarray(p.centre, float), np.asarray(p.scale, float)
     return (kind, np.ascontiguousarray(terrain._M), np.ascontiguousarray(terrain._Minv),
             np.asarray(terrain._g0, float), np.asarray(terrain._w0, float), coef, exps, na, nb, centre, scale,
-            terrain._cells, float(terrain._su), float(terrain._sv), int(terrain._nu), int(terrain._nv))
+            terrain._cells, float(terrain._su), float(terrain._sv), int(terrain._nu), int(terrain._nv),
+            float(terrain.phi_stop))
 
 
-def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=True, surface=False):
+def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=True, surface=False,
+         gradient=False):
     """Run the compiled cast over chunks of rays: (t, node, code, rising) like Terrain.cast, and
     with ``surface`` (z, W) too: the DEM's height under each hit (the ray's where the DEM has
     none) and Ψ there, as :meth:`.dem.DEM.sample` and :meth:`.terrain.Terrain.to_work` give them
-    (NaN without a hit) — in the same pass, while the hit's cells are in the cache."""
+    (NaN without a hit) — in the same pass, while the hit's cells are in the cache; with
+    ``gradient`` also (n, 2) (∂z/∂u, ∂z/∂v) there, as :meth:`.dem.DEM.sample_with_gradient`."""
     n = len(d)
     t = np.full(n, np.nan)
     node = np.full((n, 3), np.nan)
@@ -77,6 +81,7 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     rising = np.zeros(n, dtype=np.bool_)
     zs = np.full(n if surface else 1, np.nan)
     ws = np.full((n if surface else 1, 3), np.nan)
+    grad = np.full((n if surface else 1, 2), np.nan)
     dem = terrain.dem
     pyr = dem.pyramid
     wid, hei = raycast._level_sizes(dem, pyr)
@@ -89,30 +94,37 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
         i, j = b
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
                bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j],
-               rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws)
+               rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
+               grad[i:j] if surface else grad)
 
     _run_chunks(run, n, threads)
-    return (t, node, code, rising, zs, ws) if surface else (t, node, code, rising)
+    if not surface:
+        return t, node, code, rising
+    return (t, node, code, rising, zs, ws, grad) if gradient else (t, node, code, rising, zs, ws)
 
 
-def sigma(terrain, kernel, C, d, g, X, S, sz, E=None, out=None, threads=None):
-    """The compiled covariances (m, 3, 3) of hits ``g`` (u, v, z) at ``X`` (W): in W, or
-    E·Σ·Eᵀ along the rows of the rotation ``E`` (3, 3) when given; into ``out`` when given."""
+def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None, threads=None):
+    """The compiled covariances (n, 3, 3) of the hits at ``node`` (u, v; the surface's height
+    ``z`` and gradient ``grad`` there, :func:`cast`'s) and ``X`` (W): in W, or E·Σ·Eᵀ along the
+    rows of the rotation ``E`` (3, 3) when given; NaN where ``hit`` is False; into ``out``."""
     m = len(d)
     if out is None:
         out = np.empty((m, 3, 3))
     mp = map_params(terrain)
     d = np.ascontiguousarray(d, dtype=np.float64)
-    g = np.ascontiguousarray(g, dtype=np.float64)
+    node = np.ascontiguousarray(node, dtype=np.float64)
+    z = np.ascontiguousarray(z, dtype=np.float64)
+    grad = np.ascontiguousarray(grad, dtype=np.float64)
     X = np.ascontiguousarray(X, dtype=np.float64)
     S = np.ascontiguousarray(S, dtype=np.float64)
+    hit = np.ascontiguousarray(hit, dtype=np.bool_)
     turn = E is not None
     E = np.eye(3) if E is None else np.ascontiguousarray(E, dtype=np.float64)
 
     def run(b):
         i, j = b
-        kernel(np.asarray(C, dtype=np.float64), d[i:j], g[i:j], X[i:j], *mp, terrain.dem.heights, S,
-               float(sz), turn, E, out[i:j])
+        kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
+               S, float(sz), turn, E, out[i:j])
 
     _run_chunks(run, m, threads)
     return out
@@ -130,7 +142,8 @@ def _run_chunks(run, n, threads):
 
 
 # ---------------------------------------------------------------------------- scalar kernels
-def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, out, sc):
+def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,
+           out, sc):
     """Ψ(u, v, z) → out (3,): terrain.Terrain.to_work, one point (``sc``: (2, 8) scratch)."""
     if kind == 0:
         a, b, c = u - g0[0], v - g0[1], z - g0[2]
@@ -191,7 +204,7 @@ def _k_psi3(u, v, z, c, centre, scale):
 
 
 def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
-           out, tmp, sc):
+           stop, out, tmp, sc):
     """Φ = Ψ⁻¹: W point ``w`` → out (u, v, z), fixed-point steps with the affine fit's inverse
     (the iterate in scalars: the kernel's costliest loop)."""
     p0, p1, p2 = w[0], w[1], w[2]
@@ -207,7 +220,7 @@ def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, sc
                 q0, q1, q2 = _k_psi3(u, v, z, coef, centre, scale)
             else:
                 _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
-                       su, sv, nu, nv, tmp, sc)
+                       su, sv, nu, nv, stop, tmp, sc)
                 q0, q1, q2 = tmp[0], tmp[1], tmp[2]
             r0, r1, r2 = p0 - q0, p1 - q1, p2 - q2
             s0 = Minv[0, 0] * r0 + Minv[0, 1] * r1 + Minv[0, 2] * r2
@@ -217,12 +230,13 @@ def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, sc
             v += s1
             z += s2
             big = max(max(max(0.0, abs(s0)), abs(s1)), abs(s2))
-            if not big > 1e-6:  # cells and metres: a micrometre on a 1 m grid
+            if not big > stop:  # the iterate is then within 1e-7 (Terrain.phi_stop)
                 break
     out[0], out[1], out[2] = u, v, z
 
 
-def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, J, sc):
+def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop, J,
+           sc):
     """∂W/∂(u, v, z) (3, 3), columns ∂/∂u, ∂/∂v, ∂/∂z: terrain.Terrain.jacobian, one point."""
     if kind == 0:
         for r in range(3):
@@ -298,12 +312,13 @@ def _k_dem(Z, u, v):
     return z00 + e * fx + g * fy + q * fx * fy, e + q * fy, g + q * fx
 
 
-def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,  # noqa: C901
+def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,  # noqa: C901
             Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, affine, cell_size, out_t, out_g, out_code,
-            out_rising, surface, out_z, out_w):
+            out_rising, surface, out_z, out_w, out_grad):
     """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass (``affine``: no
     refinement, the chords are exact or their hits are enough; ``surface``: each hit's surface
-    height and its point in W too)."""
+    height, its gradient (for σ: read here, while the hit's cells are in the cache) and its
+    point in W too)."""
     kn = np.empty((max_chords + 1, 3))
     tk = np.empty(max_chords + 1)
     sc = np.empty((2, 8))
@@ -348,12 +363,12 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
             w[0], w[1], w[2] = C[0] + tk[k] * d0, C[1] + tk[k] * d1, C[2] + tk[k] * d2
             if k == 0:
                 _k_phi(w, False, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
-                       nu, nv, g, tmp, sc)
+                       nu, nv, stop, g, tmp, sc)
             else:
                 for ax in range(3):
                     gs[ax] = kn[k - 1, ax] + (tk[k] - tk[k - 1]) * gd[ax]
                 _k_phi(w, True, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
-                       nu, nv, g, tmp, sc)
+                       nu, nv, stop, g, tmp, sc)
             for ax in range(3):
                 kn[k, ax] = g[ax]
         code, seg, s = _march_ray(kn, K, Z, pyr, offs, wid, hei)
@@ -373,7 +388,7 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
                 gs[ax] = g[ax]
             w[0], w[1], w[2] = C[0] + th * d0, C[1] + th * d1, C[2] + th * d2
             _k_phi(w, True, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
-                   nu, nv, g, tmp, sc)
+                   nu, nv, stop, g, tmp, sc)
             for _ in range(4):
                 z, zu, zv = _k_dem(Z, g[0], g[1])
                 slope = gd[2] - zu * gd[0] - zv * gd[1]
@@ -394,20 +409,21 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
         for ax in range(3):
             out_g[i, ax] = g[ax]
         if surface:
-            z, _, _ = _k_dem(Z, g[0], g[1])
+            z, zu, zv = _k_dem(Z, g[0], g[1])
             if not np.isfinite(z):
                 z = g[2]
             out_z[i] = z
+            out_grad[i, 0], out_grad[i, 1] = zu, zv
             _k_psi(g[0], g[1], z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu,
-                   nv, w, sc)
+                   nv, stop, w, sc)
             for ax in range(3):
                 out_w[i, ax] = w[ax]
 
 
-def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
-             Z, S, sz, turn, E, out):
-    """monoplot._covariance for one chunk of hits, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
-    pose, the identity otherwise)."""
+def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su,
+             sv, nu, nv, stop, S, sz, turn, E, out):
+    """monoplot._covariance for one chunk of rays, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
+    pose, the identity otherwise); NaN for the rays without a hit."""
     J = np.empty((3, 3))
     sc = np.empty((2, 8))
     K = np.empty((3, 6))
@@ -415,9 +431,14 @@ def _k_sigma(C, D, G, X, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scal
     CW = np.empty((3, 3))
     EC = np.empty((3, 3))
     for i in range(D.shape[0]):
-        u, v, z = G[i, 0], G[i, 1], G[i, 2]
-        _, zu, zv = _k_dem(Z, u, v)
-        _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv,
+        if not HIT[i]:
+            for r in range(3):
+                for c in range(3):
+                    out[i, r, c] = np.nan
+            continue
+        u, v, z = G[i, 0], G[i, 1], ZS[i]
+        zu, zv = GRAD[i, 0], GRAD[i, 1]
+        _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,
                J, sc)
         # n = J⁻ᵀ·(−Z_u, −Z_v, 1): columns of J⁻ᵀ are (j2 × j3, j3 × j1, j1 × j2)/det J
         c23 = (J[1, 1] * J[2, 2] - J[2, 1] * J[1, 2], J[2, 1] * J[0, 2] - J[0, 1] * J[2, 2],

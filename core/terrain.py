@@ -30,6 +30,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from functools import cached_property
 from typing import Tuple
 
 import numpy as np
@@ -43,6 +44,7 @@ _MAX_LATTICE = 513  # lattice nodes a side at most
 _CHORD_SAG = 0.02  # m (heights) / cells: the most a chord may stray from the curve it replaces
 _MAX_CHORDS = 256
 _RAY_CHUNK = 262144
+_PHI_TOL = 1e-7  # cells and metres: how close the compiled Φ's answer is to the exact inverse
 
 
 class Terrain:
@@ -235,6 +237,27 @@ class Terrain:
         b = c[..., 0, 3:] + c[..., 1, 3:] * fx + (c[..., 2, 3:] + c[..., 3, 3:] * fx) * fy
         return np.stack([d_u[..., :3] + z * d_u[..., 3:], d_v[..., :3] + z * d_v[..., 3:], b], -1)
 
+    @cached_property
+    def phi_stop(self) -> float:
+        """The step below which the compiled Φ stops: its iterate is then within
+        :data:`_PHI_TOL` of Ψ⁻¹(w).
+
+        The fixed-point map g ↦ g + M⁻¹·(w − Ψ(g)) contracts by ρ = max ‖I − M⁻¹·J(g)‖∞ over
+        the rays' box (J = ∂Ψ/∂g), so after a step s the iterate is within ρ·|s|/(1 − ρ) of the
+        solution.  ρ is sampled on a lattice over the box and doubled; a step of 1e-6 stops it
+        in any case (the numpy engine's :meth:`from_work` stops at 1e-7).
+        """
+        if self.affine:
+            return 1e-6
+        lo, hi = self._box()
+        uu, vv, zz = np.meshgrid(np.linspace(lo[0], hi[0], 17), np.linspace(lo[1], hi[1], 17),
+                                 [lo[2], hi[2]], indexing="ij")
+        T = np.eye(3) - self._Minv @ self.jacobian(uu.ravel(), vv.ravel(), zz.ravel())
+        rho = 2.0 * float(np.max(np.abs(T).sum(axis=-1)))
+        if not rho < 0.5:
+            return 1e-6
+        return float(min(max(_PHI_TOL * (1.0 - rho) / rho, 1e-6), 1e-3))
+
     def from_work(self, w, start=None, iterations: int = 8) -> np.ndarray:
         """Φ = Ψ⁻¹: W → grid space (u, v, z), (…, 3); ``start`` a guess (a nearby solution)."""
         w = np.asarray(w, dtype=float)
@@ -249,7 +272,7 @@ class Terrain:
         return g
 
     # ------------------------------------------------------------------ rays
-    def cast(self, origin, directions, refine: bool = True, surface: bool = False):
+    def cast(self, origin, directions, refine: bool = True, surface: bool = False, gradient: bool = False):
         """First intersections of rays (W) with the DEM.
 
         Returns (t, node, code): distance along each ray (NaN without a hit), the hit in
@@ -259,7 +282,8 @@ class Terrain:
         ``rising`` (n,) bool: whether the ray climbs in the DEM's heights where it ends.
         ``refine=False`` keeps the chords' hits (off the exact curve by their sag, at most
         :data:`_CHORD_SAG`): enough for a depth map.  ``surface=True`` (compiled engine only)
-        adds (z, W): the DEM's height under each hit and the hit there in W, NaN elsewhere.
+        adds (z, W): the DEM's height under each hit and the hit there in W, NaN elsewhere, and
+        ``gradient=True`` then (n, 2): the DEM's (∂z/∂u, ∂z/∂v) there.
         """
         from . import ray_engine
 
@@ -270,7 +294,7 @@ class Terrain:
         if kernels is not None:
             lo, hi = self._box()
             return ray_engine.cast(self, kernels[0], C, d, lo, hi, self._chord_length(), _MAX_CHORDS,
-                                   refine=refine, surface=surface)
+                                   refine=refine, surface=surface, gradient=gradient)
         if surface:
             raise ValueError("Terrain.cast: surface=True needs the compiled engine")
         t = np.full(n, np.nan)
