@@ -1,10 +1,13 @@
-"""The compiled per-pixel step of :func:`~.ortho.orthorectify` (numba, the optional ``fast`` extra).
+"""The compiled per-pixel steps of :func:`~.ortho.orthorectify` (numba, the optional ``fast`` extra).
 
-For every map pixel of a block: the geolocation lattice interpolated as GDAL will interpolate
-it (source pixel and distance to the camera), the DEM's height under it, and the visibility
-test against the image's depth map — the same rules as :func:`.ortho._visible`, in one loop
-instead of some fifty whole-array operations.  ``engine="numpy"`` (or no numba) keeps the
-numpy path in :mod:`.ortho`; the classes are the same.
+For every map pixel of a block: the geolocation lattice interpolated (source pixel and
+distance to the camera), the DEM's height under it, and the visibility test against the
+image's depth map — the same rules as :func:`.ortho._visible`, in one loop instead of some
+fifty whole-array operations (:func:`_k_classify`); the image interpolated bilinearly at the
+seen pixels' source points, as GDAL's bilinear warp kernel does (:func:`_k_resample`); the
+overviews' 2 × 2 means, as GDAL's AVERAGE (:func:`_k_halve`).  ``engine="numpy"`` (or no
+numba) takes the numpy paths (:mod:`.ortho`, :func:`resample_numpy`, :func:`halve_numpy`),
+which give the same classes and values.
 """
 
 from __future__ import annotations
