@@ -24,7 +24,7 @@ Per block of the map grid (bounded memory, whatever the image's size):
    interpolated bilinearly at each seen pixel's source point — the lattice interpolated as in
    step 1 — by :mod:`.ortho_engine` (compiled, or numpy): the same source positions and grey
    levels as GDAL's warper given the lattice as a destination geolocation array (exact,
-   bilinear, ``XSCALE=YSCALE=1``), which the tests compare it with, at a sixth of its time;
+   bilinear, ``XSCALE=YSCALE=1``), which the tests compare it with, in a third of its time;
 4. the file: the blocks and their overviews (2 × 2 means of what is not no-data, level from
    level, as GDAL's AVERAGE) go to a tiled GeoTIFF, which GDAL's COG driver copies into the
    cloud-optimised layout, compressed.
@@ -627,6 +627,8 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
     its corners', so the corners of the lattice cells holding seen pixels bound every source
     point interpolated (the window is at most a cell's span wider than the points).
     """
+    from osgeo import gdal_array
+
     from . import ortho_engine
 
     seen = cls == SEEN
@@ -662,8 +664,9 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
     y1 = min(H, int(math.ceil(pr.max() + 0.5)) + 1)
     size = np.dtype(np_type).itemsize
+    buf_type = gdal_array.NumericTypeCodeToGDALTypeCode(np_type)  # complex integers: as complex64
     with reading():  # pixel-interleaved: the bands of a pixel in one cache line
-        buf = src.ReadRaster(x0, y0, x1 - x0, y1 - y0, buf_pixel_space=nb * size,
+        buf = src.ReadRaster(x0, y0, x1 - x0, y1 - y0, buf_type=buf_type, buf_pixel_space=nb * size,
                              buf_line_space=nb * size * (x1 - x0), buf_band_space=size)
     img = np.frombuffer(buf, dtype=np_type).reshape(y1 - y0, x1 - x0, nb)
     integer = np.issubdtype(np_type, np.integer) or dtype in (gdal.GDT_CInt16, gdal.GDT_CInt32)

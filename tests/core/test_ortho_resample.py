@@ -165,3 +165,21 @@ def test_overviews_are_gdals_average():
     finally:
         ds = None
         gdal.Unlink(path)
+
+
+@pytest.mark.parametrize("dtype, nodata", [(gdal.GDT_Int16, -32768), (gdal.GDT_UInt16, 0),
+                                           (gdal.GDT_Float32, float("nan")), (gdal.GDT_CInt16, -32768)])
+def test_other_pixel_types_are_gdals(dtype, nodata):
+    """Signed values (rounded half up like GDAL's), 16-bit, float and complex images."""
+    col, row = _lattice()
+    cls = _classes(col, row)
+    cc, rr = np.meshgrid(np.arange(W) + 0.5, np.arange(H) + 0.5)
+    a = 7 * cc - 5 * rr - 300
+    a = np.abs(a) if dtype == gdal.GDT_UInt16 else a + 1j * rr if dtype == gdal.GDT_CInt16 else a
+    src = _image([a], dtype)
+    ref = _gdal_bilinear(src, col, row, dtype)[0]
+    seen = cls == SEEN
+    for engine in _engines():
+        ours = ortho._resample_block(gdal, src, STEP, col, row, cls, 1, dtype, nodata, BW, BH, engine)[..., 0]
+        assert ours.dtype == ref.dtype and np.abs(ours[seen] - ref[seen]).max() <= 1
+        assert np.mean(ours[seen] == ref[seen]) > 0.99 and np.ptp(ours[seen].real) > 500
