@@ -426,8 +426,8 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
     pose, the identity otherwise); NaN for the rays without a hit."""
     J = np.empty((3, 3))
     sc = np.empty((2, 8))
-    K = np.empty((3, 6))
-    KS = np.empty((3, 6))
+    A = np.empty((3, 3))
+    T = np.empty((3, 6))
     CW = np.empty((3, 3))
     EC = np.empty((3, 3))
     for i in range(D.shape[0]):
@@ -455,29 +455,30 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
         nd = n0 * d0 + n1 * d1 + n2 * d2
         m0, m1, m2 = n0 / nd, n1 / nd, n2 / nd
         a0, a1, a2 = X[i, 0] - C[0], X[i, 1] - C[1], X[i, 2] - C[2]
-        for r in range(3):
-            # row r of the slide I − d·mᵀ, then (s_r, a × s_r)
-            dr = d0 if r == 0 else (d1 if r == 1 else d2)
-            s0 = (1.0 if r == 0 else 0.0) - dr * m0
-            s1 = (1.0 if r == 1 else 0.0) - dr * m1
-            s2 = (1.0 if r == 2 else 0.0) - dr * m2
-            K[r, 0], K[r, 1], K[r, 2] = s0, s1, s2
-            K[r, 3], K[r, 4], K[r, 5] = a1 * s2 - a2 * s1, a2 * s0 - a0 * s2, a0 * s1 - a1 * s0
+        # A = −[X − C]× (A·θ = θ × (X − C)); T = S_C· + A·S_θ· (3 × 6), then the moved ray's
+        # Cp = T_C + T_θ·Aᵀ (monoplot._covariance, the same algebra)
+        A[0, 0], A[0, 1], A[0, 2] = 0.0, a2, -a1
+        A[1, 0], A[1, 1], A[1, 2] = -a2, 0.0, a0
+        A[2, 0], A[2, 1], A[2, 2] = a1, -a0, 0.0
         for r in range(3):
             for c in range(6):
-                acc = 0.0
-                for k in range(6):
-                    acc += K[r, k] * S[k, c]
-                KS[r, c] = acc
-        q = sz * sz / (nd * nd)
+                T[r, c] = S[r, c] + A[r, 0] * S[3, c] + A[r, 1] * S[4, c] + A[r, 2] * S[5, c]
+        for r in range(3):
+            for c in range(3):
+                CW[r, c] = T[r, c] + T[r, 3] * A[c, 0] + T[r, 4] * A[c, 1] + T[r, 5] * A[c, 2]
+        # sliding onto the surface: (I − d·mᵀ)·Cp·(I − d·mᵀ)ᵀ = Cp − d·rᵀ − r·dᵀ + (mᵀ·r)·d·dᵀ,
+        # r = Cp·m; the DEM's σ along the ray adds σ_Z²·d·dᵀ/(n·d)²
+        r0 = CW[0, 0] * m0 + CW[0, 1] * m1 + CW[0, 2] * m2
+        r1 = CW[1, 0] * m0 + CW[1, 1] * m1 + CW[1, 2] * m2
+        r2 = CW[2, 0] * m0 + CW[2, 1] * m1 + CW[2, 2] * m2
+        sm = m0 * r0 + m1 * r1 + m2 * r2 + sz * sz / (nd * nd)
         for r in range(3):
             dr = d0 if r == 0 else (d1 if r == 1 else d2)
+            rr = r0 if r == 0 else (r1 if r == 1 else r2)
             for c in range(3):
                 dc = d0 if c == 0 else (d1 if c == 1 else d2)
-                acc = 0.0
-                for k in range(6):
-                    acc += KS[r, k] * K[c, k]
-                CW[r, c] = acc + q * dr * dc
+                rc = r0 if c == 0 else (r1 if c == 1 else r2)
+                CW[r, c] = CW[r, c] - dr * rc - rr * dc + sm * dr * dc
         if not turn:
             for r in range(3):
                 for c in range(3):

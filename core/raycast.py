@@ -177,7 +177,13 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
         first = (k == 0) or clipped
         iu = 1.0 / du if du != 0.0 else np.inf
         iv = 1.0 / dv if dv != 0.0 else np.inf
-        L = top
+        # start at the finest level whose blocks are as long as the segment (it then spans two
+        # blocks a side at most), not at the top: the levels above would only be descended
+        # through, and the march climbs back when it crosses a block's boundary
+        ext = max(abs(du), abs(dv)) * (sb - sa)
+        L = 0
+        while L < top and float(1 << L) < ext:
+            L += 1
         s = sa
         size = float(1 << L)
         a = _cell(p0u + s * du, du, size, wid[L])
