@@ -342,15 +342,14 @@ def _block_sources(terrain, grid: _Grid, bx, by, w, h):
         err = _lattice_error(terrain, grid, S, front, jx, iy, step, every=2)  # the step predicted: a check
     X = grid.x0 + (bx + np.arange(w) + 0.5) * grid.rx
     Y = grid.y1 - (by + np.arange(h) + 0.5) * grid.ry
-    u, v = _node_coords(terrain, X, Y)
-    u, v = np.broadcast_arrays(u, v)
+    u, v = _pixel_node_coords(terrain, X, Y)
     from . import ortho_engine
 
     k = ortho_engine.kernel(terrain.engine, w * h)
     if k is not None:
         cls = np.empty((h, w), dtype=np.uint8)
         k(np.ascontiguousarray(S), np.ascontiguousarray(D), np.ascontiguousarray(front), step,
-          np.ascontiguousarray(u), np.ascontiguousarray(v), terrain.dem.heights, grid.depth.D,
+          u, v, terrain.dem.heights, grid.depth.D,
           float(grid.depth.step), float(grid.tol), float(cam.width), float(cam.height), cls)
         amb = np.flatnonzero(cls.ravel() == ortho_engine.AMBIGUOUS)
         if amb.size:
@@ -421,6 +420,20 @@ def _interp(V, i0, j0, fy, fx, step):
     v00, v01 = V[ia][:, ja], V[ia][:, ja + 1]
     v10, v11 = V[ia + 1][:, ja], V[ia + 1][:, ja + 1]
     return (v00 * (1 - fx) + v01 * fx) * (1 - fy) + (v10 * (1 - fx) + v11 * fx) * fy
+
+
+def _pixel_node_coords(terrain, X, Y):
+    """:func:`_node_coords` of a block's every pixel, (h, w) each: for a north-up DEM in the
+    control's CRS u depends on X alone and v on Y alone — the same numbers from a row and a
+    column (the rotation terms are exact zeros), broadcast instead of computed h × w times."""
+    g = terrain.dem.geotransform
+    if terrain._transform is None and g[2] == 0 and g[4] == 0:
+        u, _ = terrain.dem.map_to_node(X, np.full_like(X, Y[0]))
+        _, v = terrain.dem.map_to_node(np.full_like(Y, X[0]), Y)
+        return np.broadcast_to(u[None, :], (len(Y), len(X))), np.broadcast_to(v[:, None], (len(Y), len(X)))
+    u, v = _node_coords(terrain, X, Y)
+    u, v = np.broadcast_arrays(u, v)
+    return np.ascontiguousarray(u), np.ascontiguousarray(v)
 
 
 def _node_coords(terrain, X, Y):
@@ -642,6 +655,7 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
     sh, sw = r1 - r0, c1 - c0
     n0, m0 = r0 // step, c0 // step
     nh, nw = max(2, -(-(sh - 1) // step) + 1), max(2, -(-(sw - 1) // step) + 1)
+    block_col, block_row = col, row
     col, row = col[n0:n0 + nh, m0:m0 + nw], row[n0:n0 + nh, m0:m0 + nw]
     sub = seen[r0:r1, c0:c1]
     W, H = src.RasterXSize, src.RasterYSize
@@ -676,25 +690,23 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
         lo, hi = float(info.min), float(info.max)
     else:
         lo = hi = 0.0
+    # a seen pixel whose value equals the no-data value would vanish: it is moved by one step
+    bump = (1 if nodata == np.iinfo(out.dtype).min else -1) if np.issubdtype(out.dtype, np.integer) else 0
     k = None if np.iscomplexobj(img) else ortho_engine.resampler(engine, sw * sh)
-    if k is not None:
-        part = np.ascontiguousarray(out[r0:r1, c0:c1])
-        k(img, float(x0), float(y0), np.ascontiguousarray(col), np.ascontiguousarray(row), step,
-          np.ascontiguousarray(sub), bool(integer), lo, hi, part)
-        out[r0:r1, c0:c1] = part
-    else:
-        fx = (np.arange(sw) % step) / step
-        fy = (np.arange(sh) % step) / step
-        j0, i0 = np.arange(sw) // step, np.arange(sh) // step
-        on = np.flatnonzero(sub.ravel())
-        c = _interp(col, i0, j0, fy, fx, step).ravel()[on]
-        r = _interp(row, i0, j0, fy, fx, step).ravel()[on]
-        part = out[r0:r1, c0:c1].reshape(-1, nb)
-        part[on] = ortho_engine.resample_numpy(img, x0, y0, c, r, integer, lo, hi)
-        out[r0:r1, c0:c1] = part.reshape(sh, sw, nb)
-    if np.issubdtype(out.dtype, np.integer):
-        # a seen pixel whose value equals the no-data value would vanish: move it by one step
-        bump = 1 if nodata == np.iinfo(out.dtype).min else -1
+    if k is not None:  # the whole block (the kernel skips what is not seen), no-data moved
+        k(img, float(x0), float(y0), np.ascontiguousarray(block_col), np.ascontiguousarray(block_row), step,
+          seen, bool(integer), lo, hi, float(nodata) if bump else 0.0, float(bump), out)
+        return out
+    fx = (np.arange(sw) % step) / step
+    fy = (np.arange(sh) % step) / step
+    j0, i0 = np.arange(sw) // step, np.arange(sh) // step
+    on = np.flatnonzero(sub.ravel())
+    c = _interp(col, i0, j0, fy, fx, step).ravel()[on]
+    r = _interp(row, i0, j0, fy, fx, step).ravel()[on]
+    part = out[r0:r1, c0:c1].reshape(-1, nb)
+    part[on] = ortho_engine.resample_numpy(img, x0, y0, c, r, integer, lo, hi)
+    out[r0:r1, c0:c1] = part.reshape(sh, sw, nb)
+    if bump:
         clash = (out == nodata) & seen[..., None]
         out[clash] = out[clash] + bump
     out[~seen] = nodata

@@ -112,7 +112,7 @@ def resampler(engine: str, n: int):
     return _RESAMPLE
 
 
-def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, out):
+def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump, out):
     """out[i, j, :] for every seen map pixel (i, j) of a block: the image window ``img`` (rows,
     cols, bands: pixel-interleaved, the bands of a pixel side by side in memory; its pixel
     (0, 0) is the image's (x0, y0)) interpolated bilinearly at the source point the lattice
@@ -120,7 +120,8 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, out):
 
     The lattice is interpolated as :func:`_k_classify` does; the image as GDAL's bilinear warp
     kernel does (pixel centres at +0.5, the four neighbours clamped to the window, integer types
-    rounded half up and clamped to ``lo`` … ``hi``).
+    rounded half up and clamped to ``lo`` … ``hi``); an integer value equal to ``nodata`` is
+    moved by ``bump`` (a seen pixel must not read as no data).  Other pixels are left as they are.
     """
     wh, ww, nb = img.shape
     h, w = seen.shape
@@ -149,6 +150,8 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, out):
                      + (img[q1, p0, b] * (1 - dx) + img[q1, p1, b] * dx) * dy)
                 if integer:
                     v = min(max(np.floor(v + 0.5), lo), hi)
+                    if v == nodata:
+                        v += bump
                 out[i, j, b] = v
 
 
