@@ -347,6 +347,7 @@ def _march_numpy(Z, pyr, knots, nseg):  # noqa: C901
     k = np.zeros(n, dtype=np.int64)
     st = _load(knots, idx, k, nseg, nx, ny)
     keep = st["ok"]
+    k = st["k"]  # the first non-empty segment: a ray may start outside the posts' box
     idx, k = idx[keep], k[keep]
     st = {key: val[keep] for key, val in st.items()}
 
