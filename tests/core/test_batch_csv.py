@@ -222,3 +222,14 @@ def test_batch_messages_made_once_in_linear_time():
     assert res.messages is res.messages
     assert res.messages == tuple(_MESSAGES[s] for s in res.status)
     assert res.messages[2] and not res.messages[0]
+
+
+def test_cli_refuses_fewer_than_one_solver_thread(tmp_path, capsys):
+    """--threads 0 (once read as "the default") is refused with one line and exit 2, nothing written."""
+    from resect.core.cli import main
+
+    path = _write_csv(tmp_path / "g.csv", images=3, n=6)
+    out = tmp_path / "res.csv"
+    assert main(["solve-batch", str(path), "--focal-length", "100", "--threads", "0", "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == ["resect: error: --threads: must be at least 1"] and not out.exists()
