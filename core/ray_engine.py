@@ -43,7 +43,7 @@ def kernels(engine: str, n: int):
         g = globals()
         # the march inlined too: a call per ray that passes seven arrays costs as much
         g["_march_ray"] = inline(raycast._march_ray.py_func)
-        for name in ("_k_psi3", "_k_psi", "_k_phi", "_k_jac", "_k_dem"):
+        for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
         _KERNELS = (jit(_k_cast), jit(_k_sigma))
@@ -89,13 +89,15 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     d = np.ascontiguousarray(d, dtype=np.float64)
     C = np.asarray(C, dtype=np.float64)
     lm = float(lmax) if math.isfinite(lmax) else 1e300
+    # the knots only to a twentieth of the chords' sag when the hits are refined on the curve
+    kstop = float(terrain.knot_stop if refine else terrain.phi_stop)
 
     def run(b):
         i, j = b
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
-               bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j], code[i:j],
-               rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
-               grad[i:j] if surface else grad)
+               kstop, bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j],
+               code[i:j], rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
+               grad[i:j] if surface else grad, scratch(mp))
 
     _run_chunks(run, n, threads)
     if not surface:
@@ -124,10 +126,17 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
     def run(b):
         i, j = b
         kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
-               S, float(sz), turn, E, out[i:j])
+               S, float(sz), turn, E, out[i:j], scratch(mp))
 
     _run_chunks(run, m, threads)
     return out
+
+
+def scratch(mp):
+    """The kernels' (2, 8) scratch for a chunk (one per thread), or None for the cubic fit (the
+    usual map): typed None, it compiles a specialisation of the kernels in which every branch on
+    it is pruned — the other maps' code out of the hot loops, which made them half as fast."""
+    return None if mp[0] == POLY and mp[7] == 10 else np.empty((2, 8))
 
 
 def _run_chunks(run, n, threads):
@@ -144,8 +153,11 @@ def _run_chunks(run, n, threads):
 # ---------------------------------------------------------------------------- scalar kernels
 def _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,
            out, sc):
-    """Ψ(u, v, z) → out (3,): terrain.Terrain.to_work, one point (``sc``: (2, 8) scratch)."""
-    if kind == 0:
+    """Ψ(u, v, z) → out (3,): terrain.Terrain.to_work, one point (``sc``: (2, 8) scratch, or None
+    for the cubic fit: see :func:`scratch`)."""
+    if sc is None:
+        out[0], out[1], out[2] = _k_psi3(u, v, z, coef, centre, scale)
+    elif kind == 0:
         a, b, c = u - g0[0], v - g0[1], z - g0[2]
         for ax in range(3):
             out[ax] = w0[ax] + M[ax, 0] * a + M[ax, 1] * b + M[ax, 2] * c
@@ -214,47 +226,43 @@ def _k_phi(w, warm, start, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, sc
         u = g0[0] + Minv[0, 0] * (p0 - w0[0]) + Minv[0, 1] * (p1 - w0[1]) + Minv[0, 2] * (p2 - w0[2])
         v = g0[1] + Minv[1, 0] * (p0 - w0[0]) + Minv[1, 1] * (p1 - w0[1]) + Minv[1, 2] * (p2 - w0[2])
         z = g0[2] + Minv[2, 0] * (p0 - w0[0]) + Minv[2, 1] * (p1 - w0[1]) + Minv[2, 2] * (p2 - w0[2])
-    if kind != 0:
+    if sc is None:  # the cubic fit: this loop alone in its compiled code
         for _ in range(8):
-            if kind == 1 and na == 10:
-                q0, q1, q2 = _k_psi3(u, v, z, coef, centre, scale)
-            else:
-                _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
-                       su, sv, nu, nv, stop, tmp, sc)
-                q0, q1, q2 = tmp[0], tmp[1], tmp[2]
-            r0, r1, r2 = p0 - q0, p1 - q1, p2 - q2
-            s0 = Minv[0, 0] * r0 + Minv[0, 1] * r1 + Minv[0, 2] * r2
-            s1 = Minv[1, 0] * r0 + Minv[1, 1] * r1 + Minv[1, 2] * r2
-            s2 = Minv[2, 0] * r0 + Minv[2, 1] * r1 + Minv[2, 2] * r2
-            u += s0
-            v += s1
-            z += s2
-            big = max(max(max(0.0, abs(s0)), abs(s1)), abs(s2))
-            if not big > stop:  # the iterate is then within 1e-7 (Terrain.phi_stop)
+            q0, q1, q2 = _k_psi3(u, v, z, coef, centre, scale)
+            u, v, z, done = _k_fix(p0 - q0, p1 - q1, p2 - q2, u, v, z, Minv, stop)
+            if done:
+                break
+    elif kind != 0:
+        for _ in range(8):
+            _k_psi(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells,
+                   su, sv, nu, nv, stop, tmp, sc)
+            u, v, z, done = _k_fix(p0 - tmp[0], p1 - tmp[1], p2 - tmp[2], u, v, z, Minv, stop)
+            if done:
                 break
     out[0], out[1], out[2] = u, v, z
+
+
+def _k_fix(r0, r1, r2, u, v, z, Minv, stop):
+    """One fixed-point step of Φ from the residual r = w − Ψ(g): (u, v, z, whether it stops:
+    the iterate is then within 1e-7, Terrain.phi_stop)."""
+    s0 = Minv[0, 0] * r0 + Minv[0, 1] * r1 + Minv[0, 2] * r2
+    s1 = Minv[1, 0] * r0 + Minv[1, 1] * r1 + Minv[1, 2] * r2
+    s2 = Minv[2, 0] * r0 + Minv[2, 1] * r1 + Minv[2, 2] * r2
+    big = max(max(max(0.0, abs(s0)), abs(s1)), abs(s2))
+    return u + s0, v + s1, z + s2, not big > stop
 
 
 def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop, J,
            sc):
     """∂W/∂(u, v, z) (3, 3), columns ∂/∂u, ∂/∂v, ∂/∂z: terrain.Terrain.jacobian, one point."""
-    if kind == 0:
+    if sc is None:
+        _k_jac3(u, v, z, coef, centre, scale, J)
+    elif kind == 0:
         for r in range(3):
             for c in range(3):
                 J[r, c] = M[r, c]
-    elif kind == 1 and na == 10:  # degree 3 (_k_psi3), written out
-        a = (u - centre[0]) / scale[0]
-        b = (v - centre[1]) / scale[1]
-        c = coef
-        for ax in range(3):
-            pa = (c[1, ax] + 2.0 * a * c[3, ax] + b * c[4, ax] + 3.0 * a * a * c[6, ax]
-                  + 2.0 * a * b * c[7, ax] + b * b * c[8, ax])
-            pb = (c[2, ax] + a * c[4, ax] + 2.0 * b * c[5, ax] + a * a * c[7, ax] + 2.0 * a * b * c[8, ax]
-                  + 3.0 * b * b * c[9, ax])
-            J[ax, 0] = (pa + z * (c[11, ax] + 2.0 * a * c[13, ax] + b * c[14, ax])) / scale[0]
-            J[ax, 1] = (pb + z * (c[12, ax] + a * c[14, ax] + 2.0 * b * c[15, ax])) / scale[1]
-            J[ax, 2] = (c[10, ax] + a * c[11, ax] + b * c[12, ax] + a * a * c[13, ax] + a * b * c[14, ax]
-                        + b * b * c[15, ax])
+    elif kind == 1 and na == 10:
+        _k_jac3(u, v, z, coef, centre, scale, J)
     elif kind == 1:
         a = (u - centre[0]) / scale[0]
         b = (v - centre[1]) / scale[1]
@@ -296,6 +304,21 @@ def _k_jac(u, v, z, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, ce
                         + (cells[c0, 2, 3 + ax] + cells[c0, 3, 3 + ax] * fx) * fy)
 
 
+def _k_jac3(u, v, z, c, centre, scale, J):
+    """:func:`_k_jac` of the degree-3 map (:func:`_k_psi3`), written out."""
+    a = (u - centre[0]) / scale[0]
+    b = (v - centre[1]) / scale[1]
+    for ax in range(3):
+        pa = (c[1, ax] + 2.0 * a * c[3, ax] + b * c[4, ax] + 3.0 * a * a * c[6, ax]
+              + 2.0 * a * b * c[7, ax] + b * b * c[8, ax])
+        pb = (c[2, ax] + a * c[4, ax] + 2.0 * b * c[5, ax] + a * a * c[7, ax] + 2.0 * a * b * c[8, ax]
+              + 3.0 * b * b * c[9, ax])
+        J[ax, 0] = (pa + z * (c[11, ax] + 2.0 * a * c[13, ax] + b * c[14, ax])) / scale[0]
+        J[ax, 1] = (pb + z * (c[12, ax] + a * c[14, ax] + 2.0 * b * c[15, ax])) / scale[1]
+        J[ax, 2] = (c[10, ax] + a * c[11, ax] + b * c[12, ax] + a * a * c[13, ax] + a * b * c[14, ax]
+                    + b * b * c[15, ax])
+
+
 def _k_dem(Z, u, v):
     """(z, ∂z/∂u, ∂z/∂v) of the bilinear surface; NaN off the grid: dem.DEM.sample_with_gradient."""
     ny, nx = Z.shape
@@ -313,15 +336,14 @@ def _k_dem(Z, u, v):
 
 
 def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,  # noqa: C901
-            Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, affine, cell_size, out_t, out_g, out_code,
-            out_rising, surface, out_z, out_w, out_grad):
+            Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, kstop, affine, cell_size, out_t, out_g,
+            out_code, out_rising, surface, out_z, out_w, out_grad, sc):
     """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass (``affine``: no
     refinement, the chords are exact or their hits are enough; ``surface``: each hit's surface
     height, its gradient (for σ: read here, while the hit's cells are in the cache) and its
-    point in W too)."""
+    point in W too; ``sc``: :func:`scratch`)."""
     kn = np.empty((max_chords + 1, 3))
     tk = np.empty(max_chords + 1)
-    sc = np.empty((2, 8))
     tmp = np.empty(3)
     w = np.empty(3)
     g = np.empty(3)
@@ -363,12 +385,12 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
             w[0], w[1], w[2] = C[0] + tk[k] * d0, C[1] + tk[k] * d1, C[2] + tk[k] * d2
             if k == 0:
                 _k_phi(w, False, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
-                       nu, nv, stop, g, tmp, sc)
+                       nu, nv, kstop, g, tmp, sc)
             else:
                 for ax in range(3):
                     gs[ax] = kn[k - 1, ax] + (tk[k] - tk[k - 1]) * gd[ax]
                 _k_phi(w, True, gs, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv,
-                       nu, nv, stop, g, tmp, sc)
+                       nu, nv, kstop, g, tmp, sc)
             for ax in range(3):
                 kn[k, ax] = g[ax]
         code, seg, s = _march_ray(kn, K, Z, pyr, offs, wid, hei)
@@ -421,11 +443,10 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
 
 
 def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su,
-             sv, nu, nv, stop, S, sz, turn, E, out):
+             sv, nu, nv, stop, S, sz, turn, E, out, sc):
     """monoplot._covariance for one chunk of rays, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
     pose, the identity otherwise); NaN for the rays without a hit."""
     J = np.empty((3, 3))
-    sc = np.empty((2, 8))
     A = np.empty((3, 3))
     T = np.empty((3, 6))
     CW = np.empty((3, 3))
@@ -492,4 +513,4 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
                 out[i, r, c] = EC[r, 0] * E[c, 0] + EC[r, 1] * E[c, 1] + EC[r, 2] * E[c, 2]
 
 
-__all__ = ["cast", "kernels", "map_params", "sigma"]
+__all__ = ["cast", "kernels", "map_params", "scratch", "sigma"]

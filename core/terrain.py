@@ -45,6 +45,7 @@ _CHORD_SAG = 0.02  # m (heights) / cells: the most a chord may stray from the cu
 _MAX_CHORDS = 256
 _RAY_CHUNK = 262144
 _PHI_TOL = 1e-7  # cells and metres: how close the compiled Φ's answer is to the exact inverse
+_KNOT_TOL = 1e-3  # the same for the chords' knots when their hits are refined on the exact curve
 
 
 class Terrain:
@@ -247,16 +248,30 @@ class Terrain:
         solution.  ρ is sampled on a lattice over the box and doubled; a step of 1e-6 stops it
         in any case (the numpy engine's :meth:`from_work` stops at 1e-7).
         """
+        return self._stop(_PHI_TOL, 1e-3)
+
+    @cached_property
+    def knot_stop(self) -> float:
+        """:attr:`phi_stop` for the chords' knots of a refined cast: within :data:`_KNOT_TOL`,
+        a twentieth of the chords' sag (:data:`_CHORD_SAG`), as the refinement finds each hit
+        on the exact curve — on the bench's DEMs one step from the affine guess."""
+        return self._stop(_KNOT_TOL, 1.0)
+
+    def _stop(self, tol, cap):
         if self.affine:
             return 1e-6
+        rho = self._contraction
+        if not rho < 0.5:
+            return 1e-6
+        return float(min(max(tol * (1.0 - rho) / rho, 1e-6), cap))
+
+    @cached_property
+    def _contraction(self) -> float:
         lo, hi = self._box()
         uu, vv, zz = np.meshgrid(np.linspace(lo[0], hi[0], 17), np.linspace(lo[1], hi[1], 17),
                                  [lo[2], hi[2]], indexing="ij")
         T = np.eye(3) - self._Minv @ self.jacobian(uu.ravel(), vv.ravel(), zz.ravel())
-        rho = 2.0 * float(np.max(np.abs(T).sum(axis=-1)))
-        if not rho < 0.5:
-            return 1e-6
-        return float(min(max(_PHI_TOL * (1.0 - rho) / rho, 1e-6), 1e-3))
+        return 2.0 * float(np.max(np.abs(T).sum(axis=-1)))
 
     def from_work(self, w, start=None, iterations: int = 8) -> np.ndarray:
         """Φ = Ψ⁻¹: W → grid space (u, v, z), (…, 3); ``start`` a guess (a nearby solution)."""

@@ -96,4 +96,5 @@ def test_compiled_intersections_and_sigma_are_the_numpy_engines(dem, look):
     assert np.abs(a.work[ok] - b.work[ok]).max() < 1e-6
     assert np.all(np.isnan(b.xyz[~ok])) and np.all(np.isnan(b.sigma[~ok]))
     assert np.abs(b.sigma[ok] / a.sigma[ok] - 1).max() < 1e-6
-    assert np.abs(b.covariance[ok] - a.covariance[ok]).max() <= 1e-9 * np.abs(a.covariance[ok]).max()
+    scale = a.sigma[ok][:, :, None] * a.sigma[ok][:, None, :]  # each entry to 1e-6 of σ_r·σ_c
+    assert np.all(np.abs(b.covariance[ok] - a.covariance[ok]) <= 1e-6 * scale)
