@@ -278,13 +278,34 @@ def _exact_sources(terrain, grid: _Grid, jx, iy):
     keep their projections, pixels without a DEM height take the DEM's mean height — the
     distance from the projection centre (n, m) and ``front`` (n, m): in front of the camera.
     """
-    from .projection import project_work
+    from .projection import _NEWTON_STEPS, project_work
 
     pose = terrain.pose
     cam = pose.camera
     X = grid.x0 + (np.asarray(jx, dtype=float) + 0.5) * grid.rx
     Y = grid.y1 - (np.asarray(iy, dtype=float) + 0.5) * grid.ry
     u, v = _node_coords(terrain, X, Y)
+    from . import ortho_engine
+
+    k = ortho_engine.exact(terrain.engine, u.size)
+    if k is not None:  # the same numbers, in two loops instead of some sixty array passes
+        heights, project = k
+        z = np.empty(u.shape)
+        heights(terrain.dem.heights, np.ascontiguousarray(u).ravel(), np.ascontiguousarray(v).ravel(),
+                float(grid.mean_height), z.ravel())
+        Wp = np.ascontiguousarray(terrain.to_work(u, v, z), dtype=float)
+        d = cam.distortion
+        src = np.empty(u.shape + (2,))
+        dist = np.empty(u.shape)
+        front = np.empty(u.shape, dtype=np.bool_)
+        Wp = Wp.reshape(-1, 3)
+        project(Wp, np.ascontiguousarray((Wp - pose.position) @ pose.rotation, dtype=float),
+                np.asarray(pose.position, dtype=float),
+                float(cam.focal_length), float(cam.principal_point[0]), float(cam.principal_point[1]),
+                np.array([d.k1, d.k2, d.k3, d.p1, d.p2], dtype=float), _NEWTON_STEPS,
+                float(cam.pixel_size[0]), float(cam.pixel_size[1]), float(cam.width), float(cam.height),
+                src.reshape(-1, 2), dist.ravel(), front.ravel())
+        return src, dist, front
     z = terrain.dem.sample(u, v)
     z = np.where(np.isfinite(z), z, grid.mean_height)
     Wp = terrain.to_work(u, v, z)
@@ -559,11 +580,11 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
             step, col, row, cls = _block_sources(terrain, grid, bx, by, w, h)
             if getattr(local, "src", None) is None:
                 local.src = gdal.Open(image_name, gdal.GA_ReadOnly)
+            # pixel-interleaved (rows, cols, bands), as the GeoTIFF: a pixel's bands side by side,
+            # the visibility band last (filled here: no copy of the image bands to append it)
             data = _resample_block(gdal, local.src, step, col, row, cls, nb, dtype, nodata, w, h,
-                                   terrain.engine, lambda: _reading(gdal_messages, source))
-            # pixel-interleaved (rows, cols, bands), as the GeoTIFF: a pixel's bands side by side
-            marks = np.where(cls == 0, nodata, cls).astype(data.dtype)
-            data = np.concatenate([data, marks[..., None]], axis=2)
+                                   terrain.engine, lambda: _reading(gdal_messages, source), extra=1)
+            data[..., nb] = np.where(cls == 0, nodata, cls)
             pyramid = _halvings(data, nodata, len(levels), terrain.engine) if own_overviews else []
             with lock:
                 for k in range(nb + 1):
@@ -632,9 +653,10 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
 
 
 def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, engine="auto",
-                    reading=contextlib.nullcontext):
+                    reading=contextlib.nullcontext, extra=0):
     """The image resampled bilinearly at the block's seen pixels (module docstring, step 3):
-    (h, w, bands), no data where not seen.
+    (h, w, bands + ``extra``), no data where not seen (the ``extra`` last bands: no data, the
+    caller's).
 
     Only the image window the seen pixels need is read: a bilinear cell's values lie between
     its corners', so the corners of the lattice cells holding seen pixels bound every source
@@ -646,9 +668,10 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
 
     seen = cls == SEEN
     np_type = _numpy_type(gdal, dtype)
-    out = np.full((h, w, nb), nodata, dtype=np_type)
+    full = np.full((h, w, nb + extra), nodata, dtype=np_type)
+    out = full[..., :nb] if extra else full
     if not seen.any():
-        return out
+        return full
     rows_any, cols_any = np.flatnonzero(seen.any(axis=1)), np.flatnonzero(seen.any(axis=0))
     r0, c0 = int(rows_any[0] // step) * step, int(cols_any[0] // step) * step  # on a lattice node
     r1, c1 = int(rows_any[-1]) + 1, int(cols_any[-1]) + 1
@@ -696,7 +719,7 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
     if k is not None:  # the whole block (the kernel skips what is not seen), no-data moved
         k(img, float(x0), float(y0), np.ascontiguousarray(block_col), np.ascontiguousarray(block_row), step,
           seen, bool(integer), lo, hi, float(nodata) if bump else 0.0, float(bump), out)
-        return out
+        return full
     fx = (np.arange(sw) % step) / step
     fy = (np.arange(sh) % step) / step
     j0, i0 = np.arange(sw) // step, np.arange(sh) // step
@@ -710,7 +733,7 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
         clash = (out == nodata) & seen[..., None]
         out[clash] = out[clash] + bump
     out[~seen] = nodata
-    return out
+    return full
 
 
 def _overview_levels(nx, ny, block):

@@ -1,9 +1,10 @@
-"""The orthophoto's resampling and overview kernels (resect.core.ortho_engine) without GDAL.
+"""The orthophoto's compiled kernels (resect.core.ortho_engine) without GDAL.
 
 The compiled kernels and their numpy paths give the same values (but for a rare tie in
 rounding to an integer): the bilinear interpolation
 at the lattice's points (pixel-interleaved bands, integers rounded half up, a value equal to
-the no-data one moved off it), and the 2 × 2 means of what is not no-data.  GDAL's own
+the no-data one moved off it), the 2 × 2 means of what is not no-data, and — bit for bit —
+the lattice nodes' heights and projections.  GDAL's own
 results are compared in test_ortho_resample (it needs GDAL; this file runs in both venvs).
 """
 
@@ -77,3 +78,46 @@ def test_the_compiled_halving_is_the_numpy_one(dtype, nodata):
     assert len(cells) > 10
     for k, c in cells:
         assert got[18, k, 0] == (np.float32(c.mean()) if floats else np.floor(c.mean() + 0.5))
+
+
+@pytest.mark.parametrize("frame", ["local", "grid"])
+@pytest.mark.parametrize("distorted", [False, True])
+def test_the_compiled_exact_sources_are_the_numpy_ones_bit_for_bit(frame, distorted, monkeypatch):
+    """Heights, projection and the inverse of the distortion of the lattice's nodes: the same
+    numbers from the compiled loops as from the numpy passes — in front of the camera, behind
+    it (a steep view), over the DEM's no-data and off the DEM."""
+    from pyproj import CRS
+    from resect.core import ortho
+    from resect.core.camera import Camera, Distortion
+    from resect.core.dem import DEM
+    from resect.core.monoplot import terrain_for
+    from resect.core.rotation import angles_from_matrix, rot_x, rot_z
+
+    x0, y0, n = 690000.0, 5342000.0, 400
+    j = np.arange(n, dtype=np.float32) * np.float32(5.0)
+    z = (400 + 80 * np.sin(j / 210.0) * np.cos(j[:, None] / 170.0) + 3 * np.sin(j / 7.3)).astype(np.float32)
+    z[100:130, 40:90] = np.nan
+    dem = DEM.from_array(z, (x0, 5.0, 0, y0, 0, -5.0), crs="EPSG:32632")
+    dist = Distortion(k1=-3e-4, k2=2e-7, p1=1e-5, p2=-2e-5) if distorted else Distortion()
+    cam = Camera(16.0, pixel_size=(0.004, 0.004), width=6000, height=4000, distortion=dist)
+    R = rot_z(0.3) @ rot_x(np.radians(75))
+    ang = np.degrees(angles_from_matrix(R, "pok"))
+    rep = {"resect_version": "test", "method": "collinearity", "converged": True, "iterations": 3,
+           "n_points": 8, "n_used": 8, "position": [x0 + 1000, y0 - 1000, 1500.0],
+           "rotation_matrix": R.tolist(),
+           "angles": {"convention": "pok", "unit": "deg", "phi": ang[0], "omega": ang[1], "kappa": ang[2]},
+           "camera": cam.to_dict(),
+           "crs": {"wkt": CRS("EPSG:32632").to_wkt(), "epsg": 32632, "name": "UTM 32N"},
+           "frame": frame, "parameters": ["Xs", "Ys", "Zs", "phi", "omega", "kappa"]}
+    if frame == "local":
+        rep["enu_origin"] = {"lat": 48.2, "lon": 11.57, "h": 450.0}
+    ter = terrain_for(rep, dem, engine="numba")
+    grid = ortho._Grid(x0 - 200.0, y0 + 100.0, 1.7, 1.7, 1500, 1500, 1.7, None, 1.0, 420.0)
+    jx, iy = np.arange(0, 1500, 7), np.arange(0, 1500, 9)
+    fast = ortho._exact_sources(ter, grid, jx, iy)
+    monkeypatch.setattr(ortho_engine, "exact", lambda engine, n: None)
+    slow = ortho._exact_sources(ter, grid, jx, iy)
+    assert 0.2 < slow[2].mean() < 0.8  # both sides of the camera
+    for a, b in zip(fast, slow):
+        assert a.shape == b.shape and a.dtype == b.dtype
+        assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
