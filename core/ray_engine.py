@@ -4,11 +4,14 @@ The numpy path (:meth:`.terrain.Terrain.cast` and :func:`.monoplot._covariance`)
 by array: cheap per operation, but a ray passes through a few hundred of them.  Here one
 compiled loop per chunk of rays takes each ray from its direction to its hit — the part of it
 inside the DEM's box, its chords in the DEM's grid space (Φ by the same fixed-point iteration
-on the same map: affine, polynomial or lattice), the march (:func:`.raycast._march_ray`, the
-very code of the numba march), the Newton refinement on the exact curve — and each hit to its
-covariance (the same first-order propagation).  Chunks run on worker threads (no GIL).  The
-answers are the numpy path's, to rounding; ``engine="numpy"`` keeps the numpy path, the tested
-reference.
+on the same map: affine, polynomial or lattice, stopped on its contraction bound:
+:attr:`.terrain.Terrain.phi_stop`, and the knots of refined chords to 1 mm:
+:attr:`.terrain.Terrain.knot_stop`), the march (:func:`.raycast._march_ray`, the very code of
+the numba march), the Newton refinement on the exact curve — and each hit to its covariance
+(the same first-order propagation).  Chunks run on worker threads (no GIL).  The answers are
+the numpy path's to 1e-7 (Φ's tolerance; tests/core/test_ray_engine.py); ``engine="numpy"``
+keeps the numpy path, the tested reference.  The kernels compile twice: for the cubic map
+(:func:`scratch` None, its other branches pruned) and for every other map.
 """
 
 from __future__ import annotations
