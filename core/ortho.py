@@ -503,6 +503,8 @@ def _visible(grid: _Grid, px, dist):
 
 # ---------------------------------------------------------------------------- writing
 def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads, progress=None):
+    from osgeo import gdal_array
+
     from .metadata.image import gdal_messages
 
     pose = terrain.pose
@@ -553,6 +555,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
         jobs = [(bx, by, min(block, grid.nx - bx), min(block, grid.ny - by))
                 for by in range(0, grid.ny, block) for bx in range(0, grid.nx, block)]
         lock = threading.Lock()
+        buf_type = gdal_array.NumericTypeCodeToGDALTypeCode(_numpy_type(gdal, dtype))  # as the blocks hold it
         local = threading.local()  # a GDAL dataset is not to be shared between threads
         image_name = source = src.GetDescription()
         if _strips_without_random_access(gdal, src):
@@ -587,9 +590,13 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
             data[..., nb] = np.where(cls == 0, nodata, cls)
             pyramid = _halvings(data, nodata, len(levels), terrain.engine) if own_overviews else []
             with lock:
+                # the block's every band in one call, straight from the pixel-interleaved buffer
+                size = data.dtype.itemsize
+                out.WriteRaster(bx, by, w, h, data, buf_type=buf_type, band_list=list(range(1, nb + 2)),
+                                buf_pixel_space=(nb + 1) * size, buf_line_space=(nb + 1) * size * w,
+                                buf_band_space=size)
                 for k in range(nb + 1):
                     band = out.GetRasterBand(k + 1)
-                    band.WriteArray(data[..., k], bx, by)
                     for m, (f, a) in enumerate(zip(levels, pyramid)):
                         band.GetOverview(m).WriteArray(a[..., k], bx // f, by // f)
                 counts["seen"] += int(np.sum(cls == SEEN))
