@@ -11,9 +11,10 @@ Per block of the map grid (bounded memory, whatever the image's size):
 1. the source pixel of each map pixel: the DEM's height under its centre (bilinear,
    :mod:`.dem`), the ground point in the pose's working frame (:mod:`.terrain`), its pixel in
    the raw image (:func:`.projection.project_work`: the collinearity equations and the inverse
-   of the distortion) — exact on a lattice of every 8th, 4th, 2nd map pixel or every one, the
-   coarsest whose bilinear interpolation stays within 0.1 image pixel of the exact values
-   (checked at the lattice cells' centres; rough terrain needs the finer ones);
+   of the distortion; compiled in :mod:`.ortho_engine`, the same numbers) — exact on a lattice
+   of every 8th, 4th, 2nd map pixel or every one, the coarsest whose bilinear interpolation
+   stays within 0.1 image pixel of the exact values (checked at the lattice cells' centres;
+   rough terrain needs the finer ones);
 2. visibility: the image's depth map — the distance to the first intersection of the rays of a
    lattice of image pixels (:mod:`.raycast`) — says, for most map pixels, whether the ground
    point is what the image sees there (its distance matches the depth) or lies behind it; where
@@ -377,7 +378,8 @@ def _block_sources(terrain, grid: _Grid, bx, by, w, h):
             uu, vv = u.ravel()[amb], v.ravel()[amb]
             cls.ravel()[amb] = np.where(_own_ray_sees(terrain, grid, uu, vv, terrain.dem.sample(uu, vv)),
                                         SEEN, HIDDEN)
-        return step, _finite(S)[..., 0], _finite(S)[..., 1], cls
+        S = _finite(S)
+        return step, S[..., 0], S[..., 1], cls
     # per pixel (numpy): the lattice interpolated (as GDAL will), the DEM's own height, the class
     fx = (np.arange(w) % step) / step
     fy = (np.arange(h) % step) / step
