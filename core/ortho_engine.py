@@ -132,10 +132,14 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump
     for i in range(h):
         ia = min(i // step, nh - 2)
         fy = (i - ia * step) / step
+        jc, jn = 0, step  # j // step, kept by counting (no division per pixel), and its next start
         for j in range(w):
+            if j == jn:
+                jc += 1
+                jn += step
             if not seen[i, j]:
                 continue
-            ja = min(j // step, nw - 2)
+            ja = min(jc, nw - 2)
             fx = (j - ja * step) / step
             w00, w10 = (1 - fx) * (1 - fy), fx * (1 - fy)
             w01, w11 = (1 - fx) * fy, fx * fy
@@ -143,9 +147,9 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump
             r = w00 * row[ia, ja] + w10 * row[ia, ja + 1] + w01 * row[ia + 1, ja] + w11 * row[ia + 1, ja + 1]
             x = c - x0 - 0.5
             y = r - y0 - 0.5
-            px = int(np.floor(x))
-            py = int(np.floor(y))
-            dx, dy = x - px, y - py
+            fpx, fpy = np.floor(x), np.floor(y)
+            px, py = int(fpx), int(fpy)
+            dx, dy = x - fpx, y - fpy
             p0, p1 = min(max(px, 0), ww - 1), min(max(px + 1, 0), ww - 1)
             q0, q1 = min(max(py, 0), wh - 1), min(max(py + 1, 0), wh - 1)
             for b in range(nb):
