@@ -1619,7 +1619,7 @@
             <translation>{} of {} points on the DEM{}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="62" />
             <source>GeoTIFF compression</source>
             <translation>GeoTIFF compression</translation>
         </message>
@@ -1630,96 +1630,96 @@
         </message>
         <message>
             <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
-            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
-            <translation>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</translation>
+            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); Resect's own compiled kernel interpolates the image bilinearly at those points (GDAL reads the image and writes the COG).&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
+            <translation>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); Resect's own compiled kernel interpolates the image bilinearly at those points (GDAL reads the image and writes the COG).&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="56" />
             <source>Image (the raw photo)</source>
             <translation>Image (the raw photo)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="60" />
             <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
             <translation>Ground pixel (m; empty: the image's ground sampling distance)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
             <source>Orthophoto</source>
             <translation>Orthophoto</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
             <source>Columns</source>
             <translation>Columns</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
             <source>Rows</source>
             <translation>Rows</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
             <source>Ground pixel (m)</source>
             <translation>Ground pixel (m)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
             <source>Map pixels seen</source>
             <translation>Map pixels seen</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="70" />
             <source>Map pixels hidden behind terrain</source>
             <translation>Map pixels hidden behind terrain</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="113" />
             <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
             <translation>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="43" />
+            <location filename="../../plugin/processing/pose_use.py" line="44" />
             <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="85" />
+            <location filename="../../plugin/processing/pose_use.py" line="86" />
             <source>Image and ground</source>
             <translation>Image and ground</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <location filename="../../plugin/processing/pose_use.py" line="107" />
             <source>DEM (heights; empty: the level surface below)</source>
             <translation>DEM (heights; empty: the level surface below)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <location filename="../../plugin/processing/pose_use.py" line="107" />
             <source>DEM (heights)</source>
             <translation>DEM (heights)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="93" />
+            <location filename="../../plugin/processing/pose_use.py" line="94" />
             <source>Report (JSON from Space resection or resect solve)</source>
             <translation>Report (JSON from Space resection or resect solve)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="108" />
+            <location filename="../../plugin/processing/pose_use.py" line="109" />
             <source>DEM band</source>
             <translation>DEM band</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="111" />
+            <location filename="../../plugin/processing/pose_use.py" line="112" />
             <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
             <translation>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="115" />
+            <location filename="../../plugin/processing/pose_use.py" line="116" />
             <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
             <translation>DEM vertical accuracy (1σ, m; empty: not stated)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="164" />
+            <location filename="../../plugin/processing/pose_use.py" line="165" />
             <source>DEM {}: {} × {} posts</source>
             <translation>DEM {}: {} × {} posts</translation>
         </message>

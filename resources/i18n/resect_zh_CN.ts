@@ -1619,7 +1619,7 @@
             <translation>{} 个点落在 DEM 上（共 {} 个）{}</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="61" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="62" />
             <source>GeoTIFF compression</source>
             <translation>GeoTIFF 压缩方式</translation>
         </message>
@@ -1630,96 +1630,96 @@
         </message>
         <message>
             <location filename="../../plugin/processing/ortho_algorithm.py" line="41" />
-            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); GDAL's warper resamples bilinearly at those points.&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
-            <translation>通过 DEM 和已解算的位姿将原始影像重采样到报告坐标参考系的地图格网上，与 &lt;code&gt;resect ortho&lt;/code&gt; 的功能相同：输出云优化 GeoTIFF（分块、压缩、带金字塔），包含影像的各波段以及最后一个波段：&lt;b&gt;1&lt;/b&gt; = 影像中可见的地面，&lt;b&gt;2&lt;/b&gt; = 被地形遮挡的地面（被遮挡处绝不会填入前方山体的像素），影像或 DEM 以外为无数据。每个地图像素对应的源像素均精确计算（共线方程、畸变）；由 GDAL 的 warper 在这些点上进行双线性重采样。&lt;br&gt;&lt;b&gt;影像&lt;/b&gt;：报告位姿所属的原始像片（尺寸须与相机一致）。&lt;b&gt;分辨率&lt;/b&gt;：地面像素大小（米）；留空：影像的地面采样距离中值，若地图超过影像像素数的两倍则相应放粗。&lt;br&gt;</translation>
+            <source>Resamples the raw image onto a map grid of the report's CRS through the DEM and the solved pose, as &lt;code&gt;resect ortho&lt;/code&gt; does: a Cloud-Optimised GeoTIFF (tiled, compressed, with overviews) holding the image's bands plus a last band, &lt;b&gt;1&lt;/b&gt; = ground seen in the image, &lt;b&gt;2&lt;/b&gt; = ground hidden behind terrain (occluded: never filled with the pixels of the hill in front of it), no data outside the image or the DEM. Each map pixel's source pixel is computed exactly (collinearity, distortion); Resect's own compiled kernel interpolates the image bilinearly at those points (GDAL reads the image and writes the COG).&lt;br&gt;&lt;b&gt;Image&lt;/b&gt;: the raw photo the report's pose belongs to (its size must be the camera's). &lt;b&gt;Resolution&lt;/b&gt;: the ground pixel in metres; empty: the image's median ground sampling distance, coarser where the map would exceed twice the image's pixel count.&lt;br&gt;</source>
+            <translation>通过 DEM 和已解算的位姿将原始影像重采样到报告坐标参考系的地图格网上，与 &lt;code&gt;resect ortho&lt;/code&gt; 的功能相同：输出云优化 GeoTIFF（分块、压缩、带金字塔），包含影像的各波段以及最后一个波段：&lt;b&gt;1&lt;/b&gt; = 影像中可见的地面，&lt;b&gt;2&lt;/b&gt; = 被地形遮挡的地面（被遮挡处绝不会填入前方山体的像素），影像或 DEM 以外为无数据。每个地图像素对应的源像素均精确计算（共线方程、畸变）；由 Resect 自身的编译内核在这些点上对影像进行双线性插值（GDAL 负责读取影像并写出 COG）。&lt;br&gt;&lt;b&gt;影像&lt;/b&gt;：报告位姿所属的原始像片（尺寸须与相机一致）。&lt;b&gt;分辨率&lt;/b&gt;：地面像素大小（米）；留空：影像的地面采样距离中值，若地图超过影像像素数的两倍则相应放粗。&lt;br&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="55" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="56" />
             <source>Image (the raw photo)</source>
             <translation>影像（原始像片）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="59" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="60" />
             <source>Ground pixel (m; empty: the image's ground sampling distance)</source>
             <translation>地面像素（m；留空：影像的地面采样距离）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="66" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
             <source>Orthophoto</source>
             <translation>正射影像</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
             <source>Columns</source>
             <translation>列数</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="67" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
             <source>Rows</source>
             <translation>行数</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
             <source>Ground pixel (m)</source>
             <translation>地面像素 (m)</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="68" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
             <source>Map pixels seen</source>
             <translation>可见的地图像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="69" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="70" />
             <source>Map pixels hidden behind terrain</source>
             <translation>被地形遮挡的地图像素</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/ortho_algorithm.py" line="112" />
+            <location filename="../../plugin/processing/ortho_algorithm.py" line="113" />
             <source>wrote {}: {} × {} pixels of {} m, {} seen, {} hidden behind terrain</source>
             <translation>已写入 {}：{} × {} 像素，每像素 {} m，{} 可见，{} 被地形遮挡</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="43" />
+            <location filename="../../plugin/processing/pose_use.py" line="44" />
             <source>&lt;h3&gt;Coordinates and heights&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;Report&lt;/b&gt;: the JSON of &lt;i&gt;Space resection from control points&lt;/i&gt; or &lt;code&gt;resect solve --format json&lt;/code&gt;. Ground coordinates are in the &lt;i&gt;report's CRS&lt;/i&gt; (easting/longitude first); outputs are written in it.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Heights&lt;/b&gt; are in the report's height system: ellipsoidal for a 2-D or 3-D CRS (as the solve took them), gravity-related for a compound CRS (e.g. EPSG:32632+5773).&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;: any raster GDAL reads, in any CRS, one band of heights at the pixel centres, bilinear between them. Its heights are converted to the report's height system through PROJ when its CRS says which they are (a compound or 3-D CRS; a missing geoid grid is an error); a 2-D CRS says nothing, and its heights are then taken to be in the report's system (the log says so). &lt;i&gt;DEM CRS&lt;/i&gt; overrides the file's own.&lt;/li&gt;&lt;li&gt;&lt;b&gt;Pixels&lt;/b&gt; (col, row) are in the raw image, lens distortion included.&lt;/li&gt;&lt;/ul&gt;</source>
             <translation>&lt;h3&gt;坐标与高程&lt;/h3&gt;&lt;ul&gt;&lt;li&gt;&lt;b&gt;报告&lt;/b&gt;：&lt;i&gt;由控制点进行空间后方交会&lt;/i&gt; 或 &lt;code&gt;resect solve --format json&lt;/code&gt; 输出的 JSON。地面坐标采用&lt;i&gt;报告的坐标参考系&lt;/i&gt;（东坐标/经度在前）；输出也采用该坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;高程&lt;/b&gt;采用报告的高程系统：二维或三维坐标参考系为椭球高（与解算时相同），复合坐标参考系为正常高/正高（例如 EPSG:32632+5773）。&lt;/li&gt;&lt;li&gt;&lt;b&gt;DEM&lt;/b&gt;：GDAL 可读的任意栅格，任意坐标参考系，一个波段存放像元中心处的高程，其间双线性内插。当其坐标参考系说明了高程类型时（复合或三维坐标参考系；缺少大地水准面格网时报错），其高程经 PROJ 转换到报告的高程系统；二维坐标参考系未说明高程类型，此时其高程视为采用报告的高程系统（日志中会说明）。&lt;i&gt;DEM 坐标参考系&lt;/i&gt; 可覆盖文件自身的坐标参考系。&lt;/li&gt;&lt;li&gt;&lt;b&gt;像素&lt;/b&gt; (col, row) 指原始影像上的像素，包含镜头畸变。&lt;/li&gt;&lt;/ul&gt;</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="85" />
+            <location filename="../../plugin/processing/pose_use.py" line="86" />
             <source>Image and ground</source>
             <translation>影像与地面</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <location filename="../../plugin/processing/pose_use.py" line="107" />
             <source>DEM (heights; empty: the level surface below)</source>
             <translation>DEM（高程；留空：使用下方的水准面）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="106" />
+            <location filename="../../plugin/processing/pose_use.py" line="107" />
             <source>DEM (heights)</source>
             <translation>DEM（高程）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="93" />
+            <location filename="../../plugin/processing/pose_use.py" line="94" />
             <source>Report (JSON from Space resection or resect solve)</source>
             <translation>报告（空间后方交会或 resect solve 输出的 JSON）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="108" />
+            <location filename="../../plugin/processing/pose_use.py" line="109" />
             <source>DEM band</source>
             <translation>DEM 波段</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="111" />
+            <location filename="../../plugin/processing/pose_use.py" line="112" />
             <source>DEM CRS (overrides the file's; a compound CRS states its heights' datum)</source>
             <translation>DEM 坐标参考系（覆盖文件自身的；复合坐标参考系可说明其高程基准）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="115" />
+            <location filename="../../plugin/processing/pose_use.py" line="116" />
             <source>DEM vertical accuracy (1σ, m; empty: not stated)</source>
             <translation>DEM 高程精度（1σ，m；留空：未说明）</translation>
         </message>
         <message>
-            <location filename="../../plugin/processing/pose_use.py" line="164" />
+            <location filename="../../plugin/processing/pose_use.py" line="165" />
             <source>DEM {}: {} × {} posts</source>
             <translation>DEM {}：{} × {} 个格网点</translation>
         </message>
