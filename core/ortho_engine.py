@@ -31,7 +31,7 @@ def kernel(engine: str, n: int):
     if _KERNEL is None:
         import numba
 
-        _KERNEL = numba.njit(cache=True, nogil=True)(_k_classify)
+        _KERNEL = raycast.pose_use_jit(numba)(_k_classify)
     return _KERNEL
 
 
@@ -111,7 +111,7 @@ def resampler(engine: str, n: int):
     if _RESAMPLE is None:
         import numba
 
-        _RESAMPLE = numba.njit(cache=True, nogil=True)(_k_resample)
+        _RESAMPLE = raycast.pose_use_jit(numba)(_k_resample)
     return _RESAMPLE
 
 
@@ -192,7 +192,7 @@ def halver(engine: str, n: int):
     if _HALVE is None:
         import numba
 
-        _HALVE = numba.njit(cache=True, nogil=True)(_k_halve)
+        _HALVE = raycast.pose_use_jit(numba)(_k_halve)
     return _HALVE
 
 
@@ -252,10 +252,10 @@ def exact(engine: str, n: int):
     if _EXACT is None:
         import numba
 
-        jit = numba.njit(cache=True, nogil=True)
+        jit = raycast.pose_use_jit(numba)
         g = globals()
         if not hasattr(g["_k_correction"], "py_func"):  # compiled code calls the compiled helper
-            g["_k_correction"] = numba.njit(cache=True, nogil=True, inline="always")(g["_k_correction"])
+            g["_k_correction"] = raycast.pose_use_jit(numba, inline="always")(g["_k_correction"])
         _EXACT = (jit(_k_heights), jit(_k_project))
     return _EXACT
 

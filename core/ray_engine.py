@@ -42,7 +42,7 @@ def kernels(engine: str, n: int):
         jit = raycast.compile_helpers(numba)
         # the small helpers inlined: a call that passes a dozen arrays costs more (reference
         # counting) than the helper's arithmetic
-        inline = numba.njit(cache=True, nogil=True, inline="always")
+        inline = raycast.pose_use_jit(numba, inline="always")
         g = globals()
         # the march inlined too: a call per ray that passes seven arrays costs as much
         g["_march_ray"] = inline(raycast._march_ray.py_func)

@@ -122,10 +122,19 @@ def _kernel(engine, n=None):
 _HELPERS = ("_first_root", "_cell_root", "_cell", "_march_ray")
 
 
+def pose_use_jit(numba, **options):
+    """``numba.njit(nogil=True, **options)`` cached on disk in the pose-use kernels' own folder
+    (:mod:`.batch.jit_cache`: per environment, keyed by these kernels' sources — numba's own
+    cache would load a kernel compiled before an edit of a module it calls)."""
+    from .batch.jit_cache import jit
+
+    return jit(numba, "pose_use", nogil=True, **options)
+
+
 def compile_helpers(numba):
     """Compile the scalar helpers in place (compiled code resolves the functions it calls as
     its module's globals, when it is compiled) and return the jit decorator used."""
-    jit = numba.njit(cache=True, nogil=True)
+    jit = pose_use_jit(numba)
     g = globals()
     for name in _HELPERS:
         if not hasattr(g[name], "py_func"):  # not compiled yet

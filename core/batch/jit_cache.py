@@ -5,14 +5,16 @@ to disk and a later process loads it in a fraction of a second — but numba's d
 the ``__pycache__`` beside the source, which two virtual environments over one checkout share
 (different numba or numpy builds, one cache: stale or refused entries), and its freshness test
 looks only at the decorated function's own file, not at the kernel modules whose functions it
-calls.  So the cache lives in a folder of its own:
+calls (an upgrade that changes only those would load stale machine code).  So the cache lives
+in a folder of its own:
 
     <user cache>/resect/numba-<numba>-numpy-<numpy>-py<X.Y>-<hash of sys.prefix>/
         <kernel>-<hash of its sources>/
 
 (``<user cache>`` is ``$RESECT_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME`` or ``~/.cache``;
 ``~/Library/Caches`` on macOS, ``%LOCALAPPDATA%`` on Windows); ``<kernel>`` is ``solver`` (the
-batch kernel) or ``csv`` (the CSV scanner and row writer).  The sources' hash covers every file the
+batch kernel), ``csv`` (the CSV scanner and row writer) or ``pose_use`` (the DEM's kernels: the
+march, the ray casts and σ, the orthophoto's).  The sources' hash covers every file the
 kernel's compiled code is made of (:func:`kernel_files`): an edited kernel gets a new folder,
 and the folders of its earlier sources in the same environment are removed.
 
@@ -76,12 +78,16 @@ _SOLVER_FILES = ("compiled_engine.py", "kernel_adjust.py", "kernel_linalg.py", "
                  "kernel_seeds.py", "cameras.py", "numpy_engine.py", "statuses.py")
 _SOLVER_CORE_FILES = ("errors.py", "minimal.py", "starts.py", "thresholds.py")
 _CSV_FILES = ("kernel_csv.py", "kernel_repr.py")
+# the DEM's kernels (monoplotting, the orthophoto): one folder, since they share the march
+_POSE_USE_FILES = ("raycast.py", "ray_engine.py", "ortho_engine.py", "errors.py", "i18n.py")
 
 
 def kernel_files(kernel: str):
-    """The sources the compiled code of ``kernel`` ("solver" or "csv") is made of."""
+    """The sources the compiled code of ``kernel`` ("solver", "csv" or "pose_use") is made of."""
     if kernel == "csv":
         return [_HERE / name for name in _CSV_FILES]
+    if kernel == "pose_use":
+        return [_HERE.parent / name for name in _POSE_USE_FILES]
     return [_HERE / name for name in _SOLVER_FILES] + [_HERE.parent / name for name in _SOLVER_CORE_FILES]
 
 

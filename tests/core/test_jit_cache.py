@@ -128,9 +128,10 @@ def test_kernel_files_are_what_the_kernels_import():
     here = Path(jit_cache.__file__).resolve().parent
     own = {"solver": ["compiled_engine.py", *(p.name for p in here.glob("kernel_*.py")
                                               if p.name not in ("kernel_csv.py", "kernel_repr.py"))],
-           "csv": ["kernel_csv.py", "kernel_repr.py"]}
+           "csv": ["kernel_csv.py", "kernel_repr.py"],
+           "pose_use": ["../raycast.py", "../ray_engine.py", "../ortho_engine.py"]}
     for kernel, names in own.items():
-        files = {here / n for n in names}
+        files = {(here / n).resolve() for n in names}
         expected = (files | set().union(*(_package_imports(f) for f in files))) - {here / "jit_cache.py"}
         listed = {p.resolve() for p in jit_cache.kernel_files(kernel)}
         assert listed == {p.resolve() for p in expected}, kernel
