@@ -365,12 +365,12 @@ def _command(args) -> int:
     cameras = CameraMap(args.cameras, default)
     if args.chunk_size < 1:
         raise ResectError(N_("--chunk-size: must be at least 1"), field="chunk_size")
+    if args.threads is not None and args.threads < 1:
+        raise ResectError(N_("--threads: must be at least 1"), field="threads")
     engine = choose_engine(args.engine, args.gcps)
     if engine == "numba" and not kernels_are_warm():
         notice(N_("compiling the batch kernels for this environment (once; about 30 s) into {folder}").format(
             folder=environment_dir()))
-    if args.threads is not None and args.threads < 1:
-        raise ResectError(N_("--threads: must be at least 1"), field="threads")
     threads = args.threads or solver_threads()
     bar = _progress(args)
     counts, warned = {}, {}
