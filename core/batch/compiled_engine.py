@@ -18,6 +18,7 @@ import os
 import sys
 import types
 from collections import namedtuple
+from functools import cache
 
 import numpy as np
 
@@ -140,14 +141,16 @@ class _Compiled:
         return left + s
 
 
+@cache
 def _triples_table(n):
-    """:func:`.starts.triples` (m) for every m ≤ n as tri (n + 1, T, 3), padded, and counts."""
+    """:func:`.starts.triples` (m) for every m ≤ n as tri (n + 1, T, 3), padded, and counts
+    (made once per n: a chunk of the command line's batch would spend a millisecond on it)."""
     sets = [triples(m) if m >= 3 else np.zeros((0, 3), dtype=np.int64) for m in range(n + 1)]
     T = max(len(t) for t in sets)
     tri = np.zeros((n + 1, T, 3), dtype=np.int64)
     for m, t in enumerate(sets):
         tri[m, :len(t)] = t
-    return tri, np.array([len(t) for t in sets], dtype=np.int64)
+    return tri, np.array([len(t) for t in sets], dtype=np.int64)  # shared: never written
 
 
 def _k_workspace(n):

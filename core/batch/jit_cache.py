@@ -195,6 +195,36 @@ def jit(numba, kernel: str, **options):
     return decorate
 
 
+# what numba imports of scipy, hidden by start_numba_without_scipy
+_SCIPY_MODULES = ("scipy", "scipy.linalg.cython_blas", "scipy.linalg.cython_lapack")
+
+
+def start_numba_without_scipy():
+    """Import numba and ready its compiler (what its first compile or cache load would do),
+    with scipy hidden from it meanwhile; return the numba module.
+
+    numba imports scipy on import (a version check) and scipy's BLAS and LAPACK when its
+    compiler starts (for ``np.dot`` and ``np.linalg``, which resect's kernels do not use): some
+    0.2 s of a fresh process's CPU, as much as the rest of the set-up of a batch of 100,000
+    images.  For a process that runs resect's kernels only — ``resect solve-batch`` —, not for a
+    library call: numba code compiled later in the same process has no linear algebra (an
+    import of scipy itself works again once this returns).
+    """
+    hidden = [name for name in _SCIPY_MODULES if name not in sys.modules]
+    for name in hidden:
+        sys.modules[name] = None  # an import of it raises ImportError, which numba expects
+    try:
+        import numba
+        from numba.core.registry import cpu_target
+
+        cpu_target.target_context.refresh()
+    finally:
+        for name in hidden:
+            if sys.modules.get(name, 0) is None:
+                del sys.modules[name]
+    return numba
+
+
 def call_uncached_on_failure(dispatchers, call):
     """``call()``; if writing the cache fails there (a disk filling up meanwhile), switch the
     dispatchers to no cache, say so once, and call again: a cache problem never fails a solve

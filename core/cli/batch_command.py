@@ -41,7 +41,7 @@ import numpy as np
 from ..atomic import open_atomic
 from ..background import Behind, ahead
 from ..batch import DEFAULT_CHUNK
-from ..batch.jit_cache import environment_dir, kernels_are_warm, notice
+from ..batch.jit_cache import environment_dir, kernels_are_warm, notice, start_numba_without_scipy
 from ..batch.readouts import batch_angles_std
 from ..batch.statuses import _MESSAGES, STATUSES
 from ..batch_csv import read_chunks
@@ -371,6 +371,8 @@ def _command(args) -> int:
     if engine == "numba" and not kernels_are_warm():
         notice(N_("compiling the batch kernels for this environment (once; about 30 s) into {folder}").format(
             folder=environment_dir()))
+    if engine == "numba":
+        start_numba_without_scipy()  # this process runs resect's kernels only
     threads = args.threads or solver_threads()
     bar = _progress(args)
     counts, warned = {}, {}
@@ -378,23 +380,28 @@ def _command(args) -> int:
         with open_atomic(args.output) as fh:
             writer = _row_writer() if engine == "numba" and fmt == "csv" else None
             out = _Output(fh, fmt, args.angles, args.angle_unit, writer)
-            done = 0
+            done = images = 0
             # the next chunk read and the last one written while this one is solved (the
             # compiled scanner, solver and row writer release the GIL)
             chunks = read_chunks(args.gcps, args.chunk_size, compiled=engine == "numba")
-            with Behind(out.add) as behind:
+
+            def write(chunk, cams, res, more):  # and count, in the writer's thread: the solve waits less
+                out.add(chunk, cams, res, more)
+                for code in filter(None, ";".join(res.warning_codes.tolist()).split(";")):
+                    warned[code] = warned.get(code, 0) + 1
+                for s, c in zip(*np.unique(res.status, return_counts=True)):
+                    counts[str(s)] = counts.get(str(s), 0) + int(c)
+
+            with Behind(write) as behind:
                 for chunk in ahead(chunks):
                     one = cameras.single
                     cams = [one] * len(chunk) if one is not None else [cameras(name) for name in chunk.names]
                     res, placed = pipeline.solve(chunk, cams, one, threads, engine)
-                    for code in filter(None, ";".join(res.warning_codes.tolist()).split(";")):
-                        warned[code] = warned.get(code, 0) + 1
-                    for s, c in zip(*np.unique(res.status, return_counts=True)):
-                        counts[str(s)] = counts.get(str(s), 0) + int(c)
                     behind.call(chunk, cams, res, pipeline.more(placed))
+                    images += len(chunk)
                     if bar is not None:
                         bar.update(chunk.consumed - done)
-                        bar.set_postfix(images=sum(counts.values()), refresh=False)
+                        bar.set_postfix(images=images, refresh=False)
                     done = chunk.consumed
             out.close()
     finally:

@@ -137,3 +137,40 @@ def test_kernel_files_are_what_the_kernels_import():
         assert listed == {p.resolve() for p in expected}, kernel
     solver = {p.name for p in jit_cache.kernel_files("solver")}
     assert {"api.py", "warnings.py", "jit_cache.py", "kernel_csv.py"}.isdisjoint(solver)
+
+
+HIDDEN = r"""
+import hashlib, importlib.util, json, sys
+import numpy as np
+from resect.core.batch import jit_cache
+if sys.argv[1] == "hide":
+    jit_cache.start_numba_without_scipy()
+hidden_now = sorted(n for n in ("scipy", "scipy.linalg.cython_blas") if n in sys.modules)
+from resect.core import Camera, solve_batch
+from resect.core.synthetic import make_scene
+from resect.core.batch import compiled_engine
+rng = np.random.default_rng(5)
+scenes = [make_scene(rng, "oblique", 8, noise=0.005) for _ in range(40)]
+res = solve_batch(np.array([s[4] for s in scenes]), np.array([s[3] for s in scenes]),
+                  Camera(focal_length=100.0), engine="numba")
+digest = hashlib.sha256(np.concatenate([res.position.ravel(), res.rotation.ravel(),
+                                        res.covariance.ravel()]).tobytes()).hexdigest()
+has_scipy = importlib.util.find_spec("scipy") is not None
+if has_scipy:
+    import scipy.linalg  # visible again
+print(json.dumps({"left": hidden_now, "digest": digest, "numba": "numba" in sys.modules,
+                  "scipy_after": has_scipy and "scipy.linalg" in sys.modules,
+                  "has_scipy": has_scipy,
+                  "hits": sum(compiled_engine._KERNEL.stats.cache_hits.values())}))
+"""
+
+
+def test_numba_started_without_scipy_gives_the_same_answers_and_leaves_scipy_importable():
+    """The command line's batch readies numba with scipy hidden (its kernels use no BLAS):
+    nothing of scipy is imported or left blocked, and the cached kernel gives the same bits."""
+    _run(SOLVE)  # the kernel in the session's cache
+    hidden, _ = _run(HIDDEN, "hide")
+    plain, _ = _run(HIDDEN, "plain")
+    assert hidden["left"] == [] and hidden["numba"]
+    assert hidden["digest"] == plain["digest"] and hidden["hits"] == 1
+    assert hidden["scipy_after"] == hidden["has_scipy"]
