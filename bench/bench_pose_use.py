@@ -1,6 +1,6 @@
 """Benchmark (not a timed test): a solved pose put to use — monoplotting and orthorectification.
 
-Run by ``make bench`` (``.venv/bin/python bench/bench_pose_use.py [--quick] [--threads N]``); prints
+Run by ``make bench`` (``.venv/bin/python bench/bench_pose_use.py [--quick] [--ortho-only]``); prints
 the figures.  The world is synthetic and seeded, written to a temporary folder:
 
 - a 4096 × 4096 DEM with 1 m posts in UTM zone 32 (a 300 m hill, an 80 m wave of ridges, 3 m
@@ -115,11 +115,29 @@ def line(label, wall, cpu, extra=""):
           f"   load {os.getloadavg()[0]:.1f}   {extra}")
 
 
+def orthophoto_figures(tmp, dem):
+    """The 24 MP JPEG orthorectified on the DEM in both frames: wall, CPU, the map."""
+    print("orthorectify a 24 MP JPEG on the 4096² DEM, default resolution:")
+    write_photo(tmp / "photo.jpg")
+    for frame in ("local", "grid"):
+        ter = terrain_for(report(frame), dem)
+        intersect(ter.pose, np.full((50_000, 2), 2000.0), ter)  # the ray kernels loaded first
+        wall, cpu, res = timed(lambda ter=ter, frame=frame: orthorectify(
+            tmp / "photo.jpg", ter.pose, ter, None, tmp / f"ortho_{frame}.tif"))
+        c = res.counts
+        size = os.path.getsize(tmp / f"ortho_{frame}.tif") / 1e6
+        line(f"  {frame} frame", wall, cpu,
+             f"{res.size[0]} × {res.size[1]} px of {res.resolution_m:g} m, {c['seen'] / 1e6:.1f} M seen, "
+             f"{c['hidden'] / 1e3:.0f} k hidden, {size:.0f} MB")
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the 10k DEM; one run per figure")
     ap.add_argument("--reps", type=int, default=3, help="runs per monoplot figure (median), default 3")
     ap.add_argument("--no-ortho", action="store_true", help="skip the orthophoto figures")
+    ap.add_argument("--ortho-only", action="store_true",
+                    help="only the orthophoto figures (after the DEM's read; no monoplot, no 10k DEM)")
     args = ap.parse_args(argv)
     reps = 1 if args.quick else args.reps
     print(f"bench_pose_use: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at the start")
@@ -130,6 +148,10 @@ def main(argv=None) -> int:
         line("read the 4096² DEM (GDAL, once)", wall, cpu)
         wall, cpu, _ = timed(lambda: dem.pyramid)
         line("its max mipmap", wall, cpu)
+        if args.ortho_only:
+            orthophoto_figures(tmp, dem)
+            print(f"load average {os.getloadavg()[0]:.1f} at the end; target: ortho 24 MP ≤ 10 s")
+            return 0
         cc, rr = np.meshgrid(np.linspace(0.5, CAM.width - 0.5, 1000),
                              np.linspace(0.5, CAM.height - 0.5, 1000))
         px = np.column_stack([cc.ravel(), rr.ravel()])
@@ -168,17 +190,7 @@ def main(argv=None) -> int:
         if args.no_ortho:
             print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
             return 0
-        print("orthorectify a 24 MP JPEG on the 4096² DEM, default resolution:")
-        write_photo(tmp / "photo.jpg")
-        for frame in ("local", "grid"):
-            ter = terrain_for(report(frame), dem)
-            wall, cpu, res = timed(lambda ter=ter, frame=frame: orthorectify(
-                tmp / "photo.jpg", ter.pose, ter, None, tmp / f"ortho_{frame}.tif"))
-            c = res.counts
-            size = os.path.getsize(tmp / f"ortho_{frame}.tif") / 1e6
-            line(f"  {frame} frame", wall, cpu,
-                 f"{res.size[0]} × {res.size[1]} px of {res.resolution_m:g} m, {c['seen'] / 1e6:.1f} M seen, "
-                 f"{c['hidden'] / 1e3:.0f} k hidden, {size:.0f} MB")
+        orthophoto_figures(tmp, dem)
     print(f"load average {os.getloadavg()[0]:.1f} at the end; targets: 1 M rays ≤ 2 s, ortho 24 MP ≤ 10 s, "
           "≥ 1 M rays/s on the 10k DEM")
     return 0

@@ -66,6 +66,7 @@ _LATTICE = 16  # map pixels between exact PROJ transformations of a block (DEM i
 # the transformations it approximates is 0.125 px)
 _GEOLOC_TOL = 0.1
 _MAX_PIXELS = 2_000_000_000
+_RAW_INTERMEDIATE = 1 << 31  # bytes: the intermediate GeoTIFF uncompressed up to this size (_write)
 _DECODE_KINDS = {"JPEG": "jpeg", "PNG": "png"}  # whose file structure verify_decodes checks to its end
 
 
@@ -165,11 +166,54 @@ def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, blo
     if pose.ground_frame is not None and pose.ground_frame.kind == "geocentric":
         raise ResectError(N_("orthorectify: the control's CRS is geocentric; an orthophoto needs a map CRS"),
                           field="crs")
-    # before anything is written: a JPEG, PNG or TIFF cut short opens, and its missing rows would
+    # before the map is planned: a JPEG, PNG or TIFF cut short opens, and its missing rows would
     # be resampled into the orthophoto as grey ground
-    verify_decodes(name, _DECODE_KINDS.get(src.GetDriver().ShortName, "other"))
-    grid = _plan(terrain, resolution)
-    return _write(gdal, osr, src, terrain, grid, os.fspath(out_path), block, compress, threads, progress)
+    out_path = os.fspath(out_path)
+    kind = _DECODE_KINDS.get(src.GetDriver().ShortName, "other")
+    if not _strips_without_random_access(gdal, src):
+        verify_decodes(name, kind)
+        grid = _plan(terrain, resolution)
+        return _write(gdal, osr, src, terrain, grid, out_path, block, compress, threads, progress, name)
+    # an image read in strips (a JPEG, PNG, compressed strip TIFF) decodes from its start for every
+    # window read out of order: a tiled copy beside the output, made once, reads any window
+    # directly — and that one decode of every pixel, GDAL's and the decoder's messages refusing
+    # the image (_reading), after its file structure is checked to its end, is also the check
+    # verify_decodes makes (which would decode it a second time).  Uncompressed (the image's bytes
+    # on disk for the call): compressing it cost as much as decoding the JPEG three times over.
+    problem = _structure_problem(name, kind)
+    if problem is not None:
+        raise _damaged(name, problem)
+    fd, tiled = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=_folder(out_path))
+    os.close(fd)
+    try:
+        with _reading(gdal_messages, name):
+            gdal.Translate(tiled, src, options=gdal.TranslateOptions(
+                format="GTiff", creationOptions=["TILED=YES", "BIGTIFF=IF_SAFER"]))
+        grid = _plan(terrain, resolution)
+        return _write(gdal, osr, src, terrain, grid, out_path, block, compress, threads, progress, tiled)
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tiled)
+
+
+def _structure_problem(path, kind):
+    """What keeps a JPEG's or PNG's file structure from running to its end marker (EOI, IEND), or
+    None (for other kinds too): the first half of :func:`.metadata.image.verify_decodes`."""
+    if kind not in ("jpeg", "png"):
+        return None
+    from .metadata.image import png_problem
+    from .metadata.jpeg import end_problem
+
+    with open(path, "rb") as fh:
+        data = fh.read()
+    return end_problem(data) if kind == "jpeg" else png_problem(data)
+
+
+def _folder(out_path):
+    folder = os.path.dirname(os.path.abspath(out_path)) or "."
+    if not os.path.isdir(folder):
+        raise ResectError(N_("{path}: the folder does not exist").format(path=out_path), path=out_path)
+    return folder
 
 
 # ---------------------------------------------------------------------------- the map grid
@@ -294,7 +338,7 @@ def _exact_sources(terrain, grid: _Grid, jx, iy):
         z = np.empty(u.shape)
         heights(terrain.dem.heights, np.ascontiguousarray(u).ravel(), np.ascontiguousarray(v).ravel(),
                 float(grid.mean_height), z.ravel())
-        Wp = np.ascontiguousarray(terrain.to_work(u, v, z), dtype=float)
+        Wp = _to_work(terrain, u, v, z)
         d = cam.distortion
         src = np.empty(u.shape + (2,))
         dist = np.empty(u.shape)
@@ -316,6 +360,23 @@ def _exact_sources(terrain, grid: _Grid, jx, iy):
     src[:, 1] = np.clip(src[:, 1], -cam.height, 2.0 * cam.height)
     dist = np.linalg.norm(Wp - pose.position, axis=-1)
     return src.reshape(u.shape + (2,)), dist, (pr.status != "behind_camera").reshape(u.shape)
+
+
+def _to_work(terrain, u, v, z):
+    """Ψ (:meth:`.terrain.Terrain.to_work`) at the points, (…, 3) contiguous: its polynomial
+    compiled (:func:`.ortho_engine.psi`, the same numbers), else the terrain's own pass."""
+    from . import ortho_engine
+
+    poly = None if terrain.affine else terrain._poly
+    k = None if poly is None else ortho_engine.psi(terrain.engine, u.size)
+    if k is None:
+        return np.ascontiguousarray(terrain.to_work(u, v, z), dtype=float)
+    out = np.empty(np.shape(u) + (3,))
+    k(np.ascontiguousarray(u, dtype=float).ravel(), np.ascontiguousarray(v, dtype=float).ravel(),
+      np.ascontiguousarray(z, dtype=float).ravel(), np.asarray(poly.centre, dtype=float),
+      np.asarray(poly.scale, dtype=float), np.ascontiguousarray(poly.coef, dtype=float), int(poly.deg),
+      out.reshape(-1, 3))
+    return out
 
 
 def _lattice(terrain, grid, bx, by, w, h, step):
@@ -504,7 +565,9 @@ def _visible(grid: _Grid, px, dist):
 
 
 # ---------------------------------------------------------------------------- writing
-def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads, progress=None):
+def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, threads, progress, image_name):
+    """The blocks (in ``threads`` workers, reading the image from ``image_name``: the image itself
+    or its tiled copy) into the intermediate GeoTIFF, copied into the COG at ``out_path``."""
     from osgeo import gdal_array
 
     from .metadata.image import gdal_messages
@@ -514,9 +577,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
     b1 = src.GetRasterBand(1)
     dtype = b1.DataType
     nodata = _nodata_for(gdal, dtype)
-    folder = os.path.dirname(os.path.abspath(out_path)) or "."
-    if not os.path.isdir(folder):
-        raise ResectError(N_("{path}: the folder does not exist").format(path=out_path), path=out_path)
+    folder = _folder(out_path)
     fd, tmp = tempfile.mkstemp(prefix=".resect-ortho-", suffix=".tif", dir=folder)
     os.close(fd)
     fd, tmp_cog = tempfile.mkstemp(prefix=".resect-cog-", suffix=".tif", dir=folder)
@@ -529,8 +590,14 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
         crs = pose.crs.sub_crs_list[0] if pose.crs.is_compound else pose.crs
         wkt = crs.to_wkt()
     try:
+        # the intermediate file, read once by the COG copy: uncompressed up to _RAW_INTERMEDIATE
+        # bytes (ZSTD's compression when it is flushed and its decompression in the copy cost
+        # 1.5–2 s of CPU for a 24 MP image, for 225 MB of temporary disk instead of 80–200), ZSTD
+        # level 1 beyond (a map of up to 2·10⁹ pixels would need 3–4× the disk)
+        raw = grid.nx * grid.ny * (nb + 1) * gdal.GetDataTypeSize(dtype) // 8 * 4 // 3
         gt_opts = ["TILED=YES", f"BLOCKXSIZE={block}", f"BLOCKYSIZE={block}", "BIGTIFF=IF_SAFER",
-                   "COMPRESS=ZSTD", "ZSTD_LEVEL=1", "INTERLEAVE=PIXEL"]
+                   "INTERLEAVE=PIXEL"] + (["COMPRESS=NONE"] if raw <= _RAW_INTERMEDIATE
+                                          else ["COMPRESS=ZSTD", "ZSTD_LEVEL=1"])
         out = gdal.GetDriverByName("GTiff").Create(tmp, grid.nx, grid.ny, nb + 1, dtype, options=gt_opts)
         out.SetGeoTransform(gt)
         if wkt is not None:
@@ -559,19 +626,7 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
         lock = threading.Lock()
         buf_type = gdal_array.NumericTypeCodeToGDALTypeCode(_numpy_type(gdal, dtype))  # as the blocks hold it
         local = threading.local()  # a GDAL dataset is not to be shared between threads
-        image_name = source = src.GetDescription()
-        if _strips_without_random_access(gdal, src):
-            # a JPEG (or a compressed strip TIFF) decodes from its start for every window read
-            # out of order: a tiled copy beside the output, once, reads any window directly;
-            # uncompressed (the image's bytes on disk, for the call): compressing it cost as
-            # much as decoding the JPEG three times over
-            fd, tmp_src = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=folder)
-            os.close(fd)
-            temps.append(tmp_src)
-            with _reading(gdal_messages, source):
-                gdal.Translate(tmp_src, src, options=gdal.TranslateOptions(
-                    format="GTiff", creationOptions=["TILED=YES", "BIGTIFF=IF_SAFER"]))
-            image_name = tmp_src
+        source = src.GetDescription()
 
         def run(job):
             # GDAL's handler stack is per thread: each worker collects its own messages (none
@@ -786,9 +841,13 @@ def _reading(gdal_messages, image):
         except RuntimeError as exc:
             said.append(" ".join(str(exc).split()))
     if said:
-        raise ResectError(N_("{image}: the image does not decode completely ({problem}): truncated or "
-                             "damaged").format(image=image, problem=said[0][:200]),
-                          path=image, code="damaged_image")
+        raise _damaged(image, said[0])
+
+
+def _damaged(image, problem):
+    return ResectError(N_("{image}: the image does not decode completely ({problem}): truncated or "
+                          "damaged").format(image=image, problem=problem[:200]),
+                       path=image, code="damaged_image")
 
 
 def _strips_without_random_access(gdal, ds) -> bool:

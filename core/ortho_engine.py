@@ -20,19 +20,26 @@ import numpy as np
 from . import raycast
 
 AMBIGUOUS = 255
-_KERNEL = None
+_COMPILED = {}  # name → compiled kernel(s), each compiled (or loaded from the disk cache) once
+
+
+def _compiled(name, engine, n, build):
+    """The compiled kernel ``name`` — ``build(jit)`` the first time, ``jit`` being
+    :func:`.raycast.pose_use_jit` — or None for the numpy path (:func:`.raycast._kernel`'s rules:
+    ``engine="numpy"``, no numba, or ``auto`` for a few points before anything is compiled)."""
+    if raycast._kernel(engine, n) is None:
+        return None
+    k = _COMPILED.get(name)
+    if k is None:
+        import numba
+
+        k = _COMPILED[name] = build(raycast.pose_use_jit(numba))
+    return k
 
 
 def kernel(engine: str, n: int):
-    """The compiled classification, or None for the numpy path (:func:`.raycast._kernel`'s rules)."""
-    global _KERNEL
-    if raycast._kernel(engine, n) is None:
-        return None
-    if _KERNEL is None:
-        import numba
-
-        _KERNEL = raycast.pose_use_jit(numba)(_k_classify)
-    return _KERNEL
+    """The compiled classification, or None for the numpy path."""
+    return _compiled("classify", engine, n, lambda jit: jit(_k_classify))
 
 
 def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out):  # noqa: C901
@@ -100,19 +107,9 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
 
 
 # ---------------------------------------------------------------------------- resampling
-_RESAMPLE = None
-
-
 def resampler(engine: str, n: int):
     """The compiled bilinear resampling, or None for the numpy path (:func:`resample_numpy`)."""
-    global _RESAMPLE
-    if raycast._kernel(engine, n) is None:
-        return None
-    if _RESAMPLE is None:
-        import numba
-
-        _RESAMPLE = raycast.pose_use_jit(numba)(_k_resample)
-    return _RESAMPLE
+    return _compiled("resample", engine, n, lambda jit: jit(_k_resample))
 
 
 def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump, out):
@@ -181,45 +178,58 @@ def resample_numpy(img, x0, y0, c, r, integer, lo, hi):
 
 
 # ---------------------------------------------------------------------------- overviews
-_HALVE = None
-
-
 def halver(engine: str, n: int):
     """The compiled 2 × 2 averaging, or None for the numpy path (:func:`halve_numpy`)."""
-    global _HALVE
-    if raycast._kernel(engine, n) is None:
-        return None
-    if _HALVE is None:
-        import numba
-
-        _HALVE = raycast.pose_use_jit(numba)(_k_halve)
-    return _HALVE
+    return _compiled("halve", engine, n, lambda jit: jit(_k_halve))
 
 
 def _k_halve(data, nodata, floats, out):
     """out (⌈rows/2⌉, ⌈cols/2⌉, bands): the mean of each 2 × 2 cell's pixels of ``data`` (rows,
     cols, bands) that are not no-data (NaN for floats), no-data where none is; integers rounded
-    half up."""
+    half up — in integers, (2·sum + n) // 2n: ⌊sum/n + ½⌋ exactly (for n = 3 the mean is never
+    halfway).  An odd last row or column averages what it has."""
     h, w, nb = data.shape
+    nd = data.dtype.type(0) if floats else data.dtype.type(nodata)
     for i2 in range(out.shape[0]):
-        ni = min(2, h - 2 * i2)
+        i = 2 * i2
+        i1 = min(i + 1, h - 1)
+        two_i = i + 1 < h
         for j2 in range(out.shape[1]):
-            nj = min(2, w - 2 * j2)
+            j = 2 * j2
+            j1 = min(j + 1, w - 1)
+            two_j = j + 1 < w
             for b in range(nb):
-                s = 0.0
-                n = 0
-                for i in range(2 * i2, 2 * i2 + ni):
-                    for j in range(2 * j2, 2 * j2 + nj):
-                        v = data[i, j, b]
-                        if (v == v) if floats else (v != nodata):
-                            s += v
-                            n += 1
-                if n == 0:
-                    out[i2, j2, b] = nodata
-                elif floats:
-                    out[i2, j2, b] = s / n
+                v00, v01, v10, v11 = data[i, j, b], data[i, j1, b], data[i1, j, b], data[i1, j1, b]
+                if floats:
+                    k00, k01, k10, k11 = v00 == v00, v01 == v01, v10 == v10, v11 == v11
                 else:
-                    out[i2, j2, b] = np.floor(s / n + 0.5)
+                    k00, k01, k10, k11 = v00 != nd, v01 != nd, v10 != nd, v11 != nd
+                k01 = k01 and two_j
+                k10 = k10 and two_i
+                k11 = k11 and two_i and two_j
+                n = np.int64(k00) + np.int64(k01) + np.int64(k10) + np.int64(k11)
+                if floats:  # summed in the pixels' order, in float64
+                    s = 0.0
+                    if k00:
+                        s += v00
+                    if k01:
+                        s += v01
+                    if k10:
+                        s += v10
+                    if k11:
+                        s += v11
+                    out[i2, j2, b] = s / n if n else nodata
+                else:
+                    si = np.int64(0)
+                    if k00:
+                        si += np.int64(v00)
+                    if k01:
+                        si += np.int64(v01)
+                    if k10:
+                        si += np.int64(v10)
+                    if k11:
+                        si += np.int64(v11)
+                    out[i2, j2, b] = (2 * si + n) // (2 * n) if n else nd
 
 
 def halve_numpy(data, nodata, floats):
@@ -240,24 +250,23 @@ def halve_numpy(data, nodata, floats):
 
 
 # ---------------------------------------------------------------------------- exact sources
-_EXACT = None
-
-
 def exact(engine: str, n: int):
     """The compiled heights and projections of :func:`.ortho._exact_sources` — (heights,
     projection) kernels — or None for its numpy path (the same numbers, bit for bit)."""
-    global _EXACT
-    if raycast._kernel(engine, n) is None:
-        return None
-    if _EXACT is None:
+    def build(jit):
         import numba
 
-        jit = raycast.pose_use_jit(numba)
         g = globals()
         if not hasattr(g["_k_correction"], "py_func"):  # compiled code calls the compiled helper
             g["_k_correction"] = raycast.pose_use_jit(numba, inline="always")(g["_k_correction"])
-        _EXACT = (jit(_k_heights), jit(_k_project))
-    return _EXACT
+        return jit(_k_heights), jit(_k_project)
+
+    return _compiled("exact", engine, n, build)
+
+
+def psi(engine: str, n: int):
+    """The compiled polynomial Ψ (:meth:`.terrain._Poly.value`), or None for its numpy path."""
+    return _compiled("psi", engine, n, lambda jit: jit(_k_psi_poly))
 
 
 def _k_heights(Z, u, v, fill, out):
@@ -334,6 +343,44 @@ def _k_project(Wp, q, C, f, x0, y0, dist_coef, newton_steps, pxs, pys, width, he
             r0 = min(max(r0, -height), 2.0 * height)
         src[k, 0] = c0
         src[k, 1] = r0
+
+
+def _k_psi_poly(u, v, z, centre, scale, coef, deg, out):
+    """out (n, 3): Ψ(u, v, z) = A(u, v) + z·B(u, v), the polynomial of :class:`.terrain._Poly`
+    (``coef`` its (terms, 3) coefficients) at the points u, v, z (n,) — its operations in its
+    order (the powers by repeated products, each axis's terms summed from the first on), so the
+    same numbers bit for bit as the numpy pass."""
+    na = (deg + 1) * (deg + 2) // 2
+    nb = deg * (deg + 1) // 2
+    pa = np.empty(deg + 1)
+    pb = np.empty(deg + 1)
+    acc = np.empty(6)
+    for p in range(u.shape[0]):
+        a = (u[p] - centre[0]) / scale[0]
+        b = (v[p] - centre[1]) / scale[1]
+        pa[0] = 1.0
+        pb[0] = 1.0
+        for t in range(1, deg + 1):
+            pa[t] = pa[t - 1] * a
+            pb[t] = pb[t - 1] * b
+        k = 0
+        for t in range(deg + 1):
+            for q in range(t + 1):
+                i, j = t - q, q
+                m = pa[i] * pb[j] if (i and j) else (pa[i] if j == 0 else pb[j])
+                for ax in range(3):
+                    if k == 0:
+                        acc[ax] = m * coef[k, ax]
+                    else:
+                        acc[ax] = acc[ax] + m * coef[k, ax]
+                    if k < nb:
+                        if k == 0:
+                            acc[3 + ax] = m * coef[na + k, ax]
+                        else:
+                            acc[3 + ax] = acc[3 + ax] + m * coef[na + k, ax]
+                k += 1
+        for ax in range(3):
+            out[p, ax] = acc[ax] + z[p] * acc[3 + ax]
 
 
 def _k_correction(k1, k2, k3, p1, p2, xb, yb):

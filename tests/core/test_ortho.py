@@ -22,6 +22,7 @@ except ImportError:  # the headless-core venv has no GDAL: reading DEMs and writ
     pytest.skip("GDAL is not part of the headless core venv", allow_module_level=True)
 
 from pyproj import CRS
+from resect.core import ortho as ortho_module
 from resect.core.camera import Camera, Distortion
 from resect.core.dem import read_dem
 from resect.core.errors import ResectError
@@ -356,6 +357,7 @@ def test_an_image_that_fails_while_it_is_read_is_named(world, tmp_path, monkeypa
     tmp, rep = world
     image = _cut_copy(world, tmp_path, name, driver, options)
     monkeypatch.setattr(metadata_image, "verify_decodes", lambda path, kind: "")
+    monkeypatch.setattr(ortho_module, "_structure_problem", lambda path, kind: None)
     capfd.readouterr()
     with pytest.raises(ResectError, match="does not decode completely") as err:
         orthorectify(image, rep, tmp / "dem.tif", 2.0, tmp_path / "o.tif", threads=threads)
@@ -382,3 +384,43 @@ def test_gdal_exceptions_are_left_as_the_caller_had_them(world, tmp_path):
         gdal.UseExceptions()
     read_dem(tmp / "dem.tif")
     assert gdal.GetUseExceptions()
+
+
+def _bands_and_overviews(path):
+    ds = gdal.Open(str(path))
+    out = []
+    for k in range(ds.RasterCount):
+        band = ds.GetRasterBand(k + 1)
+        out.append(band.ReadAsArray())
+        out += [band.GetOverview(m).ReadAsArray() for m in range(band.GetOverviewCount())]
+    return out
+
+
+def test_the_intermediate_file_compressed_or_not_gives_the_same_orthophoto(world, tmp_path, monkeypatch):
+    """Small maps go through an uncompressed intermediate GeoTIFF, large ones through a ZSTD one:
+    the same COG, every band and overview level."""
+    tmp, rep = world
+    orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 1.0, tmp_path / "raw.tif", block=128)
+    monkeypatch.setattr(ortho_module, "_RAW_INTERMEDIATE", 0)
+    orthorectify(tmp / "photo.tif", rep, tmp / "dem.tif", 1.0, tmp_path / "zstd.tif", block=128)
+    a, b = _bands_and_overviews(tmp_path / "raw.tif"), _bands_and_overviews(tmp_path / "zstd.tif")
+    assert len(a) == len(b) > 4 and all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert sorted(os.listdir(tmp_path)) == ["raw.tif", "zstd.tif"]
+
+
+def test_a_jpeg_is_read_through_its_tiled_copy(world, tmp_path):
+    """A JPEG (strips decoded in order) is decoded once, into a tiled copy that is also its decode
+    check: the orthophoto is the one of the same pixels in a tiled GeoTIFF, nothing is left behind."""
+    tmp, rep = world
+    jpg = tmp_path / "photo.jpg"
+    gdal.Translate(str(jpg), str(tmp / "photo.tif"), format="JPEG", creationOptions=["QUALITY=95"])
+    tif = tmp_path / "decoded.tif"
+    gdal.Translate(str(tif), str(jpg), format="GTiff", creationOptions=["TILED=YES"])
+    os.mkdir(tmp_path / "out")
+    orthorectify(jpg, rep, tmp / "dem.tif", 2.0, tmp_path / "out" / "from_jpeg.tif")
+    orthorectify(tif, rep, tmp / "dem.tif", 2.0, tmp_path / "out" / "from_tif.tif")
+    a = _bands_and_overviews(tmp_path / "out" / "from_jpeg.tif")
+    b = _bands_and_overviews(tmp_path / "out" / "from_tif.tif")
+    assert len(a) == len(b) and all(np.array_equal(x, y) for x, y in zip(a, b))
+    assert a[0].std() > 10
+    assert sorted(os.listdir(tmp_path / "out")) == ["from_jpeg.tif", "from_tif.tif"]

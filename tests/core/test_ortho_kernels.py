@@ -121,3 +121,23 @@ def test_the_compiled_exact_sources_are_the_numpy_ones_bit_for_bit(frame, distor
     for a, b in zip(fast, slow):
         assert a.shape == b.shape and a.dtype == b.dtype
         assert np.array_equal(a, b, equal_nan=a.dtype.kind == "f")
+
+
+@pytest.mark.parametrize("deg", [1, 2, 4, 6])
+def test_the_compiled_polynomial_psi_is_the_numpy_one_bit_for_bit(deg):
+    """Ψ's polynomial (the terrain of a pose in a local frame): the compiled loop gives the numpy
+    pass's numbers bit for bit, inside the DEM and beyond its edges."""
+    from resect.core.terrain import _Poly
+
+    rng = np.random.default_rng(deg)
+    na, nb = (deg + 1) * (deg + 2) // 2, deg * (deg + 1) // 2
+    poly = _Poly(deg, np.array([2047.5, 1999.5]), np.array([2047.5, 1999.5]),
+                 rng.normal(size=(na + nb, 3)) * np.array([1e3, 1e3, 10.0]))
+    n = 5000
+    u, v = rng.uniform(-300, 4400, n), rng.uniform(-300, 4300, n)
+    z = rng.uniform(-50, 3000, n)
+    got = np.empty((n, 3))
+    ortho_engine.psi("numba", n)(u, v, z, poly.centre, poly.scale, poly.coef, deg, got)
+    want = poly.value(u, v, z)
+    assert np.array_equal(got, want)
+    assert np.abs(got).max() > 1.0
