@@ -48,6 +48,8 @@ def _tables():
 
 
 POW5_INV_SPLIT, POW5_SPLIT = _tables()
+# 10^k, k < 20, as unsigned integers (exact)
+POW10_U = np.array([10**k for k in range(20)], dtype=np.uint64)
 # "00" … "99": the digits of 0 ≤ r < 100 at DIGIT_PAIRS[2r], DIGIT_PAIRS[2r + 1]
 DIGIT_PAIRS = np.frombuffer(b"".join(b"%02d" % r for r in range(100)), dtype=np.uint8).copy()
 
@@ -191,11 +193,9 @@ def _k_repr(x, bits, out, p):
         out[p], out[p + 1], out[p + 2] = 48, 46, 48  # 0.0
         return p + 3
     digits, e = _k_shortest(bits)
-    n = 1  # the digit count by products, not divisions (a division is ≈ 10 times a product)
-    t = _U(10)
-    while n < 19 and digits >= t:
-        n += 1
-        t *= _U(10)
+    n = 17  # the digit count, down from a double's most (results have 15–17 digits: a step or two)
+    while n > 1 and digits < POW10_U[n - 1]:
+        n -= 1
     decpt = n + e  # the decimal point sits after decpt digits
     if -4 < decpt <= 16:
         if decpt <= 0:
@@ -214,9 +214,9 @@ def _k_repr(x, bits, out, p):
                 p += 1
             out[p], out[p + 1] = 46, 48  # .0
             return p + 2
-        _k_put_digits(digits, n, out, p)  # then open a gap for the point
-        for k in range(n - 1, decpt - 1, -1):
-            out[p + k + 1] = out[p + k]
+        _k_put_digits(digits, n, out, p + 1)  # then the integer part one to the left
+        for k in range(decpt):  # (results have few integer digits, many decimals)
+            out[p + k] = out[p + k + 1]
         out[p + decpt] = 46
         return p + n + 1
     # scientific: d[.ddd]e±XX
@@ -241,9 +241,20 @@ def _k_repr(x, bits, out, p):
 
 
 def _k_put_digits(digits, n, out, p):
-    """The n decimal digits of ``digits`` into out[p:p + n], two at a time (half the divisions)."""
+    """The n decimal digits of ``digits`` into out[p:p + n], two at a time (half the divisions);
+    beyond eight digits the last eight and the rest are two independent chains of divisions."""
     d = digits
     k = n
+    if n > 8:
+        d = digits // _U(100000000)
+        lo = digits - d * _U(100000000)
+        for _ in range(4):
+            q = lo // _U(100)
+            r = np.int64(lo - q * _U(100)) * 2
+            out[p + k - 2] = DIGIT_PAIRS[r]
+            out[p + k - 1] = DIGIT_PAIRS[r + 1]
+            lo = q
+            k -= 2
     while k >= 2:
         q = d // _U(100)
         r = np.int64(d - q * _U(100)) * 2

@@ -198,7 +198,7 @@ def test_compiled_row_writer_writes_what_repr_writes():
                np.array([0, 0, len(wcells)]), extra, np.zeros(B, np.int64), np.where(has, len(extra), 0), out)
     lines = out[:n].tobytes().decode().splitlines()
     assert len(lines) == B
-    for b in range(0, B, 7):
+    for b in range(B):
         cell = "converged" if b % 2 == 0 else 'no_solution,"a, b"'
         expect = [f"img{b}", cell, str(ints[b, 0]), str(ints[b, 1]),
                   *(repr(v) if np.isfinite(v) else "" for v in num[b].tolist()), str(ints[b, 2]),
