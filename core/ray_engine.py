@@ -39,7 +39,7 @@ def kernels(engine: str, n: int):
     if _KERNELS is None:
         import numba
 
-        jit = raycast.compile_helpers(numba)
+        raycast.compile_helpers(numba)
         # the small helpers inlined: a call that passes a dozen arrays costs more (reference
         # counting) than the helper's arithmetic
         inline = raycast.pose_use_jit(numba, inline="always")
@@ -49,7 +49,12 @@ def kernels(engine: str, n: int):
         for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
-        _KERNELS = (jit(_k_cast), jit(_k_sigma))
+        # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
+        # without numba's runtime: with it every array handed to an inlined helper is counted
+        # in and out (an atomic add per array per call, a hundred a ray: a quarter of the cast's
+        # time, and more when two threads bump the same shared arrays' counts)
+        bare = raycast.pose_use_jit(numba, _nrt=False)
+        _KERNELS = (bare(_k_cast), bare(_k_sigma))
     return _KERNELS
 
 
@@ -100,7 +105,8 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
                kstop, bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j],
                code[i:j], rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
-               grad[i:j] if surface else grad, scratch(mp))
+               grad[i:j] if surface else grad, scratch(mp), np.empty((int(max_chords) + 7, 3)),
+               np.empty(int(max_chords) + 1))
 
     _run_chunks(run, n, threads)
     if not surface:
@@ -129,7 +135,7 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
     def run(b):
         i, j = b
         kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
-               S, float(sz), turn, E, out[i:j], scratch(mp))
+               S, float(sz), turn, E, out[i:j], scratch(mp), np.empty((5, 3, 6)))
 
     _run_chunks(run, m, threads)
     return out
@@ -340,19 +346,19 @@ def _k_dem(Z, u, v):
 
 def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,  # noqa: C901
             Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, kstop, affine, cell_size, out_t, out_g,
-            out_code, out_rising, surface, out_z, out_w, out_grad, sc):
+            out_code, out_rising, surface, out_z, out_w, out_grad, sc, work, tk):
     """terrain.Terrain._cast_chunk for one chunk of rays, each in one pass (``affine``: no
     refinement, the chords are exact or their hits are enough; ``surface``: each hit's surface
     height, its gradient (for σ: read here, while the hit's cells are in the cache) and its
-    point in W too; ``sc``: :func:`scratch`)."""
-    kn = np.empty((max_chords + 1, 3))
-    tk = np.empty(max_chords + 1)
-    tmp = np.empty(3)
-    w = np.empty(3)
-    g = np.empty(3)
-    gs = np.empty(3)
-    gd = np.empty(3)
-    gC = np.empty(3)
+    point in W too; ``sc``: :func:`scratch`; ``work`` (max_chords + 7, 3) and ``tk``
+    (max_chords + 1,): the chunk's scratch, the knots and their parameters)."""
+    kn = work[:max_chords + 1]
+    tmp = work[max_chords + 1]
+    w = work[max_chords + 2]
+    g = work[max_chords + 3]
+    gs = work[max_chords + 4]
+    gd = work[max_chords + 5]
+    gC = work[max_chords + 6]
     for ax in range(3):
         gC[ax] = (g0[ax] + Minv[ax, 0] * (C[0] - w0[0]) + Minv[ax, 1] * (C[1] - w0[1])
                   + Minv[ax, 2] * (C[2] - w0[2]))
@@ -446,14 +452,15 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
 
 
 def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su,
-             sv, nu, nv, stop, S, sz, turn, E, out, sc):
+             sv, nu, nv, stop, S, sz, turn, E, out, sc, work):
     """monoplot._covariance for one chunk of rays, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
-    pose, the identity otherwise); NaN for the rays without a hit."""
-    J = np.empty((3, 3))
-    A = np.empty((3, 3))
-    T = np.empty((3, 6))
-    CW = np.empty((3, 3))
-    EC = np.empty((3, 3))
+    pose, the identity otherwise); NaN for the rays without a hit.  ``work`` (5, 3, 6): the
+    chunk's scratch."""
+    J = work[0, :, :3]
+    A = work[1, :, :3]
+    T = work[2]
+    CW = work[3, :, :3]
+    EC = work[4, :, :3]
     for i in range(D.shape[0]):
         if not HIT[i]:
             for r in range(3):
