@@ -408,6 +408,10 @@ class _Reader:
                 continue
             rows += 1
             cells = next(csv.reader([t], delimiter=header.delimiter))
+            if '"' in t and _open_quote(t, header.delimiter):
+                raise ResectError(N_("{path}, line {lineno}: a quoted cell goes on past the end of the "
+                                     "line (a line break inside quotes); the batch reader takes one row "
+                                     "a line").format(path=path, lineno=lineno), path=str(path))
             image = cells[header.col].strip() if header.col < len(cells) else ""
             if not image:
                 raise ResectError(N_("{path}, line {lineno}: empty image name").format(
@@ -433,6 +437,16 @@ class _Reader:
             used, lines = len(piece), lineno - line + 1
         # items exist only under a header parse_csv accepts (it raises at the first image otherwise)
         return _Blocks.from_points(items, header.has_isig, header.has_gsig), used, lines, rows
+
+
+def _open_quote(line, delimiter) -> bool:
+    """True where ``line`` ends inside a quoted cell (the csv module would read on into the next
+    line; read a line at a time, the row would be cut there)."""
+    try:
+        next(csv.reader([line], delimiter=delimiter, strict=True))
+    except csv.Error as exc:
+        return "end of data" in str(exc)
+    return False
 
 
 def _check_utf8(path, piece):

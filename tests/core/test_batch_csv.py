@@ -112,6 +112,23 @@ def test_quotes_and_odd_line_ends_read_as_the_csv_module_reads_them(tmp_path, co
     assert got[1][1].ground.tolist() == [[0, 1, 1], [1, 1, 1]]
 
 
+@pytest.mark.parametrize("compiled", [True, False])
+def test_line_break_inside_quotes_is_refused_at_its_line(tmp_path, compiled):
+    """A quoted cell over two lines (the csv module would read on): refused at the line where
+    the quote opens, saying so — not "1 fields" on the line after."""
+    if compiled:
+        pytest.importorskip("numba")
+    path = tmp_path / "g.csv"
+    path.write_bytes(b'image,id,x,y,X,Y,Z\nok,1,0,0,0,0,1\n"IMG\n1",2,1,0,1,0,1\n')
+    with pytest.raises(ResectError) as err:
+        list(read_chunks(path, 10, compiled=compiled))
+    assert str(err.value) == (f"{path}, line 3: a quoted cell goes on past the end of the line (a line "
+                              "break inside quotes); the batch reader takes one row a line")
+    # a quote inside a cell that the csv module reads as it is stays accepted
+    path.write_bytes(b'image,id,x,y,X,Y,Z\nab"c,1,0,0,0,0,1\nab"c,2,1,0,1,0,1\n')
+    assert [n for n, _ in _flat(read_chunks(path, 10, compiled=compiled))] == ['ab"c']
+
+
 def test_open_atomic_streams_and_leaves_nothing_behind_on_failure(tmp_path):
     target = tmp_path / "out.csv"
     target.write_text("old\n")
