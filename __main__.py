@@ -1,8 +1,7 @@
 """``python -m resect``: the core command line."""
 
-import sys
 
-from .core.cli import main
+from .core.cli import run
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -7,6 +7,6 @@ shared option builders of :mod:`.options`; :mod:`.app` builds the parser and run
 GDAL is loaded only by the metadata commands, when they run.
 """
 
-from .app import main
+from .app import main, run
 
-__all__ = ["main"]
+__all__ = ["main", "run"]

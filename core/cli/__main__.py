@@ -1,8 +1,7 @@
 """``python -m resect.core.cli``: the command line, as ``resect`` and ``python -m resect`` run it."""
 
-import sys
 
-from .app import main
+from .app import run
 
 if __name__ == "__main__":
-    sys.exit(main())
+    run()

@@ -16,6 +16,7 @@ traceback).
 from __future__ import annotations
 
 import argparse
+import gc
 import importlib
 import os
 import sys
@@ -140,6 +141,19 @@ def main(argv=None) -> int:
         return 1
     finally:  # main() runs in-process too (tests, Processing): leave the language as it was
         set_language(before)
+
+
+def run() -> None:
+    """The ``resect`` console script (and ``python -m resect``): :func:`main`, then the exit.
+
+    Every object is frozen out of the garbage collector first (:func:`gc.freeze`): the
+    collections of the interpreter's shutdown would walk all the objects numba and numpy made —
+    0.1–0.3 s of a 100,000-image ``solve-batch`` — to free memory the process gives back anyway.
+    (Not in :func:`main`, which tests and Processing run in their own long-lived process.)
+    """
+    code = main()
+    gc.freeze()
+    sys.exit(code)
 
 
 def _command_of(argv):

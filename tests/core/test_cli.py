@@ -268,3 +268,21 @@ def test_each_command_registers_only_its_own_group():
     p = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stderr
     assert p.stdout.strip().splitlines()[-1] == "[]"
+
+
+def test_console_script_exits_with_mains_code_after_freezing_the_collector(monkeypatch):
+    """``resect`` (and ``python -m resect``) run :func:`run`: main's exit code, with every object
+    frozen out of the garbage collector first (the shutdown's collections are skipped)."""
+    import gc
+    from importlib.metadata import entry_points
+
+    from resect.core.cli import app
+
+    scripts = {e.name: e.value for e in entry_points(group="console_scripts") if e.name == "resect"}
+    assert scripts == {"resect": "resect.core.cli:run"}
+    calls = []
+    monkeypatch.setattr(app, "main", lambda: calls.append("main") or 3)
+    monkeypatch.setattr(gc, "freeze", lambda: calls.append("freeze"))
+    with pytest.raises(SystemExit) as done:
+        app.run()
+    assert done.value.code == 3 and calls == ["main", "freeze"]
