@@ -24,6 +24,7 @@ kernels are compiled for the process only, with one line on stderr saying so.
 
 from __future__ import annotations
 
+import gc
 import hashlib
 import os
 import shutil
@@ -208,11 +209,15 @@ def start_numba_without_scipy():
     0.2 s of a fresh process's CPU, as much as the rest of the set-up of a batch of 100,000
     images.  For a process that runs resect's kernels only — ``resect solve-batch`` —, not for a
     library call: numba code compiled later in the same process has no linear algebra (an
-    import of scipy itself works again once this returns).
+    import of scipy itself works again once this returns).  The garbage collector is off
+    meanwhile and what numba made is frozen out of it after (:func:`gc.freeze`: its later
+    collections do not walk numba's registries again).
     """
     hidden = [name for name in _SCIPY_MODULES if name not in sys.modules]
     for name in hidden:
         sys.modules[name] = None  # an import of it raises ImportError, which numba expects
+    collecting = gc.isenabled()
+    gc.disable()  # numba's registries live as long as the process: no collections over them
     try:
         import numba
         from numba.core.registry import cpu_target
@@ -222,6 +227,9 @@ def start_numba_without_scipy():
         for name in hidden:
             if sys.modules.get(name, 0) is None:
                 del sys.modules[name]
+        if collecting:
+            gc.freeze()
+            gc.enable()
     return numba
 
 

@@ -121,6 +121,7 @@ def main(argv=None) -> int:
             if not debug:  # the user reads the tool's own lines (numpy's overflow, pyproj's notes)
                 warnings.simplefilter("ignore")
             _check_output(args)
+            _end_start_up()
             return int(args.handler(args) or 0)
     except ResectError as exc:
         # the "resect: error:" prefix stays as it is for scripts; the sentence is translated
@@ -143,17 +144,36 @@ def main(argv=None) -> int:
         set_language(before)
 
 
+# set by run(): the garbage collector is off until the command's handler starts
+_START_UP = {"gc_off": False}
+
+
 def run() -> None:
     """The ``resect`` console script (and ``python -m resect``): :func:`main`, then the exit.
 
-    Every object is frozen out of the garbage collector first (:func:`gc.freeze`): the
-    collections of the interpreter's shutdown would walk all the objects numba and numpy made —
-    0.1–0.3 s of a 100,000-image ``solve-batch`` — to free memory the process gives back anyway.
-    (Not in :func:`main`, which tests and Processing run in their own long-lived process.)
+    The garbage collector is off while the process starts (the imports make objects that live
+    as long as it does: its collections there walked them again and again, ≈ 0.1 s of CPU), and
+    those objects are frozen out of it when the command starts (:func:`gc.freeze`; it collects
+    what the command makes). Before the exit everything is frozen: the shutdown's collections
+    would walk all the objects numba and numpy made — 0.1–0.3 s of a 100,000-image
+    ``solve-batch`` — to free memory the process gives back anyway. (Not in :func:`main`, which
+    tests and Processing run in their own long-lived process.)
     """
-    code = main()
+    gc.disable()
+    _START_UP["gc_off"] = True
+    try:
+        code = main()
+    finally:
+        _end_start_up()
     gc.freeze()
     sys.exit(code)
+
+
+def _end_start_up():
+    if _START_UP["gc_off"]:
+        _START_UP["gc_off"] = False
+        gc.freeze()
+        gc.enable()
 
 
 def _command_of(argv):

@@ -271,8 +271,9 @@ def test_each_command_registers_only_its_own_group():
 
 
 def test_console_script_exits_with_mains_code_after_freezing_the_collector(monkeypatch):
-    """``resect`` (and ``python -m resect``) run :func:`run`: main's exit code, with every object
-    frozen out of the garbage collector first (the shutdown's collections are skipped)."""
+    """``resect`` (and ``python -m resect``) run :func:`run`: main's exit code; the garbage
+    collector off during the start-up, on (the start-up's objects frozen) from the command's
+    start, and everything frozen before the exit (the shutdown's collections are skipped)."""
     import gc
     from importlib.metadata import entry_points
 
@@ -281,8 +282,36 @@ def test_console_script_exits_with_mains_code_after_freezing_the_collector(monke
     scripts = {e.name: e.value for e in entry_points(group="console_scripts") if e.name == "resect"}
     assert scripts == {"resect": "resect.core.cli:run"}
     calls = []
-    monkeypatch.setattr(app, "main", lambda: calls.append("main") or 3)
-    monkeypatch.setattr(gc, "freeze", lambda: calls.append("freeze"))
+    for name in ("disable", "enable", "freeze"):
+        monkeypatch.setattr(gc, name, lambda name=name: calls.append(name))
+
+    def fake_main():
+        calls.append("main")
+        app._end_start_up()  # where main calls it: before the handler
+        calls.append("handler")
+        return 3
+
+    monkeypatch.setattr(app, "main", fake_main)
     with pytest.raises(SystemExit) as done:
         app.run()
-    assert done.value.code == 3 and calls == ["main", "freeze"]
+    assert done.value.code == 3
+    assert calls == ["disable", "main", "freeze", "enable", "handler", "freeze"]
+
+
+def test_main_turns_the_collector_on_before_the_command(tmp_path, monkeypatch):
+    """Started by :func:`run` (collector off), main turns it on before the command's handler."""
+    import gc
+
+    from resect.core.cli import app, solve_command
+
+    seen = []
+    monkeypatch.setattr(solve_command, "_solve", lambda args: seen.append(gc.isenabled()) or 0)
+    monkeypatch.setattr(gc, "freeze", lambda: None)  # the test process's objects stay collectable
+    gc.disable()
+    app._START_UP["gc_off"] = True
+    try:
+        assert app.main(["solve", str(tmp_path / "g.csv"), "--focal-length", "50"]) == 0
+    finally:
+        gc.enable()
+        app._START_UP["gc_off"] = False
+    assert seen == [True]
