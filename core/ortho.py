@@ -656,9 +656,10 @@ def _write(gdal, osr, src, terrain, grid: _Grid, out_path, block, compress, thre
                     band = out.GetRasterBand(k + 1)
                     for m, (f, a) in enumerate(zip(levels, pyramid)):
                         band.GetOverview(m).WriteArray(a[..., k], bx // f, by // f)
-                counts["seen"] += int(np.sum(cls == SEEN))
-                counts["hidden"] += int(np.sum(cls == HIDDEN))
-                counts["outside"] += int(np.sum(cls == 0))
+                tally = np.bincount(cls.ravel(), minlength=max(SEEN, HIDDEN) + 1)  # one pass
+                counts["seen"] += int(tally[SEEN])
+                counts["hidden"] += int(tally[HIDDEN])
+                counts["outside"] += int(tally[0])
 
         workers = max(1, min(int(threads or os.cpu_count() or 1), len(jobs)))
 
@@ -746,20 +747,7 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
     col, row = col[n0:n0 + nh, m0:m0 + nw], row[n0:n0 + nh, m0:m0 + nw]
     sub = seen[r0:r1, c0:c1]
     W, H = src.RasterXSize, src.RasterYSize
-    ch, cw = col.shape
-    ia = np.minimum(np.arange(sh) // step, ch - 2)  # the cell of each pixel (as _interp takes it)
-    ja = np.minimum(np.arange(sw) // step, cw - 2)
-    si = np.flatnonzero(np.r_[True, ia[1:] > ia[:-1]])
-    sj = np.flatnonzero(np.r_[True, ja[1:] > ja[:-1]])
-    cells = np.zeros((ch - 1, cw - 1), dtype=bool)
-    cells[np.ix_(ia[si], ja[sj])] = np.logical_or.reduceat(np.logical_or.reduceat(sub, si, axis=0), sj,
-                                                           axis=1)
-    corner = np.zeros((ch, cw), dtype=bool)
-    corner[:-1, :-1] |= cells
-    corner[1:, :-1] |= cells
-    corner[:-1, 1:] |= cells
-    corner[1:, 1:] |= cells
-    pc, pr = col[corner], row[corner]
+    pc, pr = _window_nodes(col, row, sub, step)
     x0 = max(0, int(math.floor(pc.min() - 0.5)) - 1)
     y0 = max(0, int(math.floor(pr.min() - 0.5)) - 1)
     x1 = min(W, int(math.ceil(pc.max() + 0.5)) + 1)
@@ -798,6 +786,28 @@ def _resample_block(gdal, src, step, col, row, cls, nb, dtype, nodata, w, h, eng
         out[clash] = out[clash] + bump
     out[~seen] = nodata
     return full
+
+
+def _window_nodes(col, row, sub, step):
+    """The lattice nodes (their columns and rows in the image) at the corners of the cells that
+    hold seen pixels (``sub``, the seen pixels' bounding box, whose first pixel is on a node)."""
+    if sub.all():  # most blocks: every cell of the box (its lattice is sliced to the box)
+        return col, row
+    ch, cw = col.shape
+    sh, sw = sub.shape
+    ia = np.minimum(np.arange(sh) // step, ch - 2)  # the cell of each pixel (as _interp takes it)
+    ja = np.minimum(np.arange(sw) // step, cw - 2)
+    si = np.flatnonzero(np.r_[True, ia[1:] > ia[:-1]])
+    sj = np.flatnonzero(np.r_[True, ja[1:] > ja[:-1]])
+    cells = np.zeros((ch - 1, cw - 1), dtype=bool)
+    cells[np.ix_(ia[si], ja[sj])] = np.logical_or.reduceat(np.logical_or.reduceat(sub, si, axis=0), sj,
+                                                           axis=1)
+    corner = np.zeros((ch, cw), dtype=bool)
+    corner[:-1, :-1] |= cells
+    corner[1:, :-1] |= cells
+    corner[:-1, 1:] |= cells
+    corner[1:, 1:] |= cells
+    return col[corner], row[corner]
 
 
 def _overview_levels(nx, ny, block):

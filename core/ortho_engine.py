@@ -349,38 +349,61 @@ def _k_psi_poly(u, v, z, centre, scale, coef, deg, out):
     """out (n, 3): Ψ(u, v, z) = A(u, v) + z·B(u, v), the polynomial of :class:`.terrain._Poly`
     (``coef`` its (terms, 3) coefficients) at the points u, v, z (n,) — its operations in its
     order (the powers by repeated products, each axis's terms summed from the first on), so the
-    same numbers bit for bit as the numpy pass."""
+    same numbers bit for bit as the numpy pass.  Term by term over a chunk of points, as numpy
+    does over all of them: the points' sums are independent, so the loop over them vectorises
+    (a loop over the terms per point would wait on each sum's previous term)."""
     na = (deg + 1) * (deg + 2) // 2
     nb = deg * (deg + 1) // 2
-    pa = np.empty(deg + 1)
-    pb = np.empty(deg + 1)
-    acc = np.empty(6)
-    for p in range(u.shape[0]):
-        a = (u[p] - centre[0]) / scale[0]
-        b = (v[p] - centre[1]) / scale[1]
-        pa[0] = 1.0
-        pb[0] = 1.0
-        for t in range(1, deg + 1):
-            pa[t] = pa[t - 1] * a
-            pb[t] = pb[t - 1] * b
+    n = u.shape[0]
+    chunk = 256
+    pa = np.empty((deg + 1, chunk))
+    pb = np.empty((deg + 1, chunk))
+    m = np.empty(chunk)
+    acc = np.zeros((6, chunk))  # B stays zero for a polynomial of degree 0
+    for p0 in range(0, n, chunk):
+        c = min(chunk, n - p0)
+        for p in range(c):
+            pa[0, p] = 1.0
+            pb[0, p] = 1.0
+        if deg:  # numpy's 1·a is a
+            for p in range(c):
+                pa[1, p] = (u[p0 + p] - centre[0]) / scale[0]
+                pb[1, p] = (v[p0 + p] - centre[1]) / scale[1]
+        for t in range(2, deg + 1):
+            for p in range(c):
+                pa[t, p] = pa[t - 1, p] * pa[1, p]
+                pb[t, p] = pb[t - 1, p] * pb[1, p]
         k = 0
         for t in range(deg + 1):
             for q in range(t + 1):
                 i, j = t - q, q
-                m = pa[i] * pb[j] if (i and j) else (pa[i] if j == 0 else pb[j])
+                if i and j:
+                    for p in range(c):
+                        m[p] = pa[i, p] * pb[j, p]
+                elif j == 0:
+                    m[:c] = pa[i, :c]
+                else:
+                    m[:c] = pb[j, :c]
                 for ax in range(3):
+                    ca = coef[k, ax]
                     if k == 0:
-                        acc[ax] = m * coef[k, ax]
+                        for p in range(c):
+                            acc[ax, p] = m[p] * ca
                     else:
-                        acc[ax] = acc[ax] + m * coef[k, ax]
+                        for p in range(c):
+                            acc[ax, p] = acc[ax, p] + m[p] * ca
                     if k < nb:
+                        cb = coef[na + k, ax]
                         if k == 0:
-                            acc[3 + ax] = m * coef[na + k, ax]
+                            for p in range(c):
+                                acc[3 + ax, p] = m[p] * cb
                         else:
-                            acc[3 + ax] = acc[3 + ax] + m * coef[na + k, ax]
+                            for p in range(c):
+                                acc[3 + ax, p] = acc[3 + ax, p] + m[p] * cb
                 k += 1
-        for ax in range(3):
-            out[p, ax] = acc[ax] + z[p] * acc[3 + ax]
+        for p in range(c):
+            for ax in range(3):
+                out[p0 + p, ax] = acc[ax, p] + z[p0 + p] * acc[3 + ax, p]
 
 
 def _k_correction(k1, k2, k3, p1, p2, xb, yb):
