@@ -141,3 +141,16 @@ def test_the_compiled_polynomial_psi_is_the_numpy_one_bit_for_bit(deg):
     want = poly.value(u, v, z)
     assert np.array_equal(got, want)
     assert np.abs(got).max() > 1.0
+
+
+@pytest.mark.parametrize("dtype, nodata", [(np.int16, -32768), (np.int32, -2147483648)])
+def test_the_compiled_halving_rounds_negative_means_half_up(dtype, nodata):
+    """Signed pixels: the integer sums' rounding, ⌊sum/n + ½⌋, for negative means too (−2.5 → −2)."""
+    rng = np.random.default_rng(11)
+    a = rng.integers(-300, 300, size=(41, 30, 2)).astype(dtype)
+    a[rng.random(a.shape) < 0.3] = nodata
+    a[0, 0, 0], a[0, 1, 0], a[1, 0, 0], a[1, 1, 0] = -3, -2, nodata, nodata  # a mean of −2.5
+    got = np.empty((21, 15, 2), dtype=dtype)
+    ortho_engine.halver("numba", a.size)(a, float(nodata), False, got)
+    assert np.array_equal(got, ortho_engine.halve_numpy(a, nodata, False))
+    assert got[0, 0, 0] == -2 and (got < 0).sum() > 50
