@@ -184,13 +184,29 @@ def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, blo
         raise _damaged(name, problem)
     fd, tiled = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=_folder(out_path))
     os.close(fd)
+    failed = []  # the copy's exception
+
+    def copy():  # GDAL works without the GIL: the copy runs beside the plan (src is not used there)
+        try:
+            with _reading(gdal_messages, name):
+                gdal.Translate(tiled, src, options=gdal.TranslateOptions(
+                    format="GTiff", creationOptions=["TILED=YES", "BIGTIFF=IF_SAFER"]))
+        except BaseException as exc:
+            failed.append(exc)
+
+    worker = threading.Thread(target=copy, name="resect-ortho-copy", daemon=True)
     try:
-        with _reading(gdal_messages, name):
-            gdal.Translate(tiled, src, options=gdal.TranslateOptions(
-                format="GTiff", creationOptions=["TILED=YES", "BIGTIFF=IF_SAFER"]))
-        grid = _plan(terrain, resolution)
+        worker.start()
+        try:
+            grid = _plan(terrain, resolution)
+        finally:
+            worker.join()
+            if failed:  # a damaged image is what to report, whatever the plan said
+                raise failed[0]
         return _write(gdal, osr, src, terrain, grid, out_path, block, compress, threads, progress, tiled)
     finally:
+        if worker.ident is not None:
+            worker.join()
         with contextlib.suppress(OSError):
             os.unlink(tiled)
 
