@@ -744,7 +744,9 @@ def _halvings(data, nodata, n, engine="auto"):
 
     out = []
     floats = bool(np.issubdtype(data.dtype, np.floating))
-    k = None if np.iscomplexobj(data) else ortho_engine.halver(engine, data[..., 0].size)
+    # the kernel sums integers in int64: 64-bit pixels (and complex ones) take the numpy path
+    wide = data.dtype.kind in "iu" and data.dtype.itemsize > 4
+    k = None if np.iscomplexobj(data) or wide else ortho_engine.halver(engine, data[..., 0].size)
     for _ in range(n):
         h, w, nb = data.shape
         if k is not None:
