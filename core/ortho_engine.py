@@ -8,7 +8,9 @@ seen pixels' source points, as GDAL's bilinear warp kernel does (:func:`_k_resam
 overviews' 2 × 2 means, as GDAL's AVERAGE (:func:`_k_halve`); and, for the lattice's nodes and
 check points, the DEM's height and the exact projection into the raw image (:func:`_k_heights`,
 :func:`_k_project`: the numpy passes of :func:`.ortho._exact_sources`, one loop each, the same
-numbers bit for bit — some 8 M points for a 24 MP image, in two fifths of the time).
+numbers bit for bit — some 8 M points for a 24 MP image, in two fifths of the time), with Ψ's
+polynomial between them (:func:`_k_psi_poly`, :meth:`.terrain._Poly.value`'s numbers).
+Each getter compiles its kernel once (:func:`_compiled`, the pose-use disk cache).
 ``engine="numpy"`` (or no numba) takes the numpy paths (:mod:`.ortho`, :func:`resample_numpy`,
 :func:`halve_numpy`), which give the same classes and values.
 """
