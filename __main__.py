@@ -1,6 +1,5 @@
 """``python -m resect``: the core command line."""
 
-
 from .core.cli import run
 
 if __name__ == "__main__":

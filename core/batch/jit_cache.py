@@ -207,9 +207,10 @@ def start_numba_without_scipy():
     numba imports scipy on import (a version check) and scipy's BLAS and LAPACK when its
     compiler starts (for ``np.dot`` and ``np.linalg``, which resect's kernels do not use): some
     0.2 s of a fresh process's CPU, as much as the rest of the set-up of a batch of 100,000
-    images.  For a process that runs resect's kernels only — ``resect solve-batch`` —, not for a
-    library call: numba code compiled later in the same process has no linear algebra (an
-    import of scipy itself works again once this returns).  The garbage collector is off
+    images.  For a process that runs resect's kernels only — the ``resect solve-batch`` console
+    script; not :func:`.cli.main` inside a test or QGIS, nor a library call: numba code compiled
+    later in the same process has no linear algebra (an import of scipy itself works again once
+    this returns).  The garbage collector is off
     meanwhile and what numba made is frozen out of it after (:func:`gc.freeze`: its later
     collections do not walk numba's registries again).
     """

@@ -121,6 +121,9 @@ def main(argv=None) -> int:
             if not debug:  # the user reads the tool's own lines (numpy's overflow, pyproj's notes)
                 warnings.simplefilter("ignore")
             _check_output(args)
+            # the console script's own process (run()), not a host's (a test, Processing): a
+            # command may tune it for itself (solve-batch readies numba without scipy)
+            args.own_process = _START_UP["own_process"]
             _end_start_up()
             return int(args.handler(args) or 0)
     except ResectError as exc:
@@ -144,8 +147,9 @@ def main(argv=None) -> int:
         set_language(before)
 
 
-# set by run(): the garbage collector is off until the command's handler starts
-_START_UP = {"gc_off": False}
+# set by run(): the process is the console script's; its garbage collector is off until the
+# command's handler starts
+_START_UP = {"own_process": False, "gc_off": False}
 
 
 def run() -> None:
@@ -160,7 +164,7 @@ def run() -> None:
     tests and Processing run in their own long-lived process.)
     """
     gc.disable()
-    _START_UP["gc_off"] = True
+    _START_UP["own_process"] = _START_UP["gc_off"] = True
     try:
         code = main()
     finally:

@@ -371,8 +371,8 @@ def _command(args) -> int:
     if engine == "numba" and not kernels_are_warm():
         notice(N_("compiling the batch kernels for this environment (once; about 30 s) into {folder}").format(
             folder=environment_dir()))
-    if engine == "numba":
-        start_numba_without_scipy()  # this process runs resect's kernels only
+    if engine == "numba" and getattr(args, "own_process", False):
+        start_numba_without_scipy()  # the console script's process runs resect's kernels only
     threads = args.threads or solver_threads()
     bar = _progress(args)
     counts, warned = {}, {}

@@ -315,3 +315,38 @@ def test_main_turns_the_collector_on_before_the_command(tmp_path, monkeypatch):
         gc.enable()
         app._START_UP["gc_off"] = False
     assert seen == [True]
+
+
+BATCH_ENDS = r"""
+import atexit, gc, sys
+from pathlib import Path
+folder = Path(sys.argv[2])
+rows = [f"IMG_{b},p{k},{100 + 37 * k + b}.5,{200 + 53 * (k * k % 7) + b}.25,{k * 10},{(k * k) % 7 * 9},"
+        f"{k % 3}" for b in range(300) for k in range(6)]
+(folder / "g.csv").write_text("image,id,col,row,X,Y,Z\n" + "\n".join(rows) + "\n")
+args = ["solve-batch", str(folder / "g.csv"), "--focal-length", "50", "--pixel-size", "0.005",
+        "--image-size", "4000", "3000", "-o", str(folder / "out.csv"), "--engine", "numba"]
+atexit.register(lambda: print("END", "scipy" in sys.modules, gc.get_freeze_count() > 0, flush=True))
+from resect.core.cli import app
+if sys.argv[1] == "run":
+    sys.argv = ["resect", *args]
+    app.run()
+code = app.main(args)
+sys.exit(code)
+"""
+
+
+@pytest.mark.parametrize("how", ["run", "main"])
+def test_batch_tunes_only_the_console_scripts_own_process(tmp_path, how):
+    """The console script (run): numba started without scipy, the start-up frozen out of the
+    collector; main() inside a host process (a test, Processing) leaves both as they were."""
+    pytest.importorskip("numba")
+    p = subprocess.run([sys.executable, "-c", BATCH_ENDS, how, str(tmp_path)], capture_output=True,
+                       text=True, timeout=1200)
+    assert p.returncode == 0, p.stderr
+    assert (tmp_path / "out.csv").read_text().count("\n") == 301
+    scipy_loaded, frozen = p.stdout.split()[-2:]
+    if how == "run":
+        assert scipy_loaded == "False" and frozen == "True"
+    else:
+        assert frozen == "False"
