@@ -12,9 +12,9 @@ APT_PACKAGES := python3-qgis qgis python3-gdal gdal-bin python3-pyproj proj-data
 	python3-pytestqt python3-pytest python3-venv python3-pip xvfb zip qttools5-dev-tools
 export QT_QPA_PLATFORM ?= offscreen
 
-.PHONY: setup apt venv core-venv demo test test-full test-core lint zip bench screenshot figures clean
+.PHONY: setup apt venv bytecode core-venv demo test test-full test-core lint zip bench screenshot figures clean
 
-setup: apt venv
+setup: apt venv bytecode
 
 # apt: installs only what is missing (one dpkg query when everything is there)
 apt:
@@ -34,6 +34,12 @@ $(VENV)/.installed: pyproject.toml
 	$(PY) -m pip install -q --disable-pip-version-check -e '.[test,metadata,progress,fast]' \
 		"numpy==$$($(PY) -c 'import numpy; print(numpy.__version__)')"
 	@touch $@
+
+# the project's bytecode, compiled as pip compiles a regular install's: an editable install
+# leaves it to the imports, and where PYTHONDONTWRITEBYTECODE is set they never write it (every
+# process compiles resect's sources again: ≈ 0.1 s of a command's start). Only what changed.
+bytecode: venv
+	@$(PY) -m compileall -q -j 0 __init__.py __main__.py core plugin
 
 core-venv: $(CORE_VENV)/.installed
 
