@@ -29,6 +29,14 @@ from .errors import ResectError
 from .i18n import N_
 
 STATUSES = ("ok", "above_horizon", "off_dem", "no_data", "below_dem", "invalid")
+_NAMES = np.array(STATUSES, dtype="<U13")
+# the status of a ray with a finite direction by the cast's code (rows) and whether it rises
+# where it ends (columns): intersect_rays' rules, as a table for the compiled engine
+_CODE_STATUS = np.full((5, 2), STATUSES.index("off_dem"), dtype=np.int8)
+_CODE_STATUS[raycast.HIT] = STATUSES.index("ok")
+_CODE_STATUS[raycast.MISS, 1] = STATUSES.index("above_horizon")
+_CODE_STATUS[raycast.NO_DATA] = STATUSES.index("no_data")
+_CODE_STATUS[raycast.BELOW] = STATUSES.index("below_dem")
 
 
 @dataclass(frozen=True)
@@ -95,13 +103,36 @@ def intersect(pose, pixels=None, dem=None, *, photo=None, engine: str = "auto",
     -------
     GroundPoints
     """
-    from .projection import ray
-
     if dem is None:
         raise ResectError(N_("intersect: a DEM is needed"), field="dem")
     terrain = terrain_for(pose, dem, engine)
-    rays = ray(terrain.pose, pixels, photo=photo)
-    return intersect_rays(terrain, rays.origin, rays.directions, with_sigma=with_sigma)
+    origin, d = _rays(terrain, pixels, photo)
+    return intersect_rays(terrain, origin, d, with_sigma=with_sigma)
+
+
+def _rays(terrain, pixels, photo):
+    """(origin, directions) of :func:`.projection.ray`; for the compiled engine's many rays
+    computed chunk by chunk on its worker threads (numpy lets go of the GIL; each ray's
+    arithmetic is the same), not in the caller's thread before the cast."""
+    from . import ray_engine
+    from .projection import ray
+
+    given = pixels if photo is None else photo
+    both = pixels is not None and photo is not None  # ray's own error
+    P = None if given is None or both else np.asarray(given, dtype=float)
+    if (P is None or P.ndim != 2 or P.shape[1] != 2 or len(P) <= ray_engine._CHUNK
+            or ray_engine.kernels(terrain.engine, len(P)) is None):
+        rays = ray(terrain.pose, pixels, photo=photo)
+        return rays.origin, rays.directions
+    pose, px = terrain.pose, pixels is not None
+    origin = ray(pose, P[:0] if px else None, photo=None if px else P[:0]).origin  # its checks first
+    d = np.empty((len(P), 3))
+
+    def run(i, j):
+        d[i:j] = ray(pose, P[i:j] if px else None, photo=None if px else P[i:j]).directions
+
+    ray_engine.in_chunks(run, len(P))
+    return origin, d
 
 
 def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> GroundPoints:
@@ -113,8 +144,8 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     kernels = ray_engine.kernels(terrain.engine, n)
     if kernels is not None:  # the surface's height, gradient and Ψ at the hits in the cast's own pass
         t, node, code, rising, zs, ws, grad = terrain.cast(origin, d, surface=True, gradient=True)
-    else:
-        t, node, code, rising = terrain.cast(origin, d)
+        return _compiled_points(terrain, kernels, origin, d, t, node, code, rising, zs, ws, grad, with_sigma)
+    t, node, code, rising = terrain.cast(origin, d)
     # the status as an index into STATUSES, the strings made once at the end
     si = np.full(n, STATUSES.index("off_dem"), dtype=np.int8)
     si[code == raycast.HIT] = STATUSES.index("ok")
@@ -122,9 +153,7 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
     si[code == raycast.NO_DATA] = STATUSES.index("no_data")
     si[code == raycast.BELOW] = STATUSES.index("below_dem")
     si[~np.all(np.isfinite(d), axis=1)] = STATUSES.index("invalid")
-    status = np.array(STATUSES, dtype="<U13")[si]
-    if kernels is not None:
-        return _compiled_points(terrain, kernels, origin, d, t, node, si, status, zs, ws, grad, with_sigma)
+    status = _NAMES[si]
     h = np.flatnonzero(si == 0)
     every = h.size == n
     sel = slice(None) if every else h  # every ray a hit (the usual case): views, not copies
@@ -153,29 +182,46 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
                         notes=terrain.notes)
 
 
-def _compiled_points(terrain, kernels, origin, d, t, node, si, status, zs, ws, grad, with_sigma):
+def _compiled_points(terrain, kernels, origin, d, t, node, code, rising, zs, ws, grad, with_sigma):
     """:func:`intersect_rays`' answer from the compiled cast's arrays: every ray at once (the
-    cast and σ kernels leave NaN where there is no hit), no copies of the hits' rows."""
+    cast and σ kernels leave NaN where there is no hit), no copies of the hits' rows; the
+    per-ray passes (status, the hits in the control's CRS, σ) chunk by chunk in the workers,
+    as the numpy path computes them."""
     from . import ray_engine
 
+    si, status = ray_engine.statuses(code, rising, d, _CODE_STATUS, STATUSES.index("invalid"), _NAMES)
     hit = si == 0  # the cast's hits (its directions are finite)
     every = bool(hit.all())
-    if every or terrain._transform is None:  # NaN in, NaN out where there is no hit
+    if terrain._transform is None:  # NaN in, NaN out where there is no hit; no PROJ: by chunks
+        xyz = np.empty((len(d), 3))
+
+        def control(i, j):
+            xyz[i:j] = terrain.to_control(node[i:j, 0], node[i:j, 1], zs[i:j])
+
+        ray_engine.in_chunks(control, len(d))
+    elif every:
         xyz = terrain.to_control(node[:, 0], node[:, 1], zs)
     else:  # PROJ only on the hits
         xyz = np.full((len(d), 3), np.nan)
         xyz[hit] = terrain.to_control(node[hit, 0], node[hit, 1], zs[hit])
-    if not with_sigma or not hit.any():
-        cov = np.full((len(d), 3, 3), np.nan)
+    sigma = None
+    if not with_sigma or not hit.any():  # NaN, filled by chunks in the workers
+        cov, sigma = np.empty((len(d), 3, 3)), np.empty((len(d), 3))
+
+        def nan(i, j):
+            cov[i:j] = np.nan
+            sigma[i:j] = np.nan
+
+        ray_engine.in_chunks(nan, len(d))
     else:
         pose = terrain.pose
         S = np.asarray(pose.covariance, dtype=float)
         E = None
         if pose.frame == "local":  # along E, N, U at the hits' centroid (_covariance_enu)
-            E = pose.enu_rotation((ws if every else ws[hit]).mean(axis=0)[None])[0]
+            E = pose.enu_rotation(ray_engine.centroid(ws, hit)[None])[0]
+        sigma = np.empty((len(d), 3))
         cov = ray_engine.sigma(terrain, kernels[1], np.asarray(origin, dtype=float), d, node, zs, grad, ws, S,
-                               terrain.dem.sigma, hit, E=E)
-    sigma = np.sqrt(np.abs(np.diagonal(cov, axis1=1, axis2=2)))
+                               terrain.dem.sigma, hit, E=E, sd=sigma)
     return GroundPoints(xyz=xyz, status=status, sigma=sigma, covariance=cov, distance=t, work=ws,
                         notes=terrain.notes)
 

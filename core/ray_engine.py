@@ -28,6 +28,7 @@ from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the com
 AFFINE, POLY, LATTICE = 0, 1, 2
 _CHUNK = 32768  # rays a task: few enough tasks that handing them out costs nothing
 _KERNELS = None
+_HELPERS = {}  # the per-ray passes' kernels (statuses, centroid), compiled with the others
 
 
 def kernels(engine: str, n: int):
@@ -55,6 +56,7 @@ def kernels(engine: str, n: int):
         # time, and more when two threads bump the same shared arrays' counts)
         bare = raycast.pose_use_jit(numba, _nrt=False)
         _KERNELS = (bare(_k_cast), bare(_k_sigma))
+        _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
     return _KERNELS
 
 
@@ -83,13 +85,16 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     (NaN without a hit) — in the same pass, while the hit's cells are in the cache; with
     ``gradient`` also (n, 2) (∂z/∂u, ∂z/∂v) there, as :meth:`.dem.DEM.sample_with_gradient`."""
     n = len(d)
-    t = np.full(n, np.nan)
-    node = np.full((n, 3), np.nan)
-    code = np.full(n, raycast.MISS, dtype=np.int8)
-    rising = np.zeros(n, dtype=np.bool_)
-    zs = np.full(n if surface else 1, np.nan)
-    ws = np.full((n if surface else 1, 3), np.nan)
-    grad = np.full((n if surface else 1, 2), np.nan)
+    # the kernel writes t, node, code and rising for every ray, the surface's arrays only at the
+    # hits: those are filled with NaN chunk by chunk in the workers (a serial fill of 1 M rows
+    # is a few tens of ms of the caller's thread)
+    t = np.empty(n)
+    node = np.empty((n, 3))
+    code = np.empty(n, dtype=np.int8)
+    rising = np.empty(n, dtype=np.bool_)
+    zs = np.empty(n) if surface else np.full(1, np.nan)
+    ws = np.empty((n, 3)) if surface else np.full((1, 3), np.nan)
+    grad = np.empty((n, 2)) if surface else np.full((1, 2), np.nan)
     dem = terrain.dem
     pyr = dem.pyramid
     wid, hei = raycast._level_sizes(dem, pyr)
@@ -102,6 +107,10 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
 
     def run(b):
         i, j = b
+        if surface:
+            zs[i:j] = np.nan
+            ws[i:j] = np.nan
+            grad[i:j] = np.nan
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
                kstop, bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j],
                code[i:j], rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
@@ -114,10 +123,11 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     return (t, node, code, rising, zs, ws, grad) if gradient else (t, node, code, rising, zs, ws)
 
 
-def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None, threads=None):
+def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None, threads=None, sd=None):
     """The compiled covariances (n, 3, 3) of the hits at ``node`` (u, v; the surface's height
     ``z`` and gradient ``grad`` there, :func:`cast`'s) and ``X`` (W): in W, or E·Σ·Eᵀ along the
-    rows of the rotation ``E`` (3, 3) when given; NaN where ``hit`` is False; into ``out``."""
+    rows of the rotation ``E`` (3, 3) when given; NaN where ``hit`` is False; into ``out``; and
+    into ``sd`` (n, 3) when given, their σ: √|diagonal|, chunk by chunk in the workers."""
     m = len(d)
     if out is None:
         out = np.empty((m, 3, 3))
@@ -136,9 +146,48 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
         i, j = b
         kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
                S, float(sz), turn, E, out[i:j], scratch(mp), np.empty((5, 3, 6)))
+        if sd is not None:
+            np.sqrt(np.abs(np.diagonal(out[i:j], axis1=1, axis2=2), out=sd[i:j]), out=sd[i:j])
 
     _run_chunks(run, m, threads)
     return out
+
+
+def in_chunks(run, n, threads=None):
+    """``run(i, j)`` over the kernels' chunks of ``n`` rays, on the worker threads."""
+    _run_chunks(lambda b: run(*b), n, threads)
+
+
+def statuses(code, rising, d, lut, invalid, names, threads=None):
+    """Each ray's status as an index (int8) and as its name (the strings ``names``, one array
+    of their dtype), chunk by chunk in the workers: ``lut[code, rising]`` for a finite
+    direction, ``invalid`` for the others (what :func:`.monoplot.intersect_rays` gives the
+    numpy path's rays, array by array)."""
+    n = len(d)
+    si = np.empty(n, dtype=np.int8)
+    status = np.empty(n, dtype=names.dtype)
+    width = names.dtype.itemsize // 4  # UCS-4: the strings as rows of code points
+    table = np.ascontiguousarray(names).view(np.uint32).reshape(len(names), width)
+    chars = status.view(np.uint32).reshape(n, width)
+    d = np.ascontiguousarray(d, dtype=np.float64)
+    lut = np.ascontiguousarray(lut, dtype=np.int8)
+    kernel = _HELPERS["status"]
+
+    def run(b):
+        i, j = b
+        kernel(code[i:j], rising[i:j], d[i:j], lut, int(invalid), table, si[i:j], chars[i:j])
+
+    _run_chunks(run, n, threads)
+    return si, status
+
+
+def centroid(X, hit):
+    """The mean of the rows of ``X`` (m, 3) where ``hit``: ``X[hit].mean(axis=0)`` bit for bit
+    (numpy sums the rows in order along that axis), without the copy of the hits' rows — serial,
+    for that order, and a few ms for a million rows."""
+    s0, s1, s2, m = _HELPERS["centroid"](np.ascontiguousarray(X, dtype=np.float64),
+                                         np.ascontiguousarray(hit, dtype=np.bool_))
+    return np.array([s0, s1, s2]) / m
 
 
 def scratch(mp):
@@ -451,6 +500,34 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
                 out_w[i, ax] = w[ax]
 
 
+def _k_status(code, rising, D, lut, invalid, table, out_si, out_chars):
+    """:func:`statuses` for one chunk of rays: the index, and its name's code points."""
+    for i in range(D.shape[0]):
+        if np.isfinite(D[i, 0]) and np.isfinite(D[i, 1]) and np.isfinite(D[i, 2]):
+            s = lut[code[i], 1 if rising[i] else 0]
+        else:
+            s = invalid
+        out_si[i] = s
+        for k in range(table.shape[1]):
+            out_chars[i, k] = table[s, k]
+
+
+def _k_centroid(X, hit):
+    """:func:`centroid`'s sums, the first row as their start (as numpy's reduction), and count."""
+    s0 = s1 = s2 = 0.0
+    m = 0
+    for i in range(X.shape[0]):
+        if hit[i]:
+            if m == 0:
+                s0, s1, s2 = X[i, 0], X[i, 1], X[i, 2]
+            else:
+                s0 += X[i, 0]
+                s1 += X[i, 1]
+                s2 += X[i, 2]
+            m += 1
+    return s0, s1, s2, m
+
+
 def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su,
              sv, nu, nv, stop, S, sz, turn, E, out, sc, work):
     """monoplot._covariance for one chunk of rays, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
@@ -523,4 +600,4 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
                 out[i, r, c] = EC[r, 0] * E[c, 0] + EC[r, 1] * E[c, 1] + EC[r, 2] * E[c, 2]
 
 
-__all__ = ["cast", "kernels", "map_params", "scratch", "sigma"]
+__all__ = ["cast", "centroid", "in_chunks", "kernels", "map_params", "scratch", "sigma", "statuses"]
