@@ -135,7 +135,7 @@ def orthorectify(image, pose, dem, resolution: Optional[float] = None, out_path=
 
 def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, block, compress, threads,
                   progress) -> Orthophoto:
-    from .metadata.image import gdal_messages, verify_decodes
+    from .metadata.image import gdal_messages, structure_problem, verify_decodes
     from .monoplot import terrain_for
 
     if out_path is None:
@@ -179,7 +179,7 @@ def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, blo
     # the image (_reading), after its file structure is checked to its end, is also the check
     # verify_decodes makes (which would decode it a second time).  Uncompressed (the image's bytes
     # on disk for the call): compressing it cost as much as decoding the JPEG three times over.
-    problem = _structure_problem(name, kind)
+    problem = structure_problem(name, kind)
     if problem is not None:
         raise _damaged(name, problem)
     fd, tiled = tempfile.mkstemp(prefix=".resect-src-", suffix=".tif", dir=_folder(out_path))
@@ -209,19 +209,6 @@ def _orthorectify(gdal, osr, image, pose, dem, resolution, out_path, engine, blo
             worker.join()
         with contextlib.suppress(OSError):
             os.unlink(tiled)
-
-
-def _structure_problem(path, kind):
-    """What keeps a JPEG's or PNG's file structure from running to its end marker (EOI, IEND), or
-    None (for other kinds too): the first half of :func:`.metadata.image.verify_decodes`."""
-    if kind not in ("jpeg", "png"):
-        return None
-    from .metadata.image import png_problem
-    from .metadata.jpeg import end_problem
-
-    with open(path, "rb") as fh:
-        data = fh.read()
-    return end_problem(data) if kind == "jpeg" else png_problem(data)
 
 
 def _folder(out_path):

@@ -214,13 +214,7 @@ def verify_decodes(path, kind: str) -> str:
         Naming the file and the first thing that went wrong.
     """
     path = os.fspath(path)
-    problem = None
-    if kind in ("jpeg", "png"):
-        with open(path, "rb") as fh:
-            data = fh.read()
-        from .jpeg import end_problem
-
-        problem = end_problem(data) if kind == "jpeg" else png_problem(data)
+    problem = structure_problem(path, kind)
     if problem is None:
         g = gdal()
         ds = g.Open(path)
@@ -238,6 +232,18 @@ def verify_decodes(path, kind: str) -> str:
     raise ResectError(N_("{path}: the image does not decode completely ({problem}): truncated or damaged; "
                          "nothing was changed").format(path=path, problem=problem),
                       path=path, code="damaged_image")
+
+
+def structure_problem(path, kind: str) -> Optional[str]:
+    """What keeps a JPEG's or PNG's file structure from running to its end marker (EOI, IEND),
+    or None (for other kinds too): the first check of :func:`verify_decodes`."""
+    if kind not in ("jpeg", "png"):
+        return None
+    with open(path, "rb") as fh:
+        data = fh.read()
+    from .jpeg import end_problem
+
+    return end_problem(data) if kind == "jpeg" else png_problem(data)
 
 
 def png_problem(data: bytes) -> Optional[str]:

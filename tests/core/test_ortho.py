@@ -357,7 +357,7 @@ def test_an_image_that_fails_while_it_is_read_is_named(world, tmp_path, monkeypa
     tmp, rep = world
     image = _cut_copy(world, tmp_path, name, driver, options)
     monkeypatch.setattr(metadata_image, "verify_decodes", lambda path, kind: "")
-    monkeypatch.setattr(ortho_module, "_structure_problem", lambda path, kind: None)
+    monkeypatch.setattr(metadata_image, "structure_problem", lambda path, kind: None)
     capfd.readouterr()
     with pytest.raises(ResectError, match="does not decode completely") as err:
         orthorectify(image, rep, tmp / "dem.tif", 2.0, tmp_path / "o.tif", threads=threads)
