@@ -31,7 +31,7 @@ from .i18n import N_
 STATUSES = ("ok", "above_horizon", "off_dem", "no_data", "below_dem", "invalid")
 _NAMES = np.array(STATUSES, dtype="<U13")
 # the status of a ray with a finite direction by the cast's code (rows) and whether it rises
-# where it ends (columns): intersect_rays' rules, as a table for the compiled engine
+# where it ends (columns): intersect_rays' rules, for both engines
 _CODE_STATUS = np.full((5, 2), STATUSES.index("off_dem"), dtype=np.int8)
 _CODE_STATUS[raycast.HIT] = STATUSES.index("ok")
 _CODE_STATUS[raycast.MISS, 1] = STATUSES.index("above_horizon")
@@ -146,12 +146,8 @@ def intersect_rays(terrain, origin, directions, *, with_sigma: bool = True) -> G
         t, node, code, rising, zs, ws, grad = terrain.cast(origin, d, surface=True, gradient=True)
         return _compiled_points(terrain, kernels, origin, d, t, node, code, rising, zs, ws, grad, with_sigma)
     t, node, code, rising = terrain.cast(origin, d)
-    # the status as an index into STATUSES, the strings made once at the end
-    si = np.full(n, STATUSES.index("off_dem"), dtype=np.int8)
-    si[code == raycast.HIT] = STATUSES.index("ok")
-    si[(code == raycast.MISS) & rising] = STATUSES.index("above_horizon")
-    si[code == raycast.NO_DATA] = STATUSES.index("no_data")
-    si[code == raycast.BELOW] = STATUSES.index("below_dem")
+    # the status as an index into STATUSES (_CODE_STATUS's rules), the strings made once at the end
+    si = _CODE_STATUS[code, rising.astype(np.intp)]
     si[~np.all(np.isfinite(d), axis=1)] = STATUSES.index("invalid")
     status = _NAMES[si]
     h = np.flatnonzero(si == 0)

@@ -220,27 +220,21 @@ def ray(pose, pixels=None, *, photo=None) -> Rays:
         P = np.atleast_2d(np.asarray(pixels, dtype=float))
     else:
         P = np.atleast_2d(np.asarray(photo, dtype=float))
-    if P.ndim == 2 and P.shape[1] == 2:
-        v = _image_vectors(cam, P, pixels is not None)
-        d = v @ pose.rotation.T
-        # |d| as np.linalg.norm sums it, (d₀² + d₁²) + d₂², without its (n, 3) temporaries
-        s = d[:, 0] * d[:, 0]
-        s += d[:, 1] * d[:, 1]
-        s += d[:, 2] * d[:, 2]
-        d /= np.sqrt(s, out=s)[:, None]
-        return Rays(origin=np.array(pose.position, dtype=float), directions=d, image_vectors=v)
-    xy = cam.pixel_to_photo(P) if pixels is not None else P
-    v = cam.image_vectors(cam.correct(xy))
+    v = _image_vectors(cam, P, pixels is not None)
     d = v @ pose.rotation.T
-    d /= np.linalg.norm(d, axis=-1, keepdims=True)
+    # |d| as np.linalg.norm sums it, (d₀² + d₁²) + d₂², without its temporaries
+    s = d[..., 0] * d[..., 0]
+    s += d[..., 1] * d[..., 1]
+    s += d[..., 2] * d[..., 2]
+    d /= np.sqrt(s, out=s)[..., None]
     return Rays(origin=np.array(pose.position, dtype=float), directions=d, image_vectors=v)
 
 
 def _image_vectors(cam: Camera, P, pixels: bool) -> np.ndarray:
-    """(n, 3) image vectors of (n, 2) pixels (or photo coordinates): the camera's
-    pixel_to_photo, correct and image_vectors, the same arithmetic; without distortion straight
-    into the one array (a million rays: a tenth of a second less of temporaries)."""
-    if not cam.distortion.is_zero:
+    """The image vectors of pixels (or photo coordinates): the camera's pixel_to_photo, correct
+    and image_vectors; for (n, 2) points without distortion the same arithmetic straight into
+    the one (n, 3) array (a million rays: a tenth of a second less of temporaries)."""
+    if not cam.distortion.is_zero or P.ndim != 2 or P.shape[1] != 2:
         xy = cam.pixel_to_photo(P) if pixels else P
         return cam.image_vectors(cam.correct(xy))
     x0, y0 = cam.principal_point
