@@ -5,12 +5,14 @@ Rays come in the DEM's own grid space (node-grid coordinates u, v and the DEM's 
 march visits the cells of the DEM's maximum mipmap (:attr:`.dem.DEM.pyramid`) in the order the
 ray crosses them: a block whose highest post lies below the ray's lowest point over the block
 is skipped whole (and the march climbs to the next coarser level when it crosses that level's
-boundary); any other block is descended into; a cell of the DEM itself (level 0) is tested
-exactly.  Over a cell the ray's height is linear and the bilinear surface's height along the
-ray's straight track a quadratic in the parameter, so their difference is a quadratic whose
-first root in the cell (or before the vertex, for a ray that dips in and out of one cell)
-is the intersection — the limit of a bisection, in closed form.  Nothing is sampled, so no
-step can jump over a ridge, however steep the terrain or grazing the ray.
+boundary); any other block is descended into, two levels at a time, from where a falling ray
+comes down to the block's highest post (nothing before that can be met); a cell of the DEM
+itself (level 0) is tested exactly.  Over a cell the ray's height is linear and the bilinear
+surface's height along the ray's straight track a quadratic in the parameter, so their
+difference is a quadratic whose first root in the cell (or before the vertex, for a ray that
+dips in and out of one cell) is the intersection — the limit of a bisection, in closed form.
+Nothing is sampled, so no step can jump over a ridge, however steep the terrain or grazing the
+ray.
 
 Two engines give the same answers: ``numpy`` (every ray in lockstep, the tested reference) and
 ``numba`` (the optional ``fast`` extra: one compiled loop per chunk of rays, chunks on worker
@@ -119,7 +121,7 @@ def _kernel(engine, n=None):
     return _KERNEL or None
 
 
-_HELPERS = ("_first_root", "_cell_root", "_cell", "_march_ray")
+_HELPERS = ("_first_root", "_cell_root", "_cell", "_descend", "_march_ray")
 
 
 def pose_use_jit(numba, **options):
@@ -186,6 +188,7 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
         first = (k == 0) or clipped
         iu = 1.0 / du if du != 0.0 else np.inf
         iv = 1.0 / dv if dv != 0.0 else np.inf
+        idz = 1.0 / dz if dz != 0.0 else 0.0
         # start at the finest level whose blocks are as long as the segment (it then spans two
         # blocks a side at most), not at the top: the levels above would only be descended
         # through, and the march climbs back when it crosses a block's boundary
@@ -213,19 +216,22 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
             zlo = p0z + (se if dz < 0 else s) * dz
             skip = True
             if L > 0:
-                if zlo <= pyr[offs[L] + b * wid[L] + a]:
-                    # descend into the child block that holds the ray at s
+                top_post = pyr[offs[L] + b * wid[L] + a]
+                if zlo <= top_post:
                     skip = False
-                    L -= 1
-                    half = 0.5 * size
-                    mid = (2 * a + 1) * half
-                    pu = p0u + s * du
-                    a = 2 * a + (1 if (pu > mid or (pu == mid and du >= 0)) else 0)
-                    mid = (2 * b + 1) * half
-                    pv = p0v + s * dv
-                    b = 2 * b + (1 if (pv > mid or (pv == mid and dv >= 0)) else 0)
-                    a = min(a, wid[L] - 1)
-                    b = min(b, hei[L] - 1)
+                    # a falling ray is above every post of the block until it comes down to the
+                    # highest: nothing before that point can be met, so the march goes on from it
+                    if dz < 0.0:
+                        s_top = (top_post - p0z) * idz
+                        if s_top > s:
+                            s = min(s_top, se)
+                    # and into the block two levels down that holds the ray there: the level
+                    # between would mostly be descended through (each level a visit), and a
+                    # block of it the ray passes over is crossed in two steps instead of one
+                    nl = L - 2 if L >= 2 else 0
+                    a, b = _descend(a, b, L - nl, p0u + s * du, p0v + s * dv, du, dv, float(1 << nl),
+                                    wid[nl], hei[nl])
+                    L = nl
             else:
                 z00, z10 = Z[b, a], Z[b, a + 1]
                 z01, z11 = Z[b + 1, a], Z[b + 1, a + 1]
@@ -280,6 +286,16 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
         if result != MISS:
             return result, k, hit_s
     return MISS, -1, np.nan
+
+
+def _descend(a, b, sh, pu, pv, du, dv, size, w, h):
+    """The block, ``sh`` levels down (``size`` base cells a side, ``w`` × ``h`` of them), inside
+    block (a, b) that holds the point (pu, pv): the one ahead on a boundary, as :func:`_cell`."""
+    span = (1 << sh) - 1
+    a0, b0 = a << sh, b << sh
+    na = min(max(_cell(pu, du, size, w), a0), a0 + span)
+    nb = min(max(_cell(pv, dv, size, h), b0), b0 + span)
+    return min(na, w - 1), min(nb, h - 1)
 
 
 def _cell(p, d, size, w):
@@ -389,16 +405,24 @@ def _march_numpy(Z, pyr, knots, nseg):  # noqa: C901
         cz = np.flatnonzero(coarse)
         if cz.size:
             m = pyr.data[pyr.offsets[L[cz]] + b[cz] * widths[L[cz]] + a[cz]]
-            dn = cz[zlo[cz] <= m]
+            low = zlo[cz] <= m
+            dn = cz[low]
             skip[dn] = False
             if dn.size:
-                L[dn] -= 1
-                half = 0.5 * size[dn]
+                # on from where a falling ray comes down to the block's highest post, into the
+                # block two levels down that holds it (the scalar march's rules)
+                sd, fall = s[dn], dz[dn] < 0.0
+                with np.errstate(divide="ignore", invalid="ignore"):
+                    s_top = (m[low] - pz[dn]) * (1.0 / dz[dn])  # as the scalar march: × 1/dz
+                s[dn] = sd = np.where(fall & (s_top > sd), np.minimum(s_top, se[dn]), sd)
+                nl = np.where(L[dn] >= 2, L[dn] - 2, 0)
+                sh = L[dn] - nl
                 for cell, p, d, lim in ((a, pu, du, widths), (b, pv, dv, heights)):
-                    mid = (2 * cell[dn] + 1) * half
-                    q = p[dn] + s[dn] * d[dn]
-                    cell[dn] = np.minimum(2 * cell[dn] + ((q > mid) | ((q == mid) & (d[dn] >= 0))),
-                                          lim[L[dn]] - 1)
+                    first = cell[dn] << sh
+                    c = _cell_np(p[dn] + sd * d[dn], d[dn], 2.0 ** nl, lim[nl])
+                    last_child = np.minimum(first + (1 << sh) - 1, lim[nl] - 1)
+                    cell[dn] = np.minimum(np.maximum(c, first), last_child)
+                L[dn] = nl
         # base cells: the exact test
         bz = np.flatnonzero(~coarse)
         done = np.zeros(len(idx), dtype=bool)
