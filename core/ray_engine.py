@@ -16,6 +16,7 @@ keeps the numpy path, the tested reference.  The kernels compile twice: for the 
 
 from __future__ import annotations
 
+import inspect
 import math
 import os
 from concurrent.futures import ThreadPoolExecutor
@@ -47,7 +48,9 @@ def kernels(engine: str, n: int):
         g = globals()
         # the march inlined too: a call per ray that passes seven arrays costs as much
         g["_march_ray"] = inline(raycast._march_ray.py_func)
-        for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem"):
+        if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
+            g["_prefetch"] = _prefetch_intrinsic()
+        for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm"):
             if not hasattr(g[name], "py_func"):
                 g[name] = inline(g[name])
         # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
@@ -195,6 +198,41 @@ def scratch(mp):
     usual map): typed None, it compiles a specialisation of the kernels in which every branch on
     it is pruned — the other maps' code out of the hot loops, which made them half as fast."""
     return None if mp[0] == POLY and mp[7] == 10 else np.empty((2, 8))
+
+
+def _prefetch(a, i):
+    """Hint that ``a.flat[i]`` is read soon.  Compiled it is LLVM's prefetch, which starts the
+    load into the caches and does nothing else (an address off the array cannot fault); read
+    as Python it does nothing."""
+
+
+def _prefetch_intrinsic():
+    """The compiled :func:`_prefetch`: ``llvm.prefetch`` (a read, kept in every cache level)."""
+    from llvmlite import binding, ir
+    from numba.core import cgutils, types
+    from numba.extending import intrinsic
+
+    name = "llvm.prefetch.p0" if binding.llvm_version_info >= (15,) else "llvm.prefetch.p0i8"
+
+    @intrinsic
+    def prefetch(typingctx, a, i):
+        if not (isinstance(a, types.Array) and isinstance(i, types.Integer)):
+            return None
+
+        def codegen(context, builder, sig, args):
+            data = context.make_array(sig.args[0])(context, builder, args[0]).data
+            size = context.get_abi_sizeof(context.get_data_type(sig.args[0].dtype))
+            base = builder.bitcast(data, ir.IntType(8).as_pointer())
+            ptr = builder.gep(base, [builder.mul(args[1], ir.Constant(args[1].type, size))])
+            i32 = ir.IntType(32)
+            fn = cgutils.get_or_insert_function(
+                builder.module, ir.FunctionType(ir.VoidType(), [ptr.type, i32, i32, i32]), name)
+            builder.call(fn, [ptr, i32(0), i32(3), i32(1)])  # read, every level, data
+            return context.get_dummy_value()
+
+        return types.void(a, i), codegen
+
+    return prefetch
 
 
 def _run_chunks(run, n, threads):
@@ -393,6 +431,22 @@ def _k_dem(Z, u, v):
     return z00 + e * fx + g * fy + q * fx * fy, e + q * fy, g + q * fx
 
 
+def _k_warm(Z, pyr, offs, wid, u, v):
+    """Start loading what a ray that hits near (u, v) reads last into the caches: the posts of
+    four rows there and the mipmap's blocks of levels 1 to 3 — the cast's reads that miss every
+    cache on a large DEM (a ray's cells are new to it: a million rays share no cell of a 10k²
+    DEM's first levels), which otherwise wait for memory one after the other."""
+    ny, nx = Z.shape
+    if ny < 4 or nx < 2:
+        return
+    a = min(max(int(u), 0), nx - 2)
+    b = min(max(int(v), 1), ny - 3)
+    for r in range(-1, 3):
+        _prefetch(Z, (b + r) * nx + a)
+    for L in range(1, min(4, offs.shape[0])):
+        _prefetch(pyr, offs[L] + (b >> L) * wid[L] + (a >> L))
+
+
 def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su, sv, nu, nv, stop,  # noqa: C901
             Z, pyr, offs, wid, hei, lo, hi, lmax, max_chords, kstop, affine, cell_size, out_t, out_g,
             out_code, out_rising, surface, out_z, out_w, out_grad, sc, work, tk):
@@ -411,7 +465,14 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
     for ax in range(3):
         gC[ax] = (g0[ax] + Minv[ax, 0] * (C[0] - w0[0]) + Minv[ax, 1] * (C[1] - w0[1])
                   + Minv[ax, 2] * (C[2] - w0[2]))
+    # the hits so far, (u, v): the last two, and whether the last lay where they pointed
+    hu1 = hv1 = hu2 = hv2 = 0.0
+    steady = False
     for i in range(D.shape[0]):
+        if steady:
+            # rays in image order hit the DEM in steps: the next ray's cells are loaded while
+            # this one is marched (the answers are the same whatever the caches hold)
+            _k_warm(Z, pyr, offs, wid, hu1 + 2.0 * (hu1 - hu2), hv1 + 2.0 * (hv1 - hv2))
         out_code[i] = 1  # MISS
         out_t[i] = np.nan
         for ax in range(3):
@@ -488,6 +549,8 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
         out_t[i] = th
         for ax in range(3):
             out_g[i, ax] = g[ax]
+        steady = abs(g[0] - (2.0 * hu1 - hu2)) < 8.0 and abs(g[1] - (2.0 * hv1 - hv2)) < 8.0
+        hu2, hv2, hu1, hv1 = hu1, hv1, g[0], g[1]
         if surface:
             z, zu, zv = _k_dem(Z, g[0], g[1])
             if not np.isfinite(z):

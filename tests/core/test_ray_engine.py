@@ -98,3 +98,25 @@ def test_compiled_intersections_and_sigma_are_the_numpy_engines(dem, look):
     assert np.abs(b.sigma[ok] / a.sigma[ok] - 1).max() < 1e-6
     scale = a.sigma[ok][:, :, None] * a.sigma[ok][:, None, :]  # each entry to 1e-6 of σ_r·σ_c
     assert np.all(np.abs(b.covariance[ok] - a.covariance[ok]) <= 1e-6 * scale)
+
+
+def test_the_answers_do_not_depend_on_the_order_of_the_rays(dem):
+    """The compiled cast warms the caches for the cell where the next ray will likely hit (rays
+    in image order hit in steps): in image order, shuffled or reversed, every ray's answer is
+    the same, bit for bit — and on a DEM too small to warm anything."""
+    C, R = np.array([X0 + 1000, Y0 - 2300, 1400.0]), rot_z(0.2) @ rot_x(np.radians(35))
+    rep = _report(C, R, "grid")
+    c, r = np.meshgrid(np.linspace(0.5, CAM.width - 0.5, 300), np.linspace(0.5, CAM.height - 0.5, 100))
+    px = np.column_stack([c.ravel(), r.ravel()])
+    perm = np.random.default_rng(2).permutation(len(px))
+    small = DEM.from_array(np.full((3, 3), 300.0, dtype=np.float32),
+                           (X0 + 900, 400.0, 0, Y0 - 1200, 0, -400.0), crs="EPSG:32632")
+    for ground in (dem, small):
+        ter = terrain_for(rep, ground, engine="numba")
+        rows = intersect(ter.pose, px, ter)
+        assert rows.ok.sum() > 2000
+        for order in (perm, np.arange(len(px))[::-1]):
+            other = intersect(ter.pose, px[order], ter)
+            for name in ("xyz", "sigma", "distance", "work"):
+                assert np.array_equal(getattr(other, name), getattr(rows, name)[order], equal_nan=True), name
+            assert np.array_equal(other.status, rows.status[order])
