@@ -19,7 +19,7 @@ varies several-fold with it):
   "after load" excludes them;
 - ``intersect`` of 1 M rays (a 1000 × 1000 grid of the image's pixels) with their σ, in
   both frames, and the same rays in random order; the numpy engine on 100 000 rays; the rays
-  per second on a 10 000 × 10 000 DEM (skipped with ``--quick``);
+  per second on a 10 000 × 10 000 DEM, with σ and without (skipped with ``--quick``);
 - ``orthorectify`` of the 24 MP JPEG at its default resolution: the map's size, wall and CPU.
 
 The targets: 1 M rays on the 4k DEM in 2 s or less; the 24 MP orthophoto in 10 s or less;
@@ -186,6 +186,8 @@ def main(argv=None) -> int:
             intersect(ter.pose, px[:50_000], ter)
             wall, cpu, g = timed(lambda: intersect(ter.pose, px, ter), reps)
             line("  1 M rays, local frame, σ included", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
+            wall, cpu, _ = timed(lambda: intersect(ter.pose, px, ter, with_sigma=False), reps)
+            line("  the same without σ", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
             del big, ter
         if args.no_ortho:
             print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
