@@ -33,9 +33,12 @@ def _compiled(name, engine, n, build):
         return None
     k = _COMPILED.get(name)
     if k is None:
-        import numba
+        with raycast.BUILD_LOCK:  # the orthophoto's block threads ask at once: built once
+            k = _COMPILED.get(name)
+            if k is None:
+                import numba
 
-        k = _COMPILED[name] = build(raycast.pose_use_jit(numba))
+                k = _COMPILED[name] = build(raycast.pose_use_jit(numba))
     return k
 
 

@@ -39,27 +39,30 @@ def kernels(engine: str, n: int):
     if raycast._kernel(engine, n) is None:
         return None
     if _KERNELS is None:
-        import numba
+        with raycast.BUILD_LOCK:
+            if _KERNELS is not None:
+                return _KERNELS
+            import numba
 
-        raycast.compile_helpers(numba)
-        # the small helpers inlined: a call that passes a dozen arrays costs more (reference
-        # counting) than the helper's arithmetic
-        inline = raycast.pose_use_jit(numba, inline="always")
-        g = globals()
-        # the march inlined too: a call per ray that passes seven arrays costs as much
-        g["_march_ray"] = inline(raycast._march_ray.py_func)
-        if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
-            g["_prefetch"] = _prefetch_intrinsic()
-        for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm"):
-            if not hasattr(g[name], "py_func"):
-                g[name] = inline(g[name])
-        # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
-        # without numba's runtime: with it every array handed to an inlined helper is counted
-        # in and out (an atomic add per array per call, a hundred a ray: a quarter of the cast's
-        # time, and more when two threads bump the same shared arrays' counts)
-        bare = raycast.pose_use_jit(numba, _nrt=False)
-        _KERNELS = (bare(_k_cast), bare(_k_sigma))
-        _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
+            raycast.compile_helpers(numba)
+            # the small helpers inlined: a call that passes a dozen arrays costs more (reference
+            # counting) than the helper's arithmetic
+            inline = raycast.pose_use_jit(numba, inline="always")
+            g = globals()
+            # the march inlined too: a call per ray that passes seven arrays costs as much
+            g["_march_ray"] = inline(raycast._march_ray.py_func)
+            if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
+                g["_prefetch"] = _prefetch_intrinsic()
+            for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm"):
+                if not hasattr(g[name], "py_func"):
+                    g[name] = inline(g[name])
+            # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
+            # without numba's runtime: with it every array handed to an inlined helper is counted
+            # in and out (an atomic add per array per call, a hundred a ray: a quarter of the cast's
+            # time, and more when two threads bump the same shared arrays' counts)
+            bare = raycast.pose_use_jit(numba, _nrt=False)
+            _KERNELS = (bare(_k_cast), bare(_k_sigma))
+            _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
     return _KERNELS
 
 

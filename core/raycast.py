@@ -23,6 +23,7 @@ threads).  ``auto`` takes numba when it is installed, for :data:`AUTO_NUMBA_FROM
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -35,6 +36,9 @@ ENGINES = ("auto", "numpy", "numba")
 _CHUNK = 16384
 _KERNEL = None
 AUTO_NUMBA_FROM = 20_000  # rays: fewer are marched by numpy unless the kernel is loaded already
+# the pose-use kernels are built (decorated, their helpers swapped for compiled ones) by one
+# thread at a time: the orthophoto's worker threads ask for them at once
+BUILD_LOCK = threading.RLock()
 
 
 def march(dem, knots, nseg=None, engine: str = "auto", threads=None):
@@ -109,16 +113,22 @@ def _kernel(engine, n=None):
     if engine == "auto" and _KERNEL is None and n is not None and n < AUTO_NUMBA_FROM:
         return None
     if _KERNEL is None:
-        try:
-            import numba
-        except ImportError:
-            if engine == "numba":
-                raise ResectError(N_("intersect: engine='numba' needs numba (pip install resect[fast])"),
-                                  field="engine") from None
-            _KERNEL = False
-        else:
-            _KERNEL = compile_helpers(numba)(_march_kernel)
+        with BUILD_LOCK:
+            if _KERNEL is None:
+                _KERNEL = _build_kernel(engine)
     return _KERNEL or None
+
+
+def _build_kernel(engine):
+    """The compiled march, or False without numba (an error if ``engine="numba"`` asked for it)."""
+    try:
+        import numba
+    except ImportError:
+        if engine == "numba":
+            raise ResectError(N_("intersect: engine='numba' needs numba (pip install resect[fast])"),
+                              field="engine") from None
+        return False
+    return compile_helpers(numba)(_march_kernel)
 
 
 _HELPERS = ("_first_root", "_cell_root", "_cell", "_descend", "_march_ray")

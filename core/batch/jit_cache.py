@@ -30,6 +30,7 @@ import os
 import shutil
 import sys
 import tempfile
+import threading
 from pathlib import Path
 
 from ..i18n import N_, translate_message
@@ -37,6 +38,7 @@ from ..i18n import N_, translate_message
 _HERE = Path(__file__).resolve().parent
 
 _STATE = {"dirs": {}, "failed": {}, "noticed": set()}
+_DECORATING = threading.Lock()  # numba.config.CACHE_DIR is the process's: see jit()
 
 # solve_batch's refusal when numba is asked for and missing: here, not in compiled_engine, whose
 # imports are the files that key the kernels' cache (a catalogue edit recompiles nothing)
@@ -186,12 +188,16 @@ def jit(numba, kernel: str, **options):
         return numba.njit(cache=False, **options)
 
     def decorate(fn):
-        saved = numba.config.CACHE_DIR
-        numba.config.CACHE_DIR = str(folder)
-        try:
-            return numba.njit(cache=True, **options)(fn)
-        finally:
-            numba.config.CACHE_DIR = saved
+        # one decoration at a time: numba reads CACHE_DIR twice while it decorates (whether to
+        # use it, then the path), so a thread that restored it in between would send the other
+        # thread's cache into the working folder (a stray core_<hash> folder there)
+        with _DECORATING:
+            saved = numba.config.CACHE_DIR
+            numba.config.CACHE_DIR = str(folder)
+            try:
+                return numba.njit(cache=True, **options)(fn)
+            finally:
+                numba.config.CACHE_DIR = saved
 
     return decorate
 

@@ -174,3 +174,76 @@ def test_numba_started_without_scipy_gives_the_same_answers_and_leaves_scipy_imp
     assert hidden["left"] == [] and hidden["numba"]
     assert hidden["digest"] == plain["digest"] and hidden["hits"] == 1
     assert hidden["scipy_after"] == hidden["has_scipy"]
+
+
+def test_threads_decorating_at_once_each_cache_in_their_own_folder(tmp_path, monkeypatch):
+    """numba reads CACHE_DIR twice while it decorates (whether to cache there, then the path); a
+    second thread setting or restoring it in between sent a kernel's cache into the working
+    folder.  Here a stand-in for numba reads it twice, a pause apart, in eight threads at once:
+    each decoration sees its own folder both times, and the setting is restored after."""
+    import threading
+    import time
+    import types
+
+    from resect.core.batch import jit_cache
+
+    monkeypatch.setenv("RESECT_CACHE_DIR", str(tmp_path / "cache"))
+    seen = []
+    config = types.SimpleNamespace(CACHE_DIR="")
+
+    def njit(cache, **options):
+        def decorate(fn):
+            first = config.CACHE_DIR
+            time.sleep(0.02)
+            seen.append((first, config.CACHE_DIR))
+            return fn
+        return decorate
+
+    fake = types.SimpleNamespace(config=config, njit=njit)
+    start = threading.Barrier(8)
+
+    def work(kernel):
+        start.wait()
+        jit_cache.jit(fake, kernel)(lambda: None)
+
+    threads = [threading.Thread(target=work, args=(("solver", "csv", "pose_use")[i % 3],)) for i in range(8)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    folders = {str(jit_cache.cache_dir(k)) for k in ("solver", "csv", "pose_use")}
+    assert len(seen) == 8 and all(a == b and a in folders for a, b in seen), seen
+    assert config.CACHE_DIR == ""
+
+
+BUILD_AT_ONCE = r"""
+import json, os, threading
+from resect.core import ortho_engine, ray_engine
+start = threading.Barrier(8)
+got = [None] * 8
+
+def work(i):
+    start.wait()
+    got[i] = (ortho_engine.kernel("auto", 10**6), ortho_engine.resampler("auto", 10**6),
+              ray_engine.kernels("auto", 10**6))
+
+threads = [threading.Thread(target=work, args=(i,)) for i in range(8)]
+for t in threads:
+    t.start()
+for t in threads:
+    t.join()
+print(json.dumps({"same": all(g[0] is got[0][0] and g[1] is got[0][1] and g[2] is got[0][2] for g in got),
+                  "cwd": sorted(os.listdir("."))}))
+"""
+
+
+def test_threads_asking_for_the_pose_use_kernels_at_once_build_them_once(tmp_path):
+    """The orthophoto's block threads ask for its kernels at once: each is built once (the same
+    object for every thread), and nothing is written to the working folder."""
+    p = subprocess.run([sys.executable, "-c", BUILD_AT_ONCE], capture_output=True, text=True, timeout=600,
+                       cwd=tmp_path)
+    assert p.returncode == 0, p.stderr
+    import json
+
+    out = json.loads(p.stdout.strip().splitlines()[-1])
+    assert out == {"same": True, "cwd": []}
