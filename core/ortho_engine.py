@@ -61,8 +61,12 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
     for i in range(h):
         ia = min(i // step, nh - 2) if nh > 1 else 0
         fy = (i - ia * step) / step if nh > 1 else 0.0
+        jc, jn = 0, step  # j // step, kept by counting: no integer division a pixel (a tenth of it)
         for j in range(w):
-            ja = min(j // step, nw - 2) if nw > 1 else 0
+            if j == jn:
+                jc += 1
+                jn += step
+            ja = min(jc, nw - 2) if nw > 1 else 0
             fx = (j - ja * step) / step if nw > 1 else 0.0
             out[i, j] = 0
             if nh > 1 and nw > 1:
@@ -76,7 +80,7 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
                      + w01 * S[ia + 1, ja, 1] + w11 * S[ia + 1, ja + 1, 1])
                 dist = w00 * D[ia, ja] + w10 * D[ia, ja + 1] + w01 * D[ia + 1, ja] + w11 * D[ia + 1, ja + 1]
             else:  # a block one lattice node wide
-                ib, jb = min(i // step, nh - 1), min(j // step, nw - 1)
+                ib, jb = min(i // step, nh - 1), min(jc, nw - 1)
                 if not F[ib, jb]:
                     continue
                 c, r, dist = S[ib, jb, 0], S[ib, jb, 1], D[ib, jb]
