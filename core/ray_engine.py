@@ -111,8 +111,7 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     # the knots only to a twentieth of the chords' sag when the hits are refined on the curve
     kstop = float(terrain.knot_stop if refine else terrain.phi_stop)
 
-    def run(b):
-        i, j = b
+    def run(i, j):
         if surface:
             zs[i:j] = np.nan
             ws[i:j] = np.nan
@@ -123,7 +122,7 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
                grad[i:j] if surface else grad, scratch(mp), np.empty((int(max_chords) + 7, 3)),
                np.empty(int(max_chords) + 1))
 
-    _run_chunks(run, n, threads)
+    in_chunks(run, n, threads)
     if not surface:
         return t, node, code, rising
     return (t, node, code, rising, zs, ws, grad) if gradient else (t, node, code, rising, zs, ws)
@@ -148,20 +147,27 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
     turn = E is not None
     E = np.eye(3) if E is None else np.ascontiguousarray(E, dtype=np.float64)
 
-    def run(b):
-        i, j = b
+    def run(i, j):
         kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
                S, float(sz), turn, E, out[i:j], scratch(mp), np.empty((5, 3, 6)))
         if sd is not None:
             np.sqrt(np.abs(np.diagonal(out[i:j], axis1=1, axis2=2), out=sd[i:j]), out=sd[i:j])
 
-    _run_chunks(run, m, threads)
+    in_chunks(run, m, threads)
     return out
 
 
 def in_chunks(run, n, threads=None):
-    """``run(i, j)`` over the kernels' chunks of ``n`` rays, on the worker threads."""
-    _run_chunks(lambda b: run(*b), n, threads)
+    """``run(i, j)`` over the kernels' chunks of ``n`` rays, on the worker threads (one a CPU,
+    or ``threads``)."""
+    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
+    workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
+    if workers == 1:
+        for i, j in bounds:
+            run(i, j)
+    else:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
+            list(pool.map(lambda b: run(*b), bounds))
 
 
 def statuses(code, rising, d, lut, invalid, names, threads=None):
@@ -179,11 +185,10 @@ def statuses(code, rising, d, lut, invalid, names, threads=None):
     lut = np.ascontiguousarray(lut, dtype=np.int8)
     kernel = _HELPERS["status"]
 
-    def run(b):
-        i, j = b
+    def run(i, j):
         kernel(code[i:j], rising[i:j], d[i:j], lut, int(invalid), table, si[i:j], chars[i:j])
 
-    _run_chunks(run, n, threads)
+    in_chunks(run, n, threads)
     return si, status
 
 
@@ -236,17 +241,6 @@ def _prefetch_intrinsic():
         return types.void(a, i), codegen
 
     return prefetch
-
-
-def _run_chunks(run, n, threads):
-    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
-    workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
-    if workers == 1:
-        for b in bounds:
-            run(b)
-    else:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            list(pool.map(run, bounds))
 
 
 # ---------------------------------------------------------------------------- scalar kernels
