@@ -428,10 +428,10 @@ def _march_numpy(Z, pyr, knots, nseg):  # noqa: C901
                 nl = np.where(L[dn] >= 2, L[dn] - 2, 0)
                 sh = L[dn] - nl
                 for cell, p, d, lim in ((a, pu, du, widths), (b, pv, dv, heights)):
-                    first = cell[dn] << sh
+                    first_child = cell[dn] << sh
                     c = _cell_np(p[dn] + sd * d[dn], d[dn], 2.0 ** nl, lim[nl])
-                    last_child = np.minimum(first + (1 << sh) - 1, lim[nl] - 1)
-                    cell[dn] = np.minimum(np.maximum(c, first), last_child)
+                    last_child = np.minimum(first_child + (1 << sh) - 1, lim[nl] - 1)
+                    cell[dn] = np.minimum(np.maximum(c, first_child), last_child)
                 L[dn] = nl
         # base cells: the exact test
         bz = np.flatnonzero(~coarse)
