@@ -53,7 +53,8 @@ def kernels(engine: str, n: int):
             g["_march_ray"] = inline(raycast._march_ray.py_func)
             if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
                 g["_prefetch"] = _prefetch_intrinsic()
-            for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm"):
+            for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm",
+                         "_k_cp_row", "_k_turn"):
                 if not hasattr(g[name], "py_func"):
                     g[name] = inline(g[name])
             # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
@@ -147,11 +148,12 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
     turn = E is not None
     E = np.eye(3) if E is None else np.ascontiguousarray(E, dtype=np.float64)
 
+    no_sd = np.empty((1, 3))
+
     def run(i, j):
         kernel(np.asarray(C, dtype=np.float64), d[i:j], node[i:j], z[i:j], grad[i:j], X[i:j], hit[i:j], *mp,
-               S, float(sz), turn, E, out[i:j], scratch(mp), np.empty((5, 3, 6)))
-        if sd is not None:
-            np.sqrt(np.abs(np.diagonal(out[i:j], axis1=1, axis2=2), out=sd[i:j]), out=sd[i:j])
+               S, float(sz), turn, E, out[i:j], sd is not None, no_sd if sd is None else sd[i:j], scratch(mp),
+               np.empty((3, 3)))
 
     in_chunks(run, m, threads)
     return out
@@ -588,21 +590,33 @@ def _k_centroid(X, hit):
     return s0, s1, s2, m
 
 
+def _k_cp_row(S, r, x, y, z, a0, a1, a2):
+    """Row ``r`` of the moved ray's covariance Cp = T_C + T_θ·Aᵀ (:func:`_k_sigma`), T's row
+    S[r] + (x, y, z)·S[3:6], (x, y, z) the row of A = −[X − C]×, (a0, a1, a2) = X − C."""
+    t0 = S[r, 0] + x * S[3, 0] + y * S[4, 0] + z * S[5, 0]
+    t1 = S[r, 1] + x * S[3, 1] + y * S[4, 1] + z * S[5, 1]
+    t2 = S[r, 2] + x * S[3, 2] + y * S[4, 2] + z * S[5, 2]
+    t3 = S[r, 3] + x * S[3, 3] + y * S[4, 3] + z * S[5, 3]
+    t4 = S[r, 4] + x * S[3, 4] + y * S[4, 4] + z * S[5, 4]
+    t5 = S[r, 5] + x * S[3, 5] + y * S[4, 5] + z * S[5, 5]
+    # the columns of Aᵀ: A's rows (0, a2, −a1), (−a2, 0, a0), (a1, −a0, 0)
+    return (t0 + t3 * 0.0 + t4 * a2 + t5 * -a1, t1 + t3 * -a2 + t4 * 0.0 + t5 * a0,
+            t2 + t3 * a1 + t4 * -a0 + t5 * 0.0)
+
+
 def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cells, su,
-             sv, nu, nv, stop, S, sz, turn, E, out, sc, work):
+             sv, nu, nv, stop, S, sz, turn, E, out, with_sd, out_sd, sc, J):
     """monoplot._covariance for one chunk of rays, turned by ``E``: E·Σ·Eᵀ (E, N, U for a local
-    pose, the identity otherwise); NaN for the rays without a hit.  ``work`` (5, 3, 6): the
-    chunk's scratch."""
-    J = work[0, :, :3]
-    A = work[1, :, :3]
-    T = work[2]
-    CW = work[3, :, :3]
-    EC = work[4, :, :3]
+    pose, the identity otherwise); NaN for the rays without a hit; with ``with_sd`` their σ
+    (√|diagonal|) into ``out_sd`` too.  ``J`` (3, 3): the chunk's scratch.  The algebra in
+    scalars: through scratch arrays every step waited on a store and its load."""
     for i in range(D.shape[0]):
         if not HIT[i]:
             for r in range(3):
                 for c in range(3):
                     out[i, r, c] = np.nan
+                if with_sd:
+                    out_sd[i, r] = np.nan
             continue
         u, v, z = G[i, 0], G[i, 1], ZS[i]
         zu, zv = GRAD[i, 0], GRAD[i, 1]
@@ -624,40 +638,47 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
         m0, m1, m2 = n0 / nd, n1 / nd, n2 / nd
         a0, a1, a2 = X[i, 0] - C[0], X[i, 1] - C[1], X[i, 2] - C[2]
         # A = −[X − C]× (A·θ = θ × (X − C)); T = S_C· + A·S_θ· (3 × 6), then the moved ray's
-        # Cp = T_C + T_θ·Aᵀ (monoplot._covariance, the same algebra)
-        A[0, 0], A[0, 1], A[0, 2] = 0.0, a2, -a1
-        A[1, 0], A[1, 1], A[1, 2] = -a2, 0.0, a0
-        A[2, 0], A[2, 1], A[2, 2] = a1, -a0, 0.0
-        for r in range(3):
-            for c in range(6):
-                T[r, c] = S[r, c] + A[r, 0] * S[3, c] + A[r, 1] * S[4, c] + A[r, 2] * S[5, c]
-        for r in range(3):
-            for c in range(3):
-                CW[r, c] = T[r, c] + T[r, 3] * A[c, 0] + T[r, 4] * A[c, 1] + T[r, 5] * A[c, 2]
+        # Cp = T_C + T_θ·Aᵀ (monoplot._covariance, the same algebra), a row at a time
+        p00, p01, p02 = _k_cp_row(S, 0, 0.0, a2, -a1, a0, a1, a2)
+        p10, p11, p12 = _k_cp_row(S, 1, -a2, 0.0, a0, a0, a1, a2)
+        p20, p21, p22 = _k_cp_row(S, 2, a1, -a0, 0.0, a0, a1, a2)
         # sliding onto the surface: (I − d·mᵀ)·Cp·(I − d·mᵀ)ᵀ = Cp − d·rᵀ − r·dᵀ + (mᵀ·r)·d·dᵀ,
         # r = Cp·m; the DEM's σ along the ray adds σ_Z²·d·dᵀ/(n·d)²
-        r0 = CW[0, 0] * m0 + CW[0, 1] * m1 + CW[0, 2] * m2
-        r1 = CW[1, 0] * m0 + CW[1, 1] * m1 + CW[1, 2] * m2
-        r2 = CW[2, 0] * m0 + CW[2, 1] * m1 + CW[2, 2] * m2
+        r0 = p00 * m0 + p01 * m1 + p02 * m2
+        r1 = p10 * m0 + p11 * m1 + p12 * m2
+        r2 = p20 * m0 + p21 * m1 + p22 * m2
         sm = m0 * r0 + m1 * r1 + m2 * r2 + sz * sz / (nd * nd)
-        for r in range(3):
-            dr = d0 if r == 0 else (d1 if r == 1 else d2)
-            rr = r0 if r == 0 else (r1 if r == 1 else r2)
-            for c in range(3):
-                dc = d0 if c == 0 else (d1 if c == 1 else d2)
-                rc = r0 if c == 0 else (r1 if c == 1 else r2)
-                CW[r, c] = CW[r, c] - dr * rc - rr * dc + sm * dr * dc
-        if not turn:
-            for r in range(3):
-                for c in range(3):
-                    out[i, r, c] = CW[r, c]
-            continue
-        for r in range(3):
-            for c in range(3):
-                EC[r, c] = E[r, 0] * CW[0, c] + E[r, 1] * CW[1, c] + E[r, 2] * CW[2, c]
-        for r in range(3):
-            for c in range(3):
-                out[i, r, c] = EC[r, 0] * E[c, 0] + EC[r, 1] * E[c, 1] + EC[r, 2] * E[c, 2]
+        q00, q01, q02 = p00 - d0 * r0 - r0 * d0 + sm * d0 * d0, p01 - d0 * r1 - r0 * d1 + sm * d0 * d1, \
+            p02 - d0 * r2 - r0 * d2 + sm * d0 * d2
+        q10, q11, q12 = p10 - d1 * r0 - r1 * d0 + sm * d1 * d0, p11 - d1 * r1 - r1 * d1 + sm * d1 * d1, \
+            p12 - d1 * r2 - r1 * d2 + sm * d1 * d2
+        q20, q21, q22 = p20 - d2 * r0 - r2 * d0 + sm * d2 * d0, p21 - d2 * r1 - r2 * d1 + sm * d2 * d1, \
+            p22 - d2 * r2 - r2 * d2 + sm * d2 * d2
+        if turn:
+            q00, q01, q02, q10, q11, q12, q20, q21, q22 = _k_turn(E, q00, q01, q02, q10, q11, q12, q20, q21, q22)
+        out[i, 0, 0], out[i, 0, 1], out[i, 0, 2] = q00, q01, q02
+        out[i, 1, 0], out[i, 1, 1], out[i, 1, 2] = q10, q11, q12
+        out[i, 2, 0], out[i, 2, 1], out[i, 2, 2] = q20, q21, q22
+        if with_sd:
+            out_sd[i, 0], out_sd[i, 1], out_sd[i, 2] = np.sqrt(abs(q00)), np.sqrt(abs(q11)), np.sqrt(abs(q22))
+
+
+def _k_turn(E, m00, m01, m02, m10, m11, m12, m20, m21, m22):
+    """E·M·Eᵀ of a 3 × 3 matrix given by its entries, as a tuple of its entries (rows)."""
+    x00 = E[0, 0] * m00 + E[0, 1] * m10 + E[0, 2] * m20
+    x01 = E[0, 0] * m01 + E[0, 1] * m11 + E[0, 2] * m21
+    x02 = E[0, 0] * m02 + E[0, 1] * m12 + E[0, 2] * m22
+    x10 = E[1, 0] * m00 + E[1, 1] * m10 + E[1, 2] * m20
+    x11 = E[1, 0] * m01 + E[1, 1] * m11 + E[1, 2] * m21
+    x12 = E[1, 0] * m02 + E[1, 1] * m12 + E[1, 2] * m22
+    x20 = E[2, 0] * m00 + E[2, 1] * m10 + E[2, 2] * m20
+    x21 = E[2, 0] * m01 + E[2, 1] * m11 + E[2, 2] * m21
+    x22 = E[2, 0] * m02 + E[2, 1] * m12 + E[2, 2] * m22
+    return (x00 * E[0, 0] + x01 * E[0, 1] + x02 * E[0, 2], x00 * E[1, 0] + x01 * E[1, 1] + x02 * E[1, 2],
+            x00 * E[2, 0] + x01 * E[2, 1] + x02 * E[2, 2], x10 * E[0, 0] + x11 * E[0, 1] + x12 * E[0, 2],
+            x10 * E[1, 0] + x11 * E[1, 1] + x12 * E[1, 2], x10 * E[2, 0] + x11 * E[2, 1] + x12 * E[2, 2],
+            x20 * E[0, 0] + x21 * E[0, 1] + x22 * E[0, 2], x20 * E[1, 0] + x21 * E[1, 1] + x22 * E[1, 2],
+            x20 * E[2, 0] + x21 * E[2, 1] + x22 * E[2, 2])
 
 
 __all__ = ["cast", "centroid", "in_chunks", "kernels", "map_params", "scratch", "sigma", "statuses"]
