@@ -92,9 +92,7 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     (NaN without a hit) — in the same pass, while the hit's cells are in the cache; with
     ``gradient`` also (n, 2) (∂z/∂u, ∂z/∂v) there, as :meth:`.dem.DEM.sample_with_gradient`."""
     n = len(d)
-    # the kernel writes t, node, code and rising for every ray, the surface's arrays only at the
-    # hits: those are filled with NaN chunk by chunk in the workers (a serial fill of 1 M rows
-    # is a few tens of ms of the caller's thread)
+    # the kernel writes every row of each (NaN where there is no hit), in the workers
     t = np.empty(n)
     node = np.empty((n, 3))
     code = np.empty(n, dtype=np.int8)
@@ -113,10 +111,6 @@ def cast(terrain, kernel, C, d, lo, hi, lmax, max_chords, threads=None, refine=T
     kstop = float(terrain.knot_stop if refine else terrain.phi_stop)
 
     def run(i, j):
-        if surface:
-            zs[i:j] = np.nan
-            ws[i:j] = np.nan
-            grad[i:j] = np.nan
         kernel(C, d[i:j], *mp, dem.heights, pyr.data, pyr.offsets, wid, hei, lo, hi, lm, int(max_chords),
                kstop, bool(terrain.affine or not refine), float(terrain.cell_size), t[i:j], node[i:j],
                code[i:j], rising[i:j], surface, zs[i:j] if surface else zs, ws[i:j] if surface else ws,
@@ -476,6 +470,11 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
         out_t[i] = np.nan
         for ax in range(3):
             out_g[i, ax] = np.nan
+        if surface:
+            out_z[i] = np.nan
+            out_grad[i, 0] = out_grad[i, 1] = np.nan
+            for ax in range(3):
+                out_w[i, ax] = np.nan
         d0, d1, d2 = D[i, 0], D[i, 1], D[i, 2]
         if not (np.isfinite(d0) and np.isfinite(d1) and np.isfinite(d2)):
             out_rising[i] = False
@@ -648,23 +647,25 @@ def _k_sigma(C, D, G, ZS, GRAD, X, HIT, kind, M, Minv, g0, w0, coef, exps, na, n
         r1 = p10 * m0 + p11 * m1 + p12 * m2
         r2 = p20 * m0 + p21 * m1 + p22 * m2
         sm = m0 * r0 + m1 * r1 + m2 * r2 + sz * sz / (nd * nd)
-        q00, q01, q02 = p00 - d0 * r0 - r0 * d0 + sm * d0 * d0, p01 - d0 * r1 - r0 * d1 + sm * d0 * d1, \
-            p02 - d0 * r2 - r0 * d2 + sm * d0 * d2
-        q10, q11, q12 = p10 - d1 * r0 - r1 * d0 + sm * d1 * d0, p11 - d1 * r1 - r1 * d1 + sm * d1 * d1, \
-            p12 - d1 * r2 - r1 * d2 + sm * d1 * d2
-        q20, q21, q22 = p20 - d2 * r0 - r2 * d0 + sm * d2 * d0, p21 - d2 * r1 - r2 * d1 + sm * d2 * d1, \
-            p22 - d2 * r2 - r2 * d2 + sm * d2 * d2
+        q = (p00 - d0 * r0 - r0 * d0 + sm * d0 * d0, p01 - d0 * r1 - r0 * d1 + sm * d0 * d1,
+             p02 - d0 * r2 - r0 * d2 + sm * d0 * d2,
+             p10 - d1 * r0 - r1 * d0 + sm * d1 * d0, p11 - d1 * r1 - r1 * d1 + sm * d1 * d1,
+             p12 - d1 * r2 - r1 * d2 + sm * d1 * d2,
+             p20 - d2 * r0 - r2 * d0 + sm * d2 * d0, p21 - d2 * r1 - r2 * d1 + sm * d2 * d1,
+             p22 - d2 * r2 - r2 * d2 + sm * d2 * d2)
         if turn:
-            q00, q01, q02, q10, q11, q12, q20, q21, q22 = _k_turn(E, q00, q01, q02, q10, q11, q12, q20, q21, q22)
-        out[i, 0, 0], out[i, 0, 1], out[i, 0, 2] = q00, q01, q02
-        out[i, 1, 0], out[i, 1, 1], out[i, 1, 2] = q10, q11, q12
-        out[i, 2, 0], out[i, 2, 1], out[i, 2, 2] = q20, q21, q22
+            q = _k_turn(E, q)
+        out[i, 0, 0], out[i, 0, 1], out[i, 0, 2] = q[0], q[1], q[2]
+        out[i, 1, 0], out[i, 1, 1], out[i, 1, 2] = q[3], q[4], q[5]
+        out[i, 2, 0], out[i, 2, 1], out[i, 2, 2] = q[6], q[7], q[8]
         if with_sd:
-            out_sd[i, 0], out_sd[i, 1], out_sd[i, 2] = np.sqrt(abs(q00)), np.sqrt(abs(q11)), np.sqrt(abs(q22))
+            out_sd[i, 0], out_sd[i, 1] = np.sqrt(abs(q[0])), np.sqrt(abs(q[4]))
+            out_sd[i, 2] = np.sqrt(abs(q[8]))
 
 
-def _k_turn(E, m00, m01, m02, m10, m11, m12, m20, m21, m22):
-    """E·M·Eᵀ of a 3 × 3 matrix given by its entries, as a tuple of its entries (rows)."""
+def _k_turn(E, m):
+    """E·M·Eᵀ of a 3 × 3 matrix M given by its entries ``m`` (rows), as a tuple of its entries."""
+    m00, m01, m02, m10, m11, m12, m20, m21, m22 = m
     x00 = E[0, 0] * m00 + E[0, 1] * m10 + E[0, 2] * m20
     x01 = E[0, 0] * m01 + E[0, 1] * m11 + E[0, 2] * m21
     x02 = E[0, 0] * m02 + E[0, 1] * m12 + E[0, 2] * m22

@@ -207,9 +207,9 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
         while L < top and float(1 << L) < ext:
             L += 1
         s = sa
-        size = float(1 << L)
-        a = _cell(p0u + s * du, du, size, wid[L])
-        b = _cell(p0v + s * dv, dv, size, hei[L])
+        inv = 1.0 / float(1 << L)
+        a = _cell(p0u + s * du, du, inv, wid[L])
+        b = _cell(p0v + s * dv, dv, inv, hei[L])
         result = MISS
         guard = 4 * (nx + ny) * (top + 2) + 64
         while guard > 0:
@@ -239,8 +239,8 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
                     # between would mostly be descended through (each level a visit), and a
                     # block of it the ray passes over is crossed in two steps instead of one
                     nl = L - 2 if L >= 2 else 0
-                    a, b = _descend(a, b, L - nl, p0u + s * du, p0v + s * dv, du, dv, float(1 << nl),
-                                    wid[nl], hei[nl])
+                    a, b = _descend(a, b, L - nl, p0u + s * du, p0v + s * dv, du, dv,
+                                    1.0 / float(1 << nl), wid[nl], hei[nl])
                     L = nl
             else:
                 z00, z10 = Z[b, a], Z[b, a + 1]
@@ -298,20 +298,22 @@ def _march_ray(kn, nseg, Z, pyr, offs, wid, hei):  # noqa: C901
     return MISS, -1, np.nan
 
 
-def _descend(a, b, sh, pu, pv, du, dv, size, w, h):
-    """The block, ``sh`` levels down (``size`` base cells a side, ``w`` × ``h`` of them), inside
+def _descend(a, b, sh, pu, pv, du, dv, inv, w, h):
+    """The block, ``sh`` levels down (1/``inv`` base cells a side, ``w`` × ``h`` of them), inside
     block (a, b) that holds the point (pu, pv): the one ahead on a boundary, as :func:`_cell`."""
     span = (1 << sh) - 1
     a0, b0 = a << sh, b << sh
-    na = min(max(_cell(pu, du, size, w), a0), a0 + span)
-    nb = min(max(_cell(pv, dv, size, h), b0), b0 + span)
+    na = min(max(_cell(pu, du, inv, w), a0), a0 + span)
+    nb = min(max(_cell(pv, dv, inv, h), b0), b0 + span)
     return min(na, w - 1), min(nb, h - 1)
 
 
-def _cell(p, d, size, w):
-    """The cell (of ``size`` base cells) holding coordinate p, the one ahead when p lies on a
-    boundary and the ray goes down; clamped into 0 … w − 1."""
-    x = p / size
+def _cell(p, d, inv, w):
+    """The cell (of 1/``inv`` base cells, a power of two) holding coordinate p, the one ahead
+    when p lies on a boundary and the ray goes down; clamped into 0 … w − 1.  A product, not a
+    quotient: scaling by a power of two is exact either way, and a division is the slowest
+    step on the march's path from one block to the next."""
+    x = p * inv
     c = int(np.floor(x))
     if d < 0 and c == x:
         c -= 1
