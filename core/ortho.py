@@ -375,14 +375,13 @@ def _block_sources(terrain, grid: _Grid, bx, by, w, h):
 
 def _own_ray_sees(terrain, grid, u, v, z):
     """Whether the ray from the camera to each ground point (DEM grid space) first meets the
-    ground there, within the tolerance."""
-    from .monoplot import intersect_rays
-
+    ground there, within the tolerance: the distance to the cast's first hit is all it needs
+    (not the hits' statuses, points and frames a monoplot computes)."""
     pose = terrain.pose
     d = terrain.to_work(u, v, z) - pose.position
     dist = np.linalg.norm(d, axis=1)
-    hits = intersect_rays(terrain, pose.position, d / dist[:, None], with_sigma=False)
-    t = np.where(np.isfinite(hits.distance), hits.distance, np.inf)
+    t = terrain.cast(pose.position, d / dist[:, None])[0]
+    t = np.where(np.isfinite(t), t, np.inf)
     return t >= dist - grid.tol
 
 

@@ -27,7 +27,8 @@ from . import raycast
 from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the compiled one replaces it
 
 AFFINE, POLY, LATTICE = 0, 1, 2
-_CHUNK = 32768  # rays a task: few enough tasks that handing them out costs nothing
+_CHUNK = 8192  # rays a task: handing them out costs nothing, and the workers end together (a
+# million rays make 123 tasks: the one that runs alone at the end is under 1 % of the work)
 _KERNELS = None
 _HELPERS = {}  # the per-ray passes' kernels (statuses, centroid), compiled with the others
 
@@ -516,6 +517,8 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
         if code != 0:  # not a HIT
             continue
         th = tk[seg] + s * (tk[seg + 1] - tk[seg])
+        sampled = False
+        z = zu = zv = np.nan
         for ax in range(3):
             g[ax] = kn[seg, ax] + s * (kn[seg + 1, ax] - kn[seg, ax])
         if not affine:
@@ -539,18 +542,21 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
                     g[ax] += dt * gd[ax]
                 if not abs(dt) > 1e-7:
                     break
-            z, _, _ = _k_dem(Z, g[0], g[1])
+            z, zu, zv = _k_dem(Z, g[0], g[1])
+            sampled = True  # the surface under g: its height and gradient, read once
             if not (np.isfinite(z) and abs(g[2] - z) < 1e-3):  # keep the chord's answer
                 th = t0
                 for ax in range(3):
                     g[ax] = kn[seg, ax] + s * (kn[seg + 1, ax] - kn[seg, ax])
+                sampled = False
         out_t[i] = th
         for ax in range(3):
             out_g[i, ax] = g[ax]
         steady = abs(g[0] - (2.0 * hu1 - hu2)) < 8.0 and abs(g[1] - (2.0 * hv1 - hv2)) < 8.0
         hu2, hv2, hu1, hv1 = hu1, hv1, g[0], g[1]
         if surface:
-            z, zu, zv = _k_dem(Z, g[0], g[1])
+            if not sampled:
+                z, zu, zv = _k_dem(Z, g[0], g[1])
             if not np.isfinite(z):
                 z = g[2]
             out_z[i] = z
