@@ -122,6 +122,11 @@ def orthophoto_figures(tmp, dem):
     for frame in ("local", "grid"):
         ter = terrain_for(report(frame), dem)
         intersect(ter.pose, np.full((50_000, 2), 2000.0), ter)  # the ray kernels loaded first
+        # and the orthophoto's (classification, resampling, halvings: a coarse map has them all),
+        # so that a first run after an edit or in a fresh clone times the work, not the compiler
+        w0 = time.perf_counter()
+        orthorectify(tmp / "photo.jpg", ter.pose, ter, 3.0, tmp / f"warm_{frame}.tif")
+        line(f"  numba compile / cache load, a 3 m map ({frame})", time.perf_counter() - w0, 0.0)
         wall, cpu, res = timed(lambda ter=ter, frame=frame: orthorectify(
             tmp / "photo.jpg", ter.pose, ter, None, tmp / f"ortho_{frame}.tif"))
         c = res.counts
