@@ -27,8 +27,8 @@ from . import raycast
 from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the compiled one replaces it
 
 AFFINE, POLY, LATTICE = 0, 1, 2
-_CHUNK = 8192  # rays a task: handing them out costs nothing, and the workers end together (a
-# million rays make 123 tasks: the one that runs alone at the end is under 1 % of the work)
+_CHUNK = 32768  # rays a task: few enough tasks that handing them out costs nothing (8192 made the
+# per-chunk numpy passes, the rays and the points in the control's CRS, cost 30 % more CPU)
 _KERNELS = None
 _HELPERS = {}  # the per-ray passes' kernels (statuses, centroid), compiled with the others
 
