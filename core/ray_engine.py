@@ -604,7 +604,8 @@ def _k_cp_row(S, r, x, y, z, a0, a1, a2):
     t3 = S[r, 3] + x * S[3, 3] + y * S[4, 3] + z * S[5, 3]
     t4 = S[r, 4] + x * S[3, 4] + y * S[4, 4] + z * S[5, 4]
     t5 = S[r, 5] + x * S[3, 5] + y * S[4, 5] + z * S[5, 5]
-    # the columns of Aᵀ: A's rows (0, a2, −a1), (−a2, 0, a0), (a1, −a0, 0)
+    # the columns of Aᵀ: A's rows (0, a2, −a1), (−a2, 0, a0), (a1, −a0, 0) — its zeros multiplied
+    # too, as the scratch arrays' loops did: the same numbers, a NaN or an infinity in S included
     return (t0 + t3 * 0.0 + t4 * a2 + t5 * -a1, t1 + t3 * -a2 + t4 * 0.0 + t5 * a0,
             t2 + t3 * a1 + t4 * -a0 + t5 * 0.0)
 
