@@ -51,23 +51,24 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
     """out (h, w): 0 nothing to show, 1 seen, 2 hidden, 255 undecided (its own ray decides).
 
     S (nh, nw, 2) source pixels and D (nh, nw) distances on the lattice of every ``step``-th
-    map pixel, F (nh, nw) in front of the camera; U, V (h, w) the map pixels' DEM node
+    map pixel (a power of two), F (nh, nw) in front of the camera; U, V (h, w) the map pixels' DEM node
     coordinates; Dm the depth map (rows, cols) of every ``dm_step``-th image pixel.
     """
     h, w = out.shape
     nh, nw = D.shape
     zy, zx = Z.shape
     my, mx = Dm.shape
+    inv = 1.0 / step  # step, a power of two: × its inverse is ÷ it exactly, without a division a pixel
     for i in range(h):
         ia = min(i // step, nh - 2) if nh > 1 else 0
-        fy = (i - ia * step) / step if nh > 1 else 0.0
+        fy = (i - ia * step) * inv if nh > 1 else 0.0
         jc, jn = 0, step  # j // step, kept by counting: no integer division a pixel (a tenth of it)
         for j in range(w):
             if j == jn:
                 jc += 1
                 jn += step
             ja = min(jc, nw - 2) if nw > 1 else 0
-            fx = (j - ja * step) / step if nw > 1 else 0.0
+            fx = (j - ja * step) * inv if nw > 1 else 0.0
             out[i, j] = 0
             if nh > 1 and nw > 1:
                 if not (F[ia, ja] and F[ia, ja + 1] and F[ia + 1, ja] and F[ia + 1, ja + 1]):
@@ -125,7 +126,7 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump
     """out[i, j, :] for every seen map pixel (i, j) of a block: the image window ``img`` (rows,
     cols, bands: pixel-interleaved, the bands of a pixel side by side in memory; its pixel
     (0, 0) is the image's (x0, y0)) interpolated bilinearly at the source point the lattice
-    ``col``, ``row`` (nh, nw, every ``step``-th map pixel) gives it.
+    ``col``, ``row`` (nh, nw, every ``step``-th map pixel, a power of two) gives it.
 
     The lattice is interpolated as :func:`_k_classify` does; the image as GDAL's bilinear warp
     kernel does (pixel centres at +0.5, the four neighbours clamped to the window, integer types
@@ -135,9 +136,10 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump
     wh, ww, nb = img.shape
     h, w = seen.shape
     nh, nw = col.shape
+    inv = 1.0 / step  # as in _k_classify: step is a power of two
     for i in range(h):
         ia = min(i // step, nh - 2)
-        fy = (i - ia * step) / step
+        fy = (i - ia * step) * inv
         jc, jn = 0, step  # j // step, kept by counting (no division per pixel), and its next start
         for j in range(w):
             if j == jn:
@@ -146,7 +148,7 @@ def _k_resample(img, x0, y0, col, row, step, seen, integer, lo, hi, nodata, bump
             if not seen[i, j]:
                 continue
             ja = min(jc, nw - 2)
-            fx = (j - ja * step) / step
+            fx = (j - ja * step) * inv
             w00, w10 = (1 - fx) * (1 - fy), fx * (1 - fy)
             w01, w11 = (1 - fx) * fy, fx * fy
             c = w00 * col[ia, ja] + w10 * col[ia, ja + 1] + w01 * col[ia + 1, ja] + w11 * col[ia + 1, ja + 1]
