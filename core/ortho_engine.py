@@ -22,7 +22,6 @@ import numpy as np
 from . import raycast
 
 AMBIGUOUS = 255
-_COMPILED = {}  # name → compiled kernel(s), each compiled (or loaded from the disk cache) once
 
 
 def _compiled(name, engine, n, build):
@@ -31,15 +30,13 @@ def _compiled(name, engine, n, build):
     ``engine="numpy"``, no numba, or ``auto`` for a few points before anything is compiled)."""
     if raycast._kernel(engine, n) is None:
         return None
-    k = _COMPILED.get(name)
-    if k is None:
-        with raycast.BUILD_LOCK:  # the orthophoto's block threads ask at once: built once
-            k = _COMPILED.get(name)
-            if k is None:
-                import numba
 
-                k = _COMPILED[name] = build(raycast.pose_use_jit(numba))
-    return k
+    def make():
+        import numba
+
+        return build(raycast.pose_use_jit(numba))
+
+    return raycast.built("ortho." + name, make)  # the orthophoto's block threads ask at once
 
 
 def kernel(engine: str, n: int):
@@ -51,8 +48,8 @@ def _k_classify(S, D, F, step, U, V, Z, Dm, dm_step, tol0, width, height, out): 
     """out (h, w): 0 nothing to show, 1 seen, 2 hidden, 255 undecided (its own ray decides).
 
     S (nh, nw, 2) source pixels and D (nh, nw) distances on the lattice of every ``step``-th
-    map pixel (a power of two), F (nh, nw) in front of the camera; U, V (h, w) the map pixels' DEM node
-    coordinates; Dm the depth map (rows, cols) of every ``dm_step``-th image pixel.
+    map pixel (a power of two), F (nh, nw) in front of the camera; U, V (h, w) the map pixels'
+    DEM node coordinates; Dm the depth map (rows, cols) of every ``dm_step``-th image pixel.
     """
     h, w = out.shape
     nh, nw = D.shape

@@ -18,8 +18,6 @@ from __future__ import annotations
 
 import inspect
 import math
-import os
-from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 
@@ -29,43 +27,41 @@ from .raycast import _march_ray  # noqa: F401 - a global of the kernels: the com
 AFFINE, POLY, LATTICE = 0, 1, 2
 _CHUNK = 32768  # rays a task: few enough tasks that handing them out costs nothing (8192 made the
 # per-chunk numpy passes, the rays and the points in the control's CRS, cost 30 % more CPU)
-_KERNELS = None
 _HELPERS = {}  # the per-ray passes' kernels (statuses, centroid), compiled with the others
 
 
 def kernels(engine: str, n: int):
     """(cast, sigma) compiled kernels, or None for the numpy path (the rules of
     :func:`.raycast._kernel`: ``auto`` compiles for many rays, or once loaded)."""
-    global _KERNELS
     if raycast._kernel(engine, n) is None:
         return None
-    if _KERNELS is None:
-        with raycast.BUILD_LOCK:
-            if _KERNELS is not None:
-                return _KERNELS
-            import numba
+    return raycast.built("ray_engine", _build)
 
-            raycast.compile_helpers(numba)
-            # the small helpers inlined: a call that passes a dozen arrays costs more (reference
-            # counting) than the helper's arithmetic
-            inline = raycast.pose_use_jit(numba, inline="always")
-            g = globals()
-            # the march inlined too: a call per ray that passes seven arrays costs as much
-            g["_march_ray"] = inline(raycast._march_ray.py_func)
-            if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
-                g["_prefetch"] = _prefetch_intrinsic()
-            for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm",
-                         "_k_cp_row", "_k_turn"):
-                if not hasattr(g[name], "py_func"):
-                    g[name] = inline(g[name])
-            # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
-            # without numba's runtime: with it every array handed to an inlined helper is counted
-            # in and out (an atomic add per array per call, a hundred a ray: a quarter of the cast's
-            # time, and more when two threads bump the same shared arrays' counts)
-            bare = raycast.pose_use_jit(numba, _nrt=False)
-            _KERNELS = (bare(_k_cast), bare(_k_sigma))
-            _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
-    return _KERNELS
+
+def _build():
+    """The (cast, sigma) kernels compiled, and the per-ray passes' into :data:`_HELPERS`."""
+    import numba
+
+    raycast.compile_helpers(numba)
+    # the small helpers inlined: a call that passes a dozen arrays costs more (reference
+    # counting) than the helper's arithmetic
+    inline = raycast.pose_use_jit(numba, inline="always")
+    g = globals()
+    # the march inlined too: a call per ray that passes seven arrays costs as much
+    g["_march_ray"] = inline(raycast._march_ray.py_func)
+    if inspect.isfunction(g["_prefetch"]):  # the compiled hint (an intrinsic), once
+        g["_prefetch"] = _prefetch_intrinsic()
+    for name in ("_k_psi3", "_k_psi", "_k_fix", "_k_phi", "_k_jac3", "_k_jac", "_k_dem", "_k_warm",
+                 "_k_cp_row", "_k_turn"):
+        if not hasattr(g[name], "py_func"):
+            g[name] = inline(g[name])
+    # the two kernels allocate nothing (their scratch comes in as arguments), so they compile
+    # without numba's runtime: with it every array handed to an inlined helper is counted in and
+    # out (an atomic add per array per call, a hundred a ray: a quarter of the cast's time, and
+    # more when two threads bump the same shared arrays' counts)
+    bare = raycast.pose_use_jit(numba, _nrt=False)
+    _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
+    return bare(_k_cast), bare(_k_sigma)
 
 
 def map_params(terrain):
@@ -156,15 +152,8 @@ def sigma(terrain, kernel, C, d, node, z, grad, X, S, sz, hit, E=None, out=None,
 
 def in_chunks(run, n, threads=None):
     """``run(i, j)`` over the kernels' chunks of ``n`` rays, on the worker threads (one a CPU,
-    or ``threads``)."""
-    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
-    workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
-    if workers == 1:
-        for i, j in bounds:
-            run(i, j)
-    else:
-        with ThreadPoolExecutor(max_workers=workers) as pool:
-            list(pool.map(lambda b: run(*b), bounds))
+    or ``threads``): :func:`.raycast.in_chunks` with these kernels' chunk."""
+    raycast.in_chunks(run, n, _CHUNK, threads)
 
 
 def statuses(code, rising, d, lut, invalid, names, threads=None):

@@ -34,11 +34,12 @@ from .i18n import N_
 HIT, MISS, BELOW, ENTERS_BELOW, NO_DATA = 0, 1, 2, 3, 4
 ENGINES = ("auto", "numpy", "numba")
 _CHUNK = 16384
-_KERNEL = None
 AUTO_NUMBA_FROM = 20_000  # rays: fewer are marched by numpy unless the kernel is loaded already
 # the pose-use kernels are built (decorated, their helpers swapped for compiled ones) by one
-# thread at a time: the orthophoto's worker threads ask for them at once
+# thread at a time: the orthophoto's worker threads ask for them at once (re-entrant: a build
+# may ask for another kernel)
 BUILD_LOCK = threading.RLock()
+_BUILT = {}  # name → what built() made of it (False: numba is missing)
 
 
 def march(dem, knots, nseg=None, engine: str = "auto", threads=None):
@@ -80,20 +81,25 @@ def march(dem, knots, nseg=None, engine: str = "auto", threads=None):
     code = np.full(n, MISS, dtype=np.int8)
     wid, hei = _level_sizes(dem, pyr)
     args = (dem.heights, pyr.data, pyr.offsets, wid, hei)
-    bounds = [(i, min(n, i + _CHUNK)) for i in range(0, n, _CHUNK)]
 
-    def run(b):
-        i, j = b
+    def run(i, j):
         kernel(knots[i:j], nseg[i:j], *args, seg[i:j], s[i:j], code[i:j])
 
+    in_chunks(run, n, _CHUNK, threads)
+    return seg, s, code
+
+
+def in_chunks(run, n, chunk, threads=None):
+    """``run(i, j)`` over the chunks of ``chunk`` rays of ``n``, on worker threads (one a CPU, or
+    ``threads``): the compiled kernels let go of the GIL."""
+    bounds = [(i, min(n, i + chunk)) for i in range(0, n, chunk)]
     workers = max(1, min(int(threads or os.cpu_count() or 1), len(bounds)))
     if workers == 1:
-        for b in bounds:
-            run(b)
+        for i, j in bounds:
+            run(i, j)
     else:
         with ThreadPoolExecutor(max_workers=workers) as pool:
-            list(pool.map(run, bounds))
-    return seg, s, code
+            list(pool.map(lambda b: run(*b), bounds))
 
 
 def _level_sizes(dem, pyr):
@@ -107,16 +113,23 @@ def _level_sizes(dem, pyr):
 def _kernel(engine, n=None):
     """The compiled march, or None for the numpy engine.  ``auto`` compiles it (a few seconds
     the first time, then from numba's cache) only for this many rays at once, or once loaded."""
-    global _KERNEL
     if engine == "numpy" or (engine == "auto" and os.environ.get("RESECT_RAY_ENGINE") == "numpy"):
         return None
-    if engine == "auto" and _KERNEL is None and n is not None and n < AUTO_NUMBA_FROM:
+    if engine == "auto" and "march" not in _BUILT and n is not None and n < AUTO_NUMBA_FROM:
         return None
-    if _KERNEL is None:
+    return built("march", lambda: _build_kernel(engine)) or None
+
+
+def built(name, build):
+    """``build()``'s result for ``name``, made once in the process: the first thread to ask
+    builds it, the others asking meanwhile wait for it (:data:`BUILD_LOCK`)."""
+    k = _BUILT.get(name)
+    if k is None:
         with BUILD_LOCK:
-            if _KERNEL is None:
-                _KERNEL = _build_kernel(engine)
-    return _KERNEL or None
+            k = _BUILT.get(name)
+            if k is None:
+                k = _BUILT[name] = build()
+    return k
 
 
 def _build_kernel(engine):
