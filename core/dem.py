@@ -108,6 +108,11 @@ class DEM:
     def height_range(self) -> Tuple[float, float]:
         return float(np.nanmin(self.heights)), float(np.nanmax(self.heights))
 
+    @cached_property
+    def mean_height(self) -> float:
+        """The mean of the heights there are (NaN for a DEM without any)."""
+        return float(np.nanmean(self.heights))
+
     # ------------------------------------------------------------------ the surface
     def sample(self, u, v) -> np.ndarray:
         """Bilinear heights at node-grid coordinates; NaN off the grid or in a no-data cell."""

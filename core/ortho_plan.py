@@ -47,7 +47,7 @@ class _DepthMap:
 
 def _plan(terrain, resolution) -> _Grid:
     from .footprint import footprint
-    from .projection import ray
+    from .monoplot import _rays
 
     pose = terrain.pose
     cam = pose.camera
@@ -55,8 +55,8 @@ def _plan(terrain, resolution) -> _Grid:
     step = max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
     # a uniform lattice: its last row and column may lie just past the border (rays all the same)
     cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
-    rays = ray(pose, np.column_stack([cc.ravel(), rr.ravel()]))
-    t, node, code, _ = terrain.cast(rays.origin, rays.directions, refine=False)  # a depth map: cm do
+    origin, d = _rays(terrain, np.column_stack([cc.ravel(), rr.ravel()]), None)  # in the workers
+    t, node, code, _ = terrain.cast(origin, d, refine=False)  # a depth map: cm do
     ok = (code == 0) & np.isfinite(t)  # raycast.HIT
     if not ok.any():
         raise ResectError(N_("orthorectify: no part of the image meets the DEM"), field="dem")
@@ -71,16 +71,11 @@ def _plan(terrain, resolution) -> _Grid:
     pts = pts[np.all(np.isfinite(pts), axis=1)]
     xmin, ymin = pts[:, 0].min(), pts[:, 1].min()
     xmax, ymax = pts[:, 0].max(), pts[:, 1].max()
-    # ground sampling distance between neighbouring lattice hits, per image pixel
-    Wk = (rays.origin + np.where(ok, t, np.nan)[:, None] * rays.directions).reshape(cc.shape + (3,))
-    gx = np.linalg.norm(Wk[:, 1:] - Wk[:, :-1], axis=-1) / step
-    gy = np.linalg.norm(Wk[1:] - Wk[:-1], axis=-1) / step
-    g = np.concatenate([gx[np.isfinite(gx)], gy[np.isfinite(gy)]])
-    gsd = float(np.median(g)) if g.size else terrain.cell_size
     per_m = _units_per_metre(pose, 0.5 * (xmin + xmax), 0.5 * (ymin + ymax))
-    area_m2 = _polygon_area(fp.polygon) / (per_m[0] * per_m[1])
     if resolution is None:
-        res = max(gsd, math.sqrt(max(area_m2, 0.0) / (W * H)))
+        area_m2 = _polygon_area(fp.polygon) / (per_m[0] * per_m[1])
+        res = max(_gsd(origin, d, t, ok, cc.shape, step, terrain.cell_size),
+                  math.sqrt(max(area_m2, 0.0) / (W * H)))
         res = float(f"{res:.2g}") if res > 0 else terrain.cell_size
     else:
         res = float(resolution)
@@ -93,7 +88,26 @@ def _plan(terrain, resolution) -> _Grid:
         raise ResectError(N_("--resolution: {res:g} m makes a map of {nx} × {ny} pixels; give a coarser "
                              "one").format(res=res, nx=nx, ny=ny), field="resolution")
     tol = 1.5 * terrain.cell_size + 0.5 * res
-    return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, float(np.nanmean(terrain.dem.heights)))
+    return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, terrain.dem.mean_height)
+
+
+def _gsd(origin, d, t, ok, shape, step, fallback) -> float:
+    """The median ground distance between neighbouring lattice hits, per image pixel."""
+    Wk = (origin + np.where(ok, t, np.nan)[:, None] * d).reshape(shape + (3,))
+    g = np.sqrt(np.concatenate([_squared_distances(Wk[:, 1:], Wk[:, :-1]).ravel(),
+                                _squared_distances(Wk[1:], Wk[:-1]).ravel()])) / step
+    g = g[np.isfinite(g)]
+    return float(np.median(g)) if g.size else fallback
+
+
+def _squared_distances(a, b):
+    """|a − b|² along the last axis (3), summed in the order np.linalg.norm sums it, without
+    its temporaries."""
+    e = a - b
+    s = e[..., 0] * e[..., 0]
+    s += e[..., 1] * e[..., 1]
+    s += e[..., 2] * e[..., 2]
+    return s
 
 
 def _units_per_metre(pose, x, y):
