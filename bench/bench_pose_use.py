@@ -13,7 +13,10 @@ the figures.  The world is synthetic and seeded, written to a temporary folder:
 Figures (wall-clock, this process's CPU time over all its threads and that divided by the CPU
 count — the compiled kernels and the orthophoto's blocks run on one thread per CPU —, and the
 load average at the end of each figure: on two shared cores the wall time of the same run
-varies several-fold with it):
+varies several-fold with it).  The host's state is printed at the start and the end: a fixed
+reference load's time (:func:`reference`) and the CPU time the hypervisor gave to other guests
+(steal): on a shared virtual machine the same code runs up to twice as slow while another guest
+is busy on the same cores, and these two lines say when a run was made in such a period:
 
 - the DEM read (GDAL, once) and its max mipmap, and the pose's terrain (PROJ on a lattice):
   "after load" excludes them;
@@ -107,6 +110,49 @@ def timed(fn, reps=1):
     return float(np.median(walls)), float(np.median(cpus)), out
 
 
+def cpu_ticks():
+    """(steal, all) of the machine's CPU ticks so far (Linux's /proc/stat), or None: the steal
+    ticks are those the hypervisor gave to another guest while this one had work."""
+    try:
+        with open("/proc/stat") as f:
+            fields = [int(x) for x in f.readline().split()[1:9]]
+    except (OSError, ValueError):
+        return None
+    return fields[7], sum(fields)
+
+
+def reference():
+    """A fixed load to tell the host's state by: two threads each sorting 4 M random floats
+    (numpy lets go of the GIL), best of three, s.  Its time swings with the host's other guests
+    as the kernels' do; its code does not change with this project's."""
+    import threading
+
+    rng = np.random.default_rng(7)
+    arrays = [rng.random(4_000_000) for _ in range(2)]
+    best = np.inf
+    for _ in range(3):
+        work = [a.copy() for a in arrays]
+        threads = [threading.Thread(target=np.ndarray.sort, args=(w,)) for w in work]
+        w0 = time.perf_counter()
+        for t in threads:
+            t.start()
+        for t in threads:
+            t.join()
+        best = min(best, time.perf_counter() - w0)
+    return best
+
+
+def host_state(label, ticks0=None):
+    """The reference load's time and, since ``ticks0`` (:func:`cpu_ticks`), the share of CPU time
+    the host gave to other guests."""
+    text = f"{label}: reference load (2 threads sorting 4 M floats each) {reference():.2f} s"
+    ticks = cpu_ticks()
+    if ticks0 is not None and ticks is not None and ticks[1] > ticks0[1]:
+        steal = 100 * (ticks[0] - ticks0[0]) / (ticks[1] - ticks0[1])
+        text += f"; CPU time taken by the host's other guests (steal) since the start {steal:.1f} %"
+    print(text, flush=True)
+
+
 def line(label, wall, cpu, extra=""):
     """One figure: wall, this process's CPU over all its threads, CPU / threads (the wall time
     the work needs on as many free cores) and the load average when it ended."""
@@ -146,6 +192,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     reps = 1 if args.quick else args.reps
     print(f"bench_pose_use: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at the start")
+    ticks0 = cpu_ticks()
+    host_state("the host at the start")
     with tempfile.TemporaryDirectory(prefix="resect-bench-") as tmpdir:
         tmp = Path(tmpdir)
         write_dem(tmp / "dem.tif", 4096, 1.0)
@@ -156,6 +204,7 @@ def main(argv=None) -> int:
         if args.ortho_only:
             orthophoto_figures(tmp, dem)
             print(f"load average {os.getloadavg()[0]:.1f} at the end; target: ortho 24 MP ≤ 10 s")
+            host_state("the host at the end", ticks0)
             return 0
         cc, rr = np.meshgrid(np.linspace(0.5, CAM.width - 0.5, 1000),
                              np.linspace(0.5, CAM.height - 0.5, 1000))
@@ -196,10 +245,12 @@ def main(argv=None) -> int:
             del big, ter
         if args.no_ortho:
             print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
+            host_state("the host at the end", ticks0)
             return 0
         orthophoto_figures(tmp, dem)
     print(f"load average {os.getloadavg()[0]:.1f} at the end; targets: 1 M rays ≤ 2 s, ortho 24 MP ≤ 10 s, "
           "≥ 1 M rays/s on the 10k DEM")
+    host_state("the host at the end", ticks0)
     return 0
 
 
