@@ -48,13 +48,13 @@ def use_table():
 # exact powers of ten (float(10**k) is exact up to 10**22)
 POW10 = np.array([float(10**k) for k in range(23)])
 
-_SCANNER = _WRITER = _LINES = None
+_SCANNER = _WRITER = _LINES = _TABLE = None
 _NAME = __name__.rpartition(".")[2]
 
 
 def _compile(numba):
     """Compile (or load from the disk cache) the scanner and the row writer, once per process."""
-    global _SCANNER, _WRITER, _LINES
+    global _SCANNER, _WRITER, _LINES, _TABLE
     if _SCANNER is None:
         jit = jit_cache.jit(numba, "csv", nogil=True)
         # the helpers first: compiled code resolves them as module globals when it is compiled
@@ -65,7 +65,7 @@ def _compile(numba):
         here["_k_repr"] = kernel_repr._k_repr
         for name in ("_k_not_plain", "_k_int"):
             here[name] = jit(here[name])
-        _SCANNER, _WRITER, _LINES = jit(_k_scan), jit(_k_csv_rows), jit(_k_lines)
+        _SCANNER, _WRITER, _LINES, _TABLE = jit(_k_scan), jit(_k_csv_rows), jit(_k_lines), jit(_k_table_rows)
 
 
 def line_count(numba, b) -> int:
@@ -86,11 +86,17 @@ def writer(numba):
     return _WRITER
 
 
+def table_writer(numba):
+    """The compiled :func:`_k_table_rows`."""
+    _compile(numba)
+    return _TABLE
+
+
 def scanner_is_warm() -> bool:
-    """True when the compiled scanner and writer are in this process or in the disk cache (no
+    """True when the compiled scanner and writers are in this process or in the disk cache (no
     numba import)."""
-    return _SCANNER is not None or (jit_cache.is_warm("csv", f"{_NAME}._k_scan")
-                                    and jit_cache.is_warm("csv", f"{_NAME}._k_csv_rows"))
+    return _SCANNER is not None or all(jit_cache.is_warm("csv", f"{_NAME}.{k}")
+                                       for k in ("_k_scan", "_k_csv_rows", "_k_table_rows"))
 
 
 def _k_scan(buf, start, stop, delim, roles, words, wlen, wcode, pow10, line0, out_line, out_ls, out_le,
@@ -356,6 +362,37 @@ def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, w
         for k in range(extra_s[b], extra_e[b]):
             out[p] = extra[k]
             p += 1
+        out[p] = 10
+        p += 1
+    return p
+
+
+def _k_table_rows(ids, id_len, num, bits, k, code, cells, cell_off, out):
+    """A point table's rows ``id,num…,status,num…\n``: the id's bytes ``ids[b, :id_len[b]]``
+    (already CSV-quoted where needed), the numbers ``num[b, :k]``, the status cell
+    ``cells[cell_off[code[b]]:cell_off[code[b] + 1]]``, the numbers ``num[b, k:]``; every number
+    as ``repr`` writes it, empty where not finite (``bits`` their IEEE bits).  Returns the bytes
+    written."""
+    p = 0
+    for b in range(num.shape[0]):
+        for q in range(id_len[b]):
+            out[p] = ids[b, q]
+            p += 1
+        for j in range(num.shape[1]):
+            if j == k:
+                out[p] = 44
+                p += 1
+                for q in range(cell_off[code[b]], cell_off[code[b] + 1]):
+                    out[p] = cells[q]
+                    p += 1
+            out[p] = 44
+            p = _k_repr(num[b, j], bits[b, j], out, p + 1)
+        if k == num.shape[1]:
+            out[p] = 44
+            p += 1
+            for q in range(cell_off[code[b]], cell_off[code[b] + 1]):
+                out[p] = cells[q]
+                p += 1
         out[p] = 10
         p += 1
     return p

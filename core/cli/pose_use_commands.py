@@ -12,7 +12,7 @@ import io
 import math
 import sys
 
-from ..atomic import write_text_atomic
+from ..atomic import write_bytes_atomic
 from ..errors import ResectError
 from ..i18n import N_, translate_message
 from ..textfile import read_text
@@ -105,15 +105,17 @@ def _dem_options(p, required):
 
 
 # ---------------------------------------------------------------------------- handlers
+_GROUPS = {"project": (("X", "Y", "Z"),), "monoplot": (("col", "row"), ("x", "y"))}  # the tables' columns
+
+
 def _project_command(args) -> int:
     from ..pose import Pose
     from ..projection import project
 
     pose = Pose.from_report(args.report)
-    ids, values = _read_table(args.ground, (("X", "Y", "Z"),), "ground points")
+    ids, values = _read_table(args.ground, _GROUPS["project"], "ground points")
     pr = project(pose, values[0])
-    rows = [[pid, _num(c), _num(r), st] for pid, (c, r), st in zip(ids, pr.pixels, pr.status)]
-    _emit(args.output, _csv(["id", "col", "row", "status"], rows))
+    _emit(args.output, _table(["id", "col", "row", "status"], ids, pr.pixels, pr.status))
     return 0
 
 
@@ -125,9 +127,8 @@ def _monoplot_command(args) -> int:
     ids, (kind, xy) = _read_image_points(args.points)
     dem = _read_dem(args)
     g = intersect(pose, xy if kind == "px" else None, dem, photo=xy if kind == "mm" else None)
-    rows = [[pid, *(_num(v) for v in p), st, *(_num(v) for v in s)]
-            for pid, p, st, s in zip(ids, g.xyz, g.status, g.sigma)]
-    _emit(args.output, _csv(["id", "X", "Y", "Z", "status", "sX", "sY", "sZ"], rows))
+    _emit(args.output, _table(["id", "X", "Y", "Z", "status", "sX", "sY", "sZ"], ids, g.xyz, g.status,
+                              g.sigma))
     return 0
 
 
@@ -174,7 +175,7 @@ def _read_dem(args):
 
 
 def _read_image_points(path):
-    ids, values = _read_table(path, (("col", "row"), ("x", "y")), "image points")
+    ids, values = _read_table(path, _GROUPS["monoplot"], "image points")
     kind = "px" if values[0] is not None else "mm"
     return ids, (kind, values[0] if kind == "px" else values[1])
 
@@ -185,10 +186,18 @@ _ALIASES = {"e": "X", "east": "X", "easting": "X", "n": "Y", "north": "Y", "nort
 
 def _read_table(path, groups, what):
     """(ids, [array (n, k) or None per column group]) from a CSV with an ``id`` column; one of
-    the groups must be complete.  x, y (photo mm) and X, Y (ground) are told apart by case."""
-    import numpy as np
+    the groups must be complete.  x, y (photo mm) and X, Y (ground) are told apart by case.
 
+    A plain file (ASCII, no quotes, comments or blanks, every row as long as the header) is read
+    by numpy's C reader, the same values as :func:`float` gives; any other file, and any file
+    with something wrong in it, row by row here, which names the line and the point."""
     text = read_text(path, f"the {what}")
+    fast = _read_plain_table(path, text, groups)
+    return fast if fast is not None else _read_rows(path, text, groups)
+
+
+def _read_rows(path, text, groups):
+    """:func:`_read_table` row by row (the csv module's rules), naming what is wrong."""
     lines = [(k + 1, ln) for k, ln in enumerate(text.splitlines())
              if ln.strip() and not ln.lstrip().startswith("#")]
     if not lines:
@@ -196,7 +205,12 @@ def _read_table(path, groups, what):
                           path=str(path))
     delimiter = max([",", ";", "\t"], key=lines[0][1].count)
     rows = list(csv.reader(io.StringIO("\n".join(ln for _, ln in lines)), delimiter=delimiter))
-    header = [h.strip() for h in rows[0]]
+    return _table_values(path, lines[1:], rows[1:], _columns(path, [h.strip() for h in rows[0]], groups),
+                         groups)
+
+
+def _columns(path, header, groups):
+    """(header, {column name: field index}, the complete groups) of a table's header row."""
     wanted = {c for g in groups for c in g}
     index = {}
     for k, h in enumerate(header):
@@ -216,8 +230,16 @@ def _read_table(path, groups, what):
         raise ResectError(N_("{path}: the header must name {need} (header: {values})").format(
                               path=path, need=need, values=', '.join(header)),
                           path=str(path), field="id")
+    return header, index, complete
+
+
+def _table_values(path, lines, rows, columns, groups):
+    """:func:`_read_table`'s answer from the data rows, checked one by one."""
+    import numpy as np
+
+    header, index, complete = columns
     ids, seen, cols = [], set(), {c: [] for g in complete for c in g}
-    for (lineno, _), row in zip(lines[1:], rows[1:]):
+    for (lineno, _), row in zip(lines, rows):
         if len(row) < len(header):
             raise ResectError(N_("{path}, line {lineno}: {n_row} fields, the header has {n_header}").format(
                                   path=path, lineno=lineno, n_row=len(row), n_header=len(header)),
@@ -250,23 +272,159 @@ def _read_table(path, groups, what):
     return ids, out
 
 
+def _read_plain_table(path, text, groups):
+    """:func:`_read_table`'s answer for a plain file, or None for :func:`_read_table` to read it
+    row by row: not plain, or something in it to report."""
+    import numpy as np
+
+    if "\r" in text:
+        text = text.replace("\r\n", "\n")
+    if not text.isascii() or any(c in text for c in '"#\r\x00\x0b\x0c '):
+        return None  # quotes, comments, blanks around cells: the csv module's and str.strip's rules
+    body = text.lstrip("\n")
+    end = body.find("\n")
+    head = body if end < 0 else body[:end]
+    delimiter = max([",", ";", "\t"], key=head.count)
+    if (delimiter != "\t" and "\t" in text) or (delimiter != "," and "," in text):
+        return None  # so that no id holds a comma: the csv module writes such ids quoted
+    try:
+        header, index, complete = _columns(path, head.split(delimiter), groups)
+    except ResectError:
+        return None
+    # every row at least as long as the header (the rows' delimiters counted between line breaks)
+    b = np.frombuffer(body.encode("ascii"), dtype=np.uint8)
+    ends = np.r_[np.flatnonzero(b == 10), b.size]
+    full = np.diff(np.r_[-1, ends]) > 1  # empty lines are skipped
+    fields = np.diff(np.r_[0, np.searchsorted(np.flatnonzero(b == ord(delimiter)), ends)])
+    if full.sum() < 2 or np.any(fields[1:][full[1:]] < len(header) - 1):
+        return None
+    data = body[end + 1:].lstrip("\n")
+    while "\n\n" in data:  # blank lines are skipped (numpy's reader would warn of each)
+        data = data.replace("\n\n", "\n")
+    number_cols = [index[c] for g in complete for c in g]
+    try:
+        ids = np.loadtxt(io.StringIO(data), delimiter=delimiter, usecols=(index["id"],), dtype=str,
+                         comments=None, ndmin=1)
+        values = np.loadtxt(io.StringIO(data), delimiter=delimiter, usecols=number_cols, dtype=float,
+                            comments=None, ndmin=2)
+    except ValueError:
+        return None
+    if (len(ids) != len(values) or not ids.size or not np.all(np.isfinite(values)) or np.any(ids == "")
+            or np.unique(ids.astype("S")).size != ids.size):  # ASCII: the bytes sort faster
+        return None
+    out, k = [], 0
+    for g in groups:
+        if g in complete:
+            out.append(np.ascontiguousarray(values[:, k:k + len(g)]))
+            k += len(g)
+        else:
+            out.append(None)
+    return ids, out
+
+
 def _num(v) -> str:
     return "" if not math.isfinite(float(v)) else repr(float(v))
+
+
+_COMPILED_FROM = 50_000  # rows: fewer are written in Python, unless the writer is compiled already
+
+
+def _table(header, ids, before, status, after=None) -> bytes:
+    """The output CSV: ``header``, then per point its id, the numbers ``before`` (n, k), its
+    status, the numbers ``after`` (n, m) — each number as ``repr`` writes it, empty where not
+    finite; the compiled writer for many points (in chunks, on a thread per CPU), the same bytes
+    as the csv module's."""
+    import numpy as np
+
+    before = np.asarray(before, dtype=float)
+    after = np.zeros((len(before), 0)) if after is None else np.asarray(after, dtype=float)
+    head = _csv(header, []).encode()
+    writer = _compiled_writer(len(before))
+    raw = _plain_ids(ids) if writer is not None else None
+    if raw is None:
+        rows = [[pid, *(_num(v) for v in p), st, *(_num(v) for v in q)]
+                for pid, p, st, q in zip(ids, before, status, after)]
+        return (head.decode() + _csv(None, rows)).encode()
+    from ..ray_engine import in_chunks
+
+    num = np.ascontiguousarray(np.hstack([before, after]))
+    id_bytes = np.frombuffer(raw.tobytes(), dtype=np.uint8).reshape(len(raw), raw.dtype.itemsize)
+    id_len = (id_bytes != 0).sum(axis=1)  # no id holds a NUL (_plain_ids)
+    status = np.asarray(status, dtype=str)
+    code = np.zeros(len(status), dtype=np.int64)
+    cells = []  # the few distinct statuses, each found by one comparison over all the points
+    rest = status
+    while rest.size:
+        cells.append(str(rest[0]).encode())
+        code[status == rest[0]] = len(cells) - 1
+        rest = rest[rest != rest[0]]
+    cell_off = np.r_[0, np.cumsum([len(c) for c in cells])].astype(np.int64)
+    cell_bytes = np.frombuffer(b"".join(cells), dtype=np.uint8)
+    row_max = raw.dtype.itemsize + 26 * num.shape[1] + max(map(len, cells)) + 3
+    parts = {}
+
+    def run(i, j):
+        out = np.empty((j - i) * row_max, dtype=np.uint8)
+        n = writer(id_bytes[i:j], id_len[i:j], num[i:j], num[i:j].view(np.uint64), before.shape[1], code[i:j],
+                   cell_bytes, cell_off, out)
+        parts[i] = out[:n].tobytes()
+
+    in_chunks(run, len(num))
+    return head + b"".join(parts[i] for i in sorted(parts))
+
+
+def _plain_ids(ids):
+    """The ids as UTF-8 bytes (a numpy bytes array) when the csv module writes each as it is (no
+    comma, quote or line break to quote; no NUL, which numpy's strings drop), else None."""
+    import numpy as np
+
+    if len(ids) == 0:
+        return None
+    if isinstance(ids, np.ndarray):  # _read_plain_table's: ASCII, no comma, quote, line break or NUL
+        return ids.astype("S")
+    if any(c in i for i in ids for c in ',"\n\r\x00'):
+        return None
+    return np.array([i.encode() for i in ids])
+
+
+def _compiled_writer(n):
+    """The compiled table writer, when numba is installed and the table is large (or the
+    writer is in the disk cache): None otherwise."""
+    from importlib.util import find_spec
+
+    if find_spec("numba") is None:
+        return None
+    from ..batch import kernel_csv
+
+    if n < _COMPILED_FROM and not kernel_csv.scanner_is_warm():
+        return None
+    import numba
+
+    return kernel_csv.table_writer(numba)
 
 
 def _csv(header, rows) -> str:
     out = io.StringIO()
     w = csv.writer(out, lineterminator="\n")
-    w.writerow(header)
+    if header is not None:
+        w.writerow(header)
     w.writerows(rows)
     return out.getvalue()
 
 
-def _emit(output, text: str) -> None:
+def _emit(output, data) -> None:
+    if isinstance(data, str):
+        data = data.encode()
     if output:
-        write_text_atomic(output, text)
-    else:
-        sys.stdout.write(text)
+        write_bytes_atomic(output, data)
+        return
+    buffer = getattr(sys.stdout, "buffer", None)
+    if buffer is None:  # a text stream put in its place (a caller's redirect)
+        sys.stdout.write(data.decode())
+        return
+    sys.stdout.flush()
+    buffer.write(data)
+    buffer.flush()
 
 
 __all__ = ["register"]

@@ -188,3 +188,37 @@ def test_bad_input_is_one_line_exit_2_and_nothing_written(files, capsys, case):
     assert code == 2
     assert err.startswith("resect: error:") and err.count("\n") == 1 and args[1] in err
     assert sorted(os.listdir(tmp)) == before and stdout == ""
+
+
+# monoplot reads its DEM through GDAL: the headless core (no GDAL) has test_monoplot's refusal
+@pytest.mark.parametrize("command", ["project"] + (["monoplot"] if gdal is not None else []))
+def test_a_large_table_is_written_as_row_by_row(files, capsys, monkeypatch, command):
+    """60 000 points through the whole command (numpy's reader, the compiled writer): the file
+    is the one the row-by-row reader and the csv module write, byte for byte."""
+    from resect.core.cli import pose_use_commands as puc
+
+    tmp, rep, dem = files
+    rng = np.random.default_rng(4)
+    n = 60_000
+    if command == "monoplot":
+        pts = np.column_stack([rng.uniform(0, 300, n), rng.uniform(-60, 200, n)])
+        name, head = "pts.csv", "id,col,row"
+        args = ["monoplot", tmp / "report.json", tmp / name, "--dem", dem, "--dem-sigma", "0.5"]
+    else:
+        pts = np.column_stack([rng.uniform(500000, 501000, n), rng.uniform(4999000, 5001000, n),
+                               rng.uniform(0, 500, n)])
+        name, head = "big_ground.csv", "id,X,Y,Z"
+        args = ["project", tmp / "report.json", tmp / name]
+    cells = "\n".join(f"P{k}," + ",".join(repr(v) for v in row) for k, row in enumerate(pts.tolist()))
+    (tmp / name).write_text(head + "\n" + cells + "\n")
+    assert puc._read_plain_table(tmp / name, (tmp / name).read_text(), puc._GROUPS[command]) is not None
+    assert puc._compiled_writer(n) is not None
+    code, _, err = run(args + ["-o", tmp / "fast.csv"], capsys)
+    assert code == 0, err
+    monkeypatch.setattr(puc, "_read_plain_table", lambda path, text, groups: None)
+    monkeypatch.setattr(puc, "_compiled_writer", lambda n: None)
+    code, _, err = run(args + ["-o", tmp / "slow.csv"], capsys)
+    assert code == 0, err
+    fast, slow = (tmp / "fast.csv").read_bytes(), (tmp / "slow.csv").read_bytes()
+    assert fast == slow and fast.count(b"\n") == n + 1
+    assert b",ok," in fast or b",ok\n" in fast
