@@ -13,16 +13,17 @@ the figures.  The world is synthetic and seeded, written to a temporary folder:
 Figures (wall-clock, this process's CPU time over all its threads and that divided by the CPU
 count — the compiled kernels and the orthophoto's blocks run on one thread per CPU —, and the
 load average at the end of each figure: on two shared cores the wall time of the same run
-varies several-fold with it).  The host's state is printed at the start and the end: a fixed
-reference load's time (:func:`reference`) and the CPU time the hypervisor gave to other guests
-(steal): on a shared virtual machine the same code runs up to twice as slow while another guest
-is busy on the same cores, and these two lines say when a run was made in such a period:
+varies several-fold with it), and at the end the share of CPU time the hypervisor gave to other
+guests (steal).  On this shared virtual machine the same code runs up to twice as slow in some
+periods as in others; a high steal is one sign of such a period, though not the only one:
 
 - the DEM read (GDAL, once) and its max mipmap, and the pose's terrain (PROJ on a lattice):
   "after load" excludes them;
 - ``intersect`` of 1 M rays (a 1000 × 1000 grid of the image's pixels) with their σ, in
   both frames, and the same rays in random order; the numpy engine on 100 000 rays; the rays
   per second on a 10 000 × 10 000 DEM, with σ and without (skipped with ``--quick``);
+- ``resect monoplot`` on the million pixels as a CSV (a whole process, CSV in and out) against
+  a script doing the same over the API with numpy (its reader, a Python loop writing the rows);
 - ``orthorectify`` of the 24 MP JPEG at its default resolution: the map's size, wall and CPU.
 
 The targets: 1 M rays on the 4k DEM in 2 s or less; the 24 MP orthophoto in 10 s or less;
@@ -121,36 +122,13 @@ def cpu_ticks():
     return fields[7], sum(fields)
 
 
-def reference():
-    """A fixed load to tell the host's state by: two threads each sorting 4 M random floats
-    (numpy lets go of the GIL), best of three, s.  Its time swings with the host's other guests
-    as the kernels' do; its code does not change with this project's."""
-    import threading
-
-    rng = np.random.default_rng(7)
-    arrays = [rng.random(4_000_000) for _ in range(2)]
-    best = np.inf
-    for _ in range(3):
-        work = [a.copy() for a in arrays]
-        threads = [threading.Thread(target=np.ndarray.sort, args=(w,)) for w in work]
-        w0 = time.perf_counter()
-        for t in threads:
-            t.start()
-        for t in threads:
-            t.join()
-        best = min(best, time.perf_counter() - w0)
-    return best
-
-
-def host_state(label, ticks0=None):
-    """The reference load's time and, since ``ticks0`` (:func:`cpu_ticks`), the share of CPU time
-    the host gave to other guests."""
-    text = f"{label}: reference load (2 threads sorting 4 M floats each) {reference():.2f} s"
+def host_state(ticks0):
+    """The share of CPU time the hypervisor gave to other guests since ``ticks0``
+    (:func:`cpu_ticks`), as a line (nothing where /proc/stat is not there)."""
     ticks = cpu_ticks()
     if ticks0 is not None and ticks is not None and ticks[1] > ticks0[1]:
         steal = 100 * (ticks[0] - ticks0[0]) / (ticks[1] - ticks0[1])
-        text += f"; CPU time taken by the host's other guests (steal) since the start {steal:.1f} %"
-    print(text, flush=True)
+        print(f"CPU time the host gave to its other guests (steal) during the run: {steal:.1f} %", flush=True)
 
 
 def line(label, wall, cpu, extra=""):
@@ -159,6 +137,50 @@ def line(label, wall, cpu, extra=""):
     threads = os.cpu_count() or 1
     print(f"  {label:<46}{wall:>8.2f} s{cpu:>9.2f} s cpu{cpu / threads:>7.2f} s cpu/{threads}"
           f"   load {os.getloadavg()[0]:.1f}   {extra}")
+
+
+# the peer of ``resect monoplot``: what a user would write with the API and numpy alone
+_SCRIPT = """
+import sys
+import numpy as np
+from resect.core.dem import read_dem
+from resect.core.monoplot import intersect
+from resect.core.pose import Pose
+report, dem, points, out = sys.argv[1:]
+ids = np.loadtxt(points, delimiter=",", skiprows=1, usecols=0, dtype=str)
+px = np.loadtxt(points, delimiter=",", skiprows=1, usecols=(1, 2))
+g = intersect(Pose.from_report(report), px, read_dem(dem))
+with open(out, "w") as f:
+    f.write("id,X,Y,Z,status,sX,sY,sZ\\n")
+    for i, p, st, s in zip(ids.tolist(), g.xyz.tolist(), g.status.tolist(), g.sigma.tolist()):
+        f.write(f"{i},{p[0]!r},{p[1]!r},{p[2]!r},{st},{s[0]!r},{s[1]!r},{s[2]!r}\\n")
+"""
+
+
+def command_figures(tmp, px):
+    """``resect monoplot`` on 1 M points, CSV in and out, whole processes: against the same
+    done by a script over the API (numpy's reader, a Python loop writing the rows)."""
+    import json
+    import subprocess
+
+    print("the command line, 1 000 000 points, a CSV in and a CSV out, whole processes:")
+    (tmp / "report.json").write_text(json.dumps(report("local")))
+    ids = np.arange(len(px))
+    with open(tmp / "points.csv", "w") as f:
+        f.write("id,col,row\n")
+        np.savetxt(f, np.column_stack([ids, px]), fmt=["P%d", "%.3f", "%.3f"], delimiter=",")
+    runs = {"resect monoplot": [sys.executable, "-m", "resect", "monoplot", tmp / "report.json", "--dem",
+                                tmp / "dem.tif", tmp / "points.csv", "-o", tmp / "ground.csv"],
+            "a script over the API": [sys.executable, "-c", _SCRIPT, tmp / "report.json", tmp / "dem.tif",
+                                      tmp / "points.csv", tmp / "script.csv"]}
+    for label, cmd in runs.items():
+        subprocess.run([str(c) for c in cmd], check=True, capture_output=True)  # caches warm
+        w0 = time.perf_counter()
+        before = os.times()
+        subprocess.run([str(c) for c in cmd], check=True, capture_output=True)
+        after = os.times()
+        cpu = (after.children_user - before.children_user) + (after.children_system - before.children_system)
+        line(f"  {label}", time.perf_counter() - w0, cpu)
 
 
 def orthophoto_figures(tmp, dem):
@@ -193,7 +215,6 @@ def main(argv=None) -> int:
     reps = 1 if args.quick else args.reps
     print(f"bench_pose_use: {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f} at the start")
     ticks0 = cpu_ticks()
-    host_state("the host at the start")
     with tempfile.TemporaryDirectory(prefix="resect-bench-") as tmpdir:
         tmp = Path(tmpdir)
         write_dem(tmp / "dem.tif", 4096, 1.0)
@@ -204,7 +225,7 @@ def main(argv=None) -> int:
         if args.ortho_only:
             orthophoto_figures(tmp, dem)
             print(f"load average {os.getloadavg()[0]:.1f} at the end; target: ortho 24 MP ≤ 10 s")
-            host_state("the host at the end", ticks0)
+            host_state(ticks0)
             return 0
         cc, rr = np.meshgrid(np.linspace(0.5, CAM.width - 0.5, 1000),
                              np.linspace(0.5, CAM.height - 0.5, 1000))
@@ -232,6 +253,7 @@ def main(argv=None) -> int:
                 line("  numpy engine, 100 000 rays", wall, cpu, f"{1e5 / wall / 1e6:.3f} M rays/s")
                 wall, cpu, _ = timed(lambda ter=ter: intersect(ter.pose, px, ter, with_sigma=False), reps)
                 line("  local frame, without σ", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
+        command_figures(tmp, px)
         if not args.quick:
             big = DEM.from_array(heights(10_000, 0.4096), (X0, 0.4096, 0, Y0, 0, -0.4096), crs="EPSG:32632")
             wall, cpu, _ = timed(lambda: big.pyramid)
@@ -245,12 +267,12 @@ def main(argv=None) -> int:
             del big, ter
         if args.no_ortho:
             print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
-            host_state("the host at the end", ticks0)
+            host_state(ticks0)
             return 0
         orthophoto_figures(tmp, dem)
     print(f"load average {os.getloadavg()[0]:.1f} at the end; targets: 1 M rays ≤ 2 s, ortho 24 MP ≤ 10 s, "
           "≥ 1 M rays/s on the 10k DEM")
-    host_state("the host at the end", ticks0)
+    host_state(ticks0)
     return 0
 
 
