@@ -13,7 +13,8 @@ the figures.  The world is synthetic and seeded, written to a temporary folder:
 Figures (wall-clock, this process's CPU time over all its threads and that divided by the CPU
 count — the compiled kernels and the orthophoto's blocks run on one thread per CPU —, and the
 load average at the end of each figure: on two shared cores the wall time of the same run
-varies several-fold with it), and at the end the share of CPU time the hypervisor gave to other
+varies several-fold with it; the monoplot's figures are the median of ``--reps`` runs, their
+rates also the best run's), and at the end the share of CPU time the hypervisor gave to other
 guests (steal).  On this shared virtual machine the same code runs up to twice as slow in some
 periods as in others; a high steal is one sign of such a period, though not the only one:
 
@@ -102,13 +103,27 @@ def report(frame):
 
 def timed(fn, reps=1):
     """(median wall s, median CPU s, last result) of ``reps`` runs."""
+    wall, _, cpu, out = timed_best(fn, reps)
+    return wall, cpu, out
+
+
+def timed_best(fn, reps=1):
+    """(median wall s, best wall s, median CPU s, last result) of ``reps`` runs: on this shared
+    machine the same call swings by a third from one second to the next, so the best run shows
+    what the code does when nothing else slows the host, the median what a user sees then."""
     walls, cpus, out = [], [], None
     for _ in range(reps):
         w0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         walls.append(time.perf_counter() - w0)
         cpus.append(time.process_time() - c0)
-    return float(np.median(walls)), float(np.median(cpus)), out
+    return float(np.median(walls)), min(walls), float(np.median(cpus)), out
+
+
+def rays_per_s(n, wall, best):
+    """The rate of the median run, and of the best when there were several."""
+    text = f"{n / wall / 1e6:.2f} M rays/s"
+    return text if best == wall else f"{text} (best run {n / best / 1e6:.2f})"
 
 
 def cpu_ticks():
@@ -207,7 +222,8 @@ def orthophoto_figures(tmp, dem):
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the 10k DEM; one run per figure")
-    ap.add_argument("--reps", type=int, default=3, help="runs per monoplot figure (median), default 3")
+    ap.add_argument("--reps", type=int, default=5,
+                    help="runs per monoplot figure (the median, and the best run's rate), default 5")
     ap.add_argument("--no-ortho", action="store_true", help="skip the orthophoto figures")
     ap.add_argument("--ortho-only", action="store_true",
                     help="only the orthophoto figures (after the DEM's read; no monoplot, no 10k DEM)")
@@ -241,18 +257,19 @@ def main(argv=None) -> int:
             w0 = time.perf_counter()
             intersect(ter.pose, px[:50_000], ter)  # compile (or load from numba's cache)
             line("  numba compile / cache load", time.perf_counter() - w0, 0.0)
-            wall, cpu, g = timed(lambda ter=ter: intersect(ter.pose, px, ter), reps)
+            wall, best, cpu, g = timed_best(lambda ter=ter: intersect(ter.pose, px, ter), reps)
             ok = int(np.sum(g.status == "ok"))
             line(f"  {frame} frame, pixels in rows", wall, cpu,
-                 f"{ok / 1e6:.2f} M hits, {1e6 / wall / 1e6:.2f} M rays/s")
-            wall, cpu, _ = timed(lambda ter=ter: intersect(ter.pose, shuffled, ter), reps)
-            line(f"  {frame} frame, pixels in random order", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
+                 f"{ok / 1e6:.2f} M hits, {rays_per_s(1e6, wall, best)}")
+            wall, best, cpu, _ = timed_best(lambda ter=ter: intersect(ter.pose, shuffled, ter), reps)
+            line(f"  {frame} frame, pixels in random order", wall, cpu, rays_per_s(1e6, wall, best))
             if frame == "local":
                 ter_np = terrain_for(rep, dem, engine="numpy")
                 wall, cpu, _ = timed(lambda ter_np=ter_np: intersect(ter_np.pose, px[::10], ter_np))
                 line("  numpy engine, 100 000 rays", wall, cpu, f"{1e5 / wall / 1e6:.3f} M rays/s")
-                wall, cpu, _ = timed(lambda ter=ter: intersect(ter.pose, px, ter, with_sigma=False), reps)
-                line("  local frame, without σ", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
+                wall, best, cpu, _ = timed_best(
+                    lambda ter=ter: intersect(ter.pose, px, ter, with_sigma=False), reps)
+                line("  local frame, without σ", wall, cpu, rays_per_s(1e6, wall, best))
         command_figures(tmp, px)
         if not args.quick:
             big = DEM.from_array(heights(10_000, 0.4096), (X0, 0.4096, 0, Y0, 0, -0.4096), crs="EPSG:32632")
@@ -260,10 +277,10 @@ def main(argv=None) -> int:
             line("10 000² DEM: its max mipmap", wall, cpu)
             ter = terrain_for(report("local"), big)
             intersect(ter.pose, px[:50_000], ter)
-            wall, cpu, g = timed(lambda: intersect(ter.pose, px, ter), reps)
-            line("  1 M rays, local frame, σ included", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
-            wall, cpu, _ = timed(lambda: intersect(ter.pose, px, ter, with_sigma=False), reps)
-            line("  the same without σ", wall, cpu, f"{1e6 / wall / 1e6:.2f} M rays/s")
+            wall, best, cpu, g = timed_best(lambda: intersect(ter.pose, px, ter), reps)
+            line("  1 M rays, local frame, σ included", wall, cpu, rays_per_s(1e6, wall, best))
+            wall, best, cpu, _ = timed_best(lambda: intersect(ter.pose, px, ter, with_sigma=False), reps)
+            line("  the same without σ", wall, cpu, rays_per_s(1e6, wall, best))
             del big, ter
         if args.no_ortho:
             print(f"load average {os.getloadavg()[0]:.1f} at the end (orthophoto skipped)")
