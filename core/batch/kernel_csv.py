@@ -63,7 +63,7 @@ def _compile(numba):
             setattr(kernel_repr, name, jit(getattr(kernel_repr, name)))
         here = globals()
         here["_k_repr"] = kernel_repr._k_repr
-        for name in ("_k_not_plain", "_k_int"):
+        for name in ("_k_not_plain", "_k_int", "_k_put"):
             here[name] = jit(here[name])
         _SCANNER, _WRITER, _LINES, _TABLE = jit(_k_scan), jit(_k_csv_rows), jit(_k_lines), jit(_k_table_rows)
 
@@ -324,6 +324,14 @@ def _k_int(v, out, p):
     return p + n
 
 
+def _k_put(src, a, b, out, p):
+    """``src[a:b]`` copied into ``out`` at ``p``; returns the position after it."""
+    for q in range(a, b):
+        out[p] = src[q]
+        p += 1
+    return p
+
+
 def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, wcode, wcells, wcell_off,
                 extra, extra_s, extra_e, out):
     """The results CSV's rows: per image ``name,cell,i0,i1,num…,i2,warnings,suspect\n`` — the
@@ -335,14 +343,9 @@ def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, w
     ``extra[extra_s[b]:extra_e[b]]`` (both already CSV-quoted).  Returns the bytes written."""
     p = 0
     for b in range(num.shape[0]):
-        for k in range(name_s[b], name_e[b]):
-            out[p] = names[k]
-            p += 1
+        p = _k_put(names, name_s[b], name_e[b], out, p)
         out[p] = 44
-        p += 1
-        for k in range(cell_off[code[b]], cell_off[code[b] + 1]):
-            out[p] = cells[k]
-            p += 1
+        p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
         out[p] = 44
         p = _k_int(ints[b, 0], out, p + 1)
         out[p] = 44
@@ -353,15 +356,9 @@ def _k_csv_rows(num, bits, ints, names, name_s, name_e, code, cells, cell_off, w
         out[p] = 44
         p = _k_int(ints[b, 2], out, p + 1)
         out[p] = 44
-        p += 1
-        for k in range(wcell_off[wcode[b]], wcell_off[wcode[b] + 1]):
-            out[p] = wcells[k]
-            p += 1
+        p = _k_put(wcells, wcell_off[wcode[b]], wcell_off[wcode[b] + 1], out, p + 1)
         out[p] = 44
-        p += 1
-        for k in range(extra_s[b], extra_e[b]):
-            out[p] = extra[k]
-            p += 1
+        p = _k_put(extra, extra_s[b], extra_e[b], out, p + 1)
         out[p] = 10
         p += 1
     return p
@@ -375,24 +372,16 @@ def _k_table_rows(ids, id_len, num, bits, k, code, cells, cell_off, out):
     written."""
     p = 0
     for b in range(num.shape[0]):
-        for q in range(id_len[b]):
-            out[p] = ids[b, q]
-            p += 1
+        p = _k_put(ids[b], 0, id_len[b], out, p)
         for j in range(num.shape[1]):
             if j == k:
                 out[p] = 44
-                p += 1
-                for q in range(cell_off[code[b]], cell_off[code[b] + 1]):
-                    out[p] = cells[q]
-                    p += 1
+                p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
             out[p] = 44
             p = _k_repr(num[b, j], bits[b, j], out, p + 1)
         if k == num.shape[1]:
             out[p] = 44
-            p += 1
-            for q in range(cell_off[code[b]], cell_off[code[b] + 1]):
-                out[p] = cells[q]
-                p += 1
+            p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
         out[p] = 10
         p += 1
     return p
