@@ -77,7 +77,7 @@ def test_a_layer_made_permanent_stays_after_unload(plugin, picked, flush, tmp_pa
     path = str(tmp_path / f"{kept}.gpkg")
     options = QgsVectorFileWriter.SaveVectorOptions()
     options.driverName = "GPKG"
-    err = QgsVectorFileWriter.writeAsVectorFormatV2(layer, path, QgsProject.instance().transformContext(),
+    err = QgsVectorFileWriter.writeAsVectorFormatV3(layer, path, QgsProject.instance().transformContext(),
                                                     options)
     assert err[0] == QgsVectorFileWriter.WriterError.NoError
     layer.setDataSource(path, layer.name(), "ogr")  # what QGIS's "Make Permanent" does
