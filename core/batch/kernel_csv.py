@@ -373,15 +373,14 @@ def _k_table_rows(ids, id_len, num, bits, k, code, cells, cell_off, out):
     p = 0
     for b in range(num.shape[0]):
         p = _k_put(ids[b], 0, id_len[b], out, p)
-        for j in range(num.shape[1]):
-            if j == k:
-                out[p] = 44
-                p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
+        for j in range(k):
             out[p] = 44
             p = _k_repr(num[b, j], bits[b, j], out, p + 1)
-        if k == num.shape[1]:
+        out[p] = 44
+        p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
+        for j in range(k, num.shape[1]):
             out[p] = 44
-            p = _k_put(cells, cell_off[code[b]], cell_off[code[b] + 1], out, p + 1)
+            p = _k_repr(num[b, j], bits[b, j], out, p + 1)
         out[p] = 10
         p += 1
     return p

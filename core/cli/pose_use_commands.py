@@ -344,7 +344,7 @@ def _table(header, ids, before, status, after=None) -> bytes:
     if raw is None:
         rows = [[pid, *(_num(v) for v in p), st, *(_num(v) for v in q)]
                 for pid, p, st, q in zip(ids, before, status, after)]
-        return (head.decode() + _csv(None, rows)).encode()
+        return head + _csv(None, rows).encode()
     from ..ray_engine import in_chunks
 
     num = np.ascontiguousarray(np.hstack([before, after]))
