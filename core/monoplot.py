@@ -112,10 +112,11 @@ def intersect(pose, pixels=None, dem=None, *, photo=None, engine: str = "auto",
 
 def _rays(terrain, pixels, photo):
     """(origin, directions) of :func:`.projection.ray`; for the compiled engine's many rays
-    computed chunk by chunk on its worker threads (numpy lets go of the GIL; each ray's
-    arithmetic is the same), not in the caller's thread before the cast."""
+    computed chunk by chunk on its worker threads, not in the caller's thread before the cast:
+    the image vectors by numpy (which lets go of the GIL), turned and normalised compiled
+    (:func:`.ray_engine.directions`: the same to the last bits or so, without the BLAS)."""
     from . import ray_engine
-    from .projection import ray
+    from .projection import _image_vectors, ray
 
     given = pixels if photo is None else photo
     both = pixels is not None and photo is not None  # ray's own error
@@ -129,7 +130,7 @@ def _rays(terrain, pixels, photo):
     d = np.empty((len(P), 3))
 
     def run(i, j):
-        d[i:j] = ray(pose, P[i:j] if px else None, photo=None if px else P[i:j]).directions
+        ray_engine.directions(_image_vectors(pose.camera, P[i:j], px), pose.rotation, d[i:j])
 
     ray_engine.in_chunks(run, len(P))
     return origin, d

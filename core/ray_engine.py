@@ -60,7 +60,7 @@ def _build():
     # out (an atomic add per array per call, a hundred a ray: a quarter of the cast's time, and
     # more when two threads bump the same shared arrays' counts)
     bare = raycast.pose_use_jit(numba, _nrt=False)
-    _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid))
+    _HELPERS.update(status=bare(_k_status), centroid=bare(_k_centroid), directions=bare(_k_directions))
     return bare(_k_cast), bare(_k_sigma)
 
 
@@ -556,6 +556,25 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
                 out_w[i, ax] = w[ax]
 
 
+def _k_directions(V, R, out):
+    """out (n, 3) = R·v / |R·v| for each row v of V: :func:`.projection.ray`'s directions in one
+    pass.  Not numpy's ``V @ R.T``: run in the workers, that product goes to the BLAS, whose
+    own threads then spin on the cores the casts need (a tenth of a million rays' time)."""
+    for i in range(V.shape[0]):
+        x, y, z = V[i, 0], V[i, 1], V[i, 2]
+        a = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z
+        b = R[1, 0] * x + R[1, 1] * y + R[1, 2] * z
+        c = R[2, 0] * x + R[2, 1] * y + R[2, 2] * z
+        m = np.sqrt((a * a + b * b) + c * c)
+        out[i, 0], out[i, 1], out[i, 2] = a / m, b / m, c / m
+
+
+def directions(V, R, out):
+    """:func:`_k_directions` (the kernels compiled: :func:`kernels` first)."""
+    V = np.ascontiguousarray(V, dtype=np.float64)
+    _HELPERS["directions"](V, np.ascontiguousarray(R, dtype=np.float64), out)
+
+
 def _k_status(code, rising, D, lut, invalid, table, out_si, out_chars):
     """:func:`statuses` for one chunk of rays: the index, and its name's code points."""
     for i in range(D.shape[0]):
@@ -678,4 +697,5 @@ def _k_turn(E, m):
             x20 * E[2, 0] + x21 * E[2, 1] + x22 * E[2, 2])
 
 
-__all__ = ["cast", "centroid", "in_chunks", "kernels", "map_params", "scratch", "sigma", "statuses"]
+__all__ = ["cast", "centroid", "directions", "in_chunks", "kernels", "map_params", "scratch", "sigma",
+           "statuses"]

@@ -120,3 +120,34 @@ def test_the_answers_do_not_depend_on_the_order_of_the_rays(dem):
             for name in ("xyz", "sigma", "distance", "work"):
                 assert np.array_equal(getattr(other, name), getattr(rows, name)[order], equal_nan=True), name
             assert np.array_equal(other.status, rows.status[order])
+
+
+@pytest.mark.parametrize("distorted", [False, True])
+def test_the_workers_rays_are_projection_rays(dem, distorted):
+    """Many rays (more than one chunk) are made in the workers, turned and normalised by a
+    compiled loop instead of numpy's product: the directions are projection.ray's to the last
+    bits, from pixels and from photo coordinates, with distortion and without."""
+    from dataclasses import replace
+
+    from resect.core import ray_engine
+    from resect.core.camera import Distortion
+    from resect.core.monoplot import _rays
+    from resect.core.pose import Pose
+    from resect.core.projection import ray
+
+    C, R = np.array([X0 + 1000, Y0 - 2300, 1400.0]), rot_z(0.2) @ rot_x(np.radians(35))
+    rep = _report(C, R, "local")
+    if distorted:
+        rep["camera"] = replace(CAM, distortion=Distortion(k1=-3e-4, k2=2e-6, p1=1e-5)).to_dict()
+    ter = terrain_for(rep, dem, engine="numba")
+    n = 3 * ray_engine._CHUNK + 17
+    rng = np.random.default_rng(9)
+    px = np.column_stack([rng.uniform(0, CAM.width, n), rng.uniform(0, CAM.height, n)])
+    photo = rng.uniform(-2.0, 2.0, (n, 2))
+    pose = Pose.of(ter.pose)
+    for pixels, mm in ((px, None), (None, photo)):
+        origin, d = _rays(ter, pixels, mm)
+        want = ray(pose, pixels, photo=mm)
+        assert np.array_equal(origin, want.origin)
+        assert np.abs(d - want.directions).max() < 4e-16
+        assert np.abs(np.linalg.norm(d, axis=1) - 1).max() < 4e-16
