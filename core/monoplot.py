@@ -114,7 +114,7 @@ def _rays(terrain, pixels, photo):
     """(origin, directions) of :func:`.projection.ray`; for the compiled engine's many rays
     computed chunk by chunk on its worker threads, not in the caller's thread before the cast:
     the image vectors by numpy (which lets go of the GIL), turned and normalised compiled
-    (:func:`.ray_engine.directions`: the same to the last bits or so, without the BLAS)."""
+    (:func:`.ray_engine.directions`: the same to a few units of the last bit, without the BLAS)."""
     from . import ray_engine
     from .projection import _image_vectors, ray
 

@@ -89,18 +89,23 @@ def _plan(terrain, resolution) -> _Grid:
     return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, terrain.dem.mean_height)
 
 
+def _depth_step(W, H) -> int:
+    """The depth map's lattice for a W × H image takes every ``step``-th pixel each way: at most
+    about :data:`_DEPTH_NODES` of them."""
+    return max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
+
+
 def _depth_lattice(W, H):
-    """(step, cols, rows) of the depth map's lattice for a W × H image: every ``step``-th pixel
-    each way, at most about :data:`_DEPTH_NODES` — uniform, so its last row and column may lie
+    """(step, cols, rows) of the depth map's lattice: uniform, so its last row and column may lie
     just past the border (rays all the same)."""
-    step = max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
+    step = _depth_step(W, H)
     cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
     return step, cc, rr
 
 
 def depth_rays(W, H) -> int:
     """How many rays the depth map of a W × H image casts."""
-    step = _depth_lattice(W, H)[0]
+    step = _depth_step(W, H)
     return len(range(0, W + step, step)) * len(range(0, H + step, step))
 
 

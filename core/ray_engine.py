@@ -559,7 +559,7 @@ def _k_cast(C, D, kind, M, Minv, g0, w0, coef, exps, na, nb, centre, scale, cell
 def _k_directions(V, R, out):
     """out (n, 3) = R·v / |R·v| for each row v of V: :func:`.projection.ray`'s directions in one
     pass.  Not numpy's ``V @ R.T``: run in the workers, that product goes to the BLAS, whose
-    own threads then spin on the cores the casts need (a tenth of a million rays' time)."""
+    own threads then spin on the cores the casts need (5–10 % of a million rays' time)."""
     for i in range(V.shape[0]):
         x, y, z = V[i, 0], V[i, 1], V[i, 2]
         a = R[0, 0] * x + R[0, 1] * y + R[0, 2] * z

@@ -152,12 +152,11 @@ def _footprint_command(args) -> int:
 
 def _ortho_command(args) -> int:
     from ..ortho import orthorectify
+    from ..ortho_plan import depth_rays
     from ..pose import Pose
 
     pose = Pose.from_report(args.report)
     dem = _read_dem(args)
-    from ..ortho_plan import depth_rays
-
     _compile_notice(depth_rays(pose.camera.width or 0, pose.camera.height or 0), ortho=True)
     res = orthorectify(args.image, pose, dem, args.resolution, args.output, compress=args.compress)
     c = res.counts
