@@ -52,9 +52,7 @@ def _plan(terrain, resolution) -> _Grid:
     pose = terrain.pose
     cam = pose.camera
     W, H = cam.width, cam.height
-    step = max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
-    # a uniform lattice: its last row and column may lie just past the border (rays all the same)
-    cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
+    step, cc, rr = _depth_lattice(W, H)
     origin, d = _rays(terrain, np.column_stack([cc.ravel(), rr.ravel()]), None)  # in the workers
     t, node, code, _ = terrain.cast(origin, d, refine=False)  # a depth map: cm do
     ok = (code == 0) & np.isfinite(t)  # raycast.HIT
@@ -89,6 +87,26 @@ def _plan(terrain, resolution) -> _Grid:
                              "one").format(res=res, nx=nx, ny=ny), field="resolution")
     tol = 1.5 * terrain.cell_size + 0.5 * res
     return _Grid(x0, y1, rx, ry, nx, ny, res, _DepthMap(step, D), tol, terrain.dem.mean_height)
+
+
+def _depth_step(W, H) -> int:
+    """The depth map's lattice for a W × H image takes every ``step``-th pixel each way: at most
+    about :data:`_DEPTH_NODES` of them."""
+    return max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
+
+
+def _depth_lattice(W, H):
+    """(step, cols, rows) of the depth map's lattice: uniform, so its last row and column may lie
+    just past the border (rays all the same)."""
+    step = _depth_step(W, H)
+    cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
+    return step, cc, rr
+
+
+def depth_rays(W, H) -> int:
+    """How many rays the depth map of a W × H image casts."""
+    step = _depth_step(W, H)
+    return len(range(0, W + step, step)) * len(range(0, H + step, step))
 
 
 def _gsd(origin, d, t, ok, shape, step, fallback) -> float:

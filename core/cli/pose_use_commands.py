@@ -10,6 +10,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import os
 import sys
 
 from ..atomic import write_bytes_atomic
@@ -126,6 +127,7 @@ def _monoplot_command(args) -> int:
     pose = Pose.from_report(args.report)
     ids, (kind, xy) = _read_image_points(args.points)
     dem = _read_dem(args)
+    _compile_notice(len(xy))
     g = intersect(pose, xy if kind == "px" else None, dem, photo=xy if kind == "mm" else None)
     _emit(args.output, _table(["id", "X", "Y", "Z", "status", "sX", "sY", "sZ"], ids, g.xyz, g.status,
                               g.sigma))
@@ -150,10 +152,12 @@ def _footprint_command(args) -> int:
 
 def _ortho_command(args) -> int:
     from ..ortho import orthorectify
+    from ..ortho_plan import depth_rays
     from ..pose import Pose
 
     pose = Pose.from_report(args.report)
     dem = _read_dem(args)
+    _compile_notice(depth_rays(pose.camera.width or 0, pose.camera.height or 0), ortho=True)
     res = orthorectify(args.image, pose, dem, args.resolution, args.output, compress=args.compress)
     c = res.counts
     wrote = N_("wrote {path}: {width} × {height} pixels of {resolution:g} m, {seen} seen, {hidden} hidden "
@@ -164,6 +168,35 @@ def _ortho_command(args) -> int:
 
 
 # ---------------------------------------------------------------------------- helpers
+def _compile_notice(rays, ortho=False):
+    """One line on a terminal's stderr when the command is about to compile the ray kernels
+    (numba: the first large monoplot or orthophoto in an environment waits a minute or two for
+    the compiler, then they load from the disk cache) — not a silent wait.  Only on a terminal,
+    as the batch's progress bar: a script's stderr keeps its one line (an error the run meets
+    later, a damaged image, would follow the notice).  ``rays`` the number of rays cast at once
+    (for an orthophoto its depth map's, which decides it)."""
+    from importlib.util import find_spec
+
+    from ..raycast import AUTO_NUMBA_FROM
+
+    numpy_only = os.environ.get("RESECT_RAY_ENGINE") == "numpy"
+    if not _on_terminal() or find_spec("numba") is None or numpy_only or rays < AUTO_NUMBA_FROM:
+        return
+    from ..batch.jit_cache import cache_dir, is_warm, notice
+
+    names = ["ray_engine._k_cast"]
+    if ortho:
+        names += ["ortho_engine._k_classify", "ortho_engine._k_resample"]
+    if all(is_warm("pose_use", n) for n in names):
+        return
+    notice(N_("compiling the ray kernels for this environment (once; a minute or two) into {folder}").format(
+        folder=cache_dir("pose_use")))
+
+
+def _on_terminal() -> bool:
+    return sys.stderr.isatty()
+
+
 def _read_dem(args):
     from ..dem import read_dem
 

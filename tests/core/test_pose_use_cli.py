@@ -140,6 +140,13 @@ def test_footprint(files, capsys):
         assert json.loads(out)["features"][0]["properties"]["surface"].startswith("the DEM")
 
 
+def write_photo(path):
+    """The camera's image: vertical stripes, one band."""
+    img = gdal.GetDriverByName("GTiff").Create(str(path), CAM.width, CAM.height, 1, gdal.GDT_Byte)
+    stripes = np.arange(CAM.width)[None, :] % 200 + np.zeros((CAM.height, 1))
+    img.GetRasterBand(1).WriteArray(stripes.astype(np.uint8))
+
+
 def test_ortho(files, capsys):
     tmp, rep, dem = files
     if gdal is None:
@@ -147,11 +154,7 @@ def test_ortho(files, capsys):
                             "-o", tmp / "o.tif"], capsys)
         assert code == 2 and "GDAL" in err and not (tmp / "o.tif").exists()
         return
-    img = gdal.GetDriverByName("GTiff").Create(str(tmp / "photo.tif"), CAM.width, CAM.height, 1,
-                                               gdal.GDT_Byte)
-    stripes = np.arange(CAM.width)[None, :] % 200 + np.zeros((CAM.height, 1))
-    img.GetRasterBand(1).WriteArray(stripes.astype(np.uint8))
-    img = None
+    write_photo(tmp / "photo.tif")
     code, _, err = run(["ortho", tmp / "photo.tif", tmp / "report.json", "--dem", tmp / "dem.tif",
                         "--resolution", "5", "-o", tmp / "o.tif"], capsys)
     assert code == 0, err
@@ -222,3 +225,86 @@ def test_a_large_table_is_written_as_row_by_row(files, capsys, monkeypatch, comm
     fast, slow = (tmp / "fast.csv").read_bytes(), (tmp / "slow.csv").read_bytes()
     assert fast == slow and fast.count(b"\n") == n + 1
     assert b",ok," in fast or b",ok\n" in fast
+
+
+@pytest.fixture()
+def cold_cache(monkeypatch):
+    """The ray kernels taken for absent from the disk cache (compiling them is what a first
+    large call in an environment waits for), and no notice printed yet in this process."""
+    from resect.core.batch import jit_cache
+
+    monkeypatch.setitem(jit_cache._STATE, "noticed", set())
+    monkeypatch.delenv("RESECT_RAY_ENGINE", raising=False)
+    monkeypatch.setattr(jit_cache, "is_warm", lambda kernel, name: False)
+    return jit_cache
+
+
+@pytest.fixture()
+def terminal(capsys, monkeypatch):
+    """stderr taken for a terminal (the notice is for a person waiting, as the progress bars)."""
+    from resect.core.cli import pose_use_commands
+
+    monkeypatch.setattr(pose_use_commands, "_on_terminal", lambda: True)
+    return capsys
+
+
+def test_the_first_large_cast_says_it_compiles(cold_cache, terminal, monkeypatch):
+    """A command about to compile the ray kernels says so on a terminal, once, naming the cache
+    folder; not for a cast the numpy engine makes (few rays, or RESECT_RAY_ENGINE=numpy), nor
+    once cached."""
+    capsys = terminal
+    pytest.importorskip("numba")  # the fast extra: both suites install it
+    from resect.core.cli.pose_use_commands import _compile_notice
+    from resect.core.raycast import AUTO_NUMBA_FROM
+
+    _compile_notice(AUTO_NUMBA_FROM - 1)
+    assert capsys.readouterr().err == ""
+    _compile_notice(AUTO_NUMBA_FROM)
+    _compile_notice(10 * AUTO_NUMBA_FROM, ortho=True)
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and err.startswith("resect: compiling the ray kernels")
+    assert str(cold_cache.cache_dir("pose_use")) in err
+    cold_cache._STATE["noticed"].clear()
+    monkeypatch.setenv("RESECT_RAY_ENGINE", "numpy")
+    _compile_notice(10 * AUTO_NUMBA_FROM)
+    monkeypatch.delenv("RESECT_RAY_ENGINE")
+    monkeypatch.setattr(cold_cache, "is_warm", lambda kernel, name: True)
+    _compile_notice(10 * AUTO_NUMBA_FROM, ortho=True)
+    assert capsys.readouterr().err == ""
+
+
+@pytest.mark.skipif(gdal is None, reason="the DEM is read with GDAL: the full suite runs this")
+def test_monoplot_and_ortho_say_they_compile(files, cold_cache, terminal, monkeypatch):
+    """The commands' own calls: a monoplot of enough points prints the notice before its work;
+    an orthophoto of a small image does not (its depth map is the numpy engine's), one whose
+    depth map is large does."""
+    capsys = terminal
+    from resect.core import ortho_plan
+    from resect.core.raycast import AUTO_NUMBA_FROM
+
+    pytest.importorskip("numba")
+    tmp, rep, dem = files
+    n = AUTO_NUMBA_FROM
+    (tmp / "many.csv").write_text("id,col,row\n" + "".join(f"p{k},{k % 300},{k % 200}\n" for k in range(n)))
+    code, _, err = run(["monoplot", tmp / "report.json", tmp / "many.csv", "--dem", dem, "-o", tmp / "g.csv"],
+                       capsys)
+    assert code == 0 and err.startswith("resect: compiling the ray kernels") and err.count("\n") == 1
+    write_photo(tmp / "photo.tif")
+    args = ["ortho", tmp / "photo.tif", tmp / "report.json", "--dem", dem, "--resolution", "5"]
+    assert ortho_plan.depth_rays(CAM.width, CAM.height) < AUTO_NUMBA_FROM <= ortho_plan.depth_rays(6000, 4000)
+    cold_cache._STATE["noticed"].clear()
+    code, _, err = run(args + ["-o", tmp / "o1.tif"], capsys)
+    assert code == 0 and err.startswith("resect: wrote"), err
+    monkeypatch.setattr(ortho_plan, "depth_rays", lambda W, H: AUTO_NUMBA_FROM)
+    code, _, err = run(args + ["-o", tmp / "o2.tif"], capsys)
+    assert code == 0 and err.startswith("resect: compiling the ray kernels") and "resect: wrote" in err
+
+
+def test_no_notice_when_stderr_is_not_a_terminal(files, cold_cache, capsys):
+    """A script's stderr (a pipe, a file) gets no notice: a damaged image found while the plan
+    compiles must still end in one line, the error."""
+    from resect.core.cli.pose_use_commands import _compile_notice
+    from resect.core.raycast import AUTO_NUMBA_FROM
+
+    _compile_notice(10 * AUTO_NUMBA_FROM, ortho=True)
+    assert capsys.readouterr().err == ""
