@@ -113,11 +113,16 @@ def _level_sizes(dem, pyr):
 def _kernel(engine, n=None):
     """The compiled march, or None for the numpy engine.  ``auto`` compiles it (a few seconds
     the first time, then from numba's cache) only for this many rays at once, or once loaded."""
-    if engine == "numpy" or (engine == "auto" and os.environ.get("RESECT_RAY_ENGINE") == "numpy"):
+    if numpy_only(engine):
         return None
     if engine == "auto" and "march" not in _BUILT and n is not None and n < AUTO_NUMBA_FROM:
         return None
     return built("march", lambda: _build_kernel(engine)) or None
+
+
+def numpy_only(engine) -> bool:
+    """Whether ``engine`` is the numpy engine: asked for, or ``auto`` under RESECT_RAY_ENGINE=numpy."""
+    return engine == "numpy" or (engine == "auto" and os.environ.get("RESECT_RAY_ENGINE") == "numpy")
 
 
 def built(name, build):

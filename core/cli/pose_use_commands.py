@@ -10,7 +10,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-import os
 import sys
 
 from ..atomic import write_bytes_atomic
@@ -177,10 +176,9 @@ def _compile_notice(rays, ortho=False):
     (for an orthophoto its depth map's, which decides it)."""
     from importlib.util import find_spec
 
-    from ..raycast import AUTO_NUMBA_FROM
+    from ..raycast import AUTO_NUMBA_FROM, numpy_only
 
-    numpy_only = os.environ.get("RESECT_RAY_ENGINE") == "numpy"
-    if not _on_terminal() or find_spec("numba") is None or numpy_only or rays < AUTO_NUMBA_FROM:
+    if not _on_terminal() or find_spec("numba") is None or numpy_only("auto") or rays < AUTO_NUMBA_FROM:
         return
     from ..batch.jit_cache import cache_dir, is_warm, notice
 
