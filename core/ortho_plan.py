@@ -52,7 +52,9 @@ def _plan(terrain, resolution) -> _Grid:
     pose = terrain.pose
     cam = pose.camera
     W, H = cam.width, cam.height
-    step, cc, rr = _depth_lattice(W, H)
+    step = _depth_step(W, H)
+    # a uniform lattice: its last row and column may lie just past the border (rays all the same)
+    cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
     origin, d = _rays(terrain, np.column_stack([cc.ravel(), rr.ravel()]), None)  # in the workers
     t, node, code, _ = terrain.cast(origin, d, refine=False)  # a depth map: cm do
     ok = (code == 0) & np.isfinite(t)  # raycast.HIT
@@ -95,16 +97,8 @@ def _depth_step(W, H) -> int:
     return max(2, int(math.ceil(math.sqrt(W * H / _DEPTH_NODES))))
 
 
-def _depth_lattice(W, H):
-    """(step, cols, rows) of the depth map's lattice: uniform, so its last row and column may lie
-    just past the border (rays all the same)."""
-    step = _depth_step(W, H)
-    cc, rr = np.meshgrid(np.arange(0, W + step, step, dtype=float), np.arange(0, H + step, step, dtype=float))
-    return step, cc, rr
-
-
 def depth_rays(W, H) -> int:
-    """How many rays the depth map of a W × H image casts."""
+    """How many rays the depth map of a W × H image casts (:func:`_plan`'s lattice)."""
     step = _depth_step(W, H)
     return len(range(0, W + step, step)) * len(range(0, H + step, step))
 
