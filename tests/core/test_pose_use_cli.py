@@ -293,8 +293,18 @@ def test_monoplot_and_ortho_say_they_compile(files, cold_cache, terminal, monkey
     args = ["ortho", tmp / "photo.tif", tmp / "report.json", "--dem", dem, "--resolution", "5"]
     assert ortho_plan.depth_rays(CAM.width, CAM.height) < AUTO_NUMBA_FROM <= ortho_plan.depth_rays(6000, 4000)
     cold_cache._STATE["noticed"].clear()
+    from resect.core import monoplot
+
+    cast, rays = [], monoplot._rays  # the rays the orthophoto's plan makes: the depth map's first
+
+    def counted(terrain, pixels, photo):
+        cast.append(len(pixels))
+        return rays(terrain, pixels, photo)
+
+    monkeypatch.setattr(monoplot, "_rays", counted)
     code, _, err = run(args + ["-o", tmp / "o1.tif"], capsys)
     assert code == 0 and err.startswith("resect: wrote"), err
+    assert cast[0] == ortho_plan.depth_rays(CAM.width, CAM.height)
     monkeypatch.setattr(ortho_plan, "depth_rays", lambda W, H: AUTO_NUMBA_FROM)
     code, _, err = run(args + ["-o", tmp / "o2.tif"], capsys)
     assert code == 0 and err.startswith("resect: compiling the ray kernels") and "resect: wrote" in err
